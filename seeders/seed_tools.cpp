@@ -30,6 +30,13 @@ std::vector<int> earliest_conflict_order(const std::vector<Conflict>& conflicts)
   return order;
 }
 
+std::vector<int> fixed_uavs(const Scenario& scenario, const std::vector<int>& variables) {
+  std::vector<int> out;
+  for (int i = 0; i < scenario.size(); ++i)
+    if (!std::binary_search(variables.begin(), variables.end(), i)) out.push_back(i);
+  return out;
+}
+
 std::string id_list(const Scenario& scenario, const std::vector<int>& indices) {
   std::string out;
   for (const int i : indices) out += (out.empty() ? "" : ", ") + scenario.uavs[static_cast<std::size_t>(i)].id;

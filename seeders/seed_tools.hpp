@@ -10,7 +10,9 @@
 #include "detectors/detector.hpp"
 #include "seeders/seeder.hpp"
 
+#include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace deconflict {
@@ -22,6 +24,10 @@ std::vector<int> conflicting_uavs(const std::vector<Conflict>& conflicts);
 // the order the greedy seeders fix them in, since the earliest conflict is
 // the one a real system must settle first.
 std::vector<int> earliest_conflict_order(const std::vector<Conflict>& conflicts);
+
+// Scenario indices not among `variables` (ascending, as conflicting_uavs
+// gives): the UAVs a greedy seeder leaves on their nominal plan.
+std::vector<int> fixed_uavs(const Scenario& scenario, const std::vector<int>& variables);
 
 // "QR0, QR3": the ids of the given scenario indices, for notes.
 std::string id_list(const Scenario& scenario, const std::vector<int>& indices);
@@ -102,5 +108,26 @@ SeedResult finish_seed(const std::string& seeder, const Scenario& scenario, cons
 
 // One line for a failure: "<seeder>: <reason>".
 SeedResult seed_failure(const std::string& seeder, const std::string& reason);
+
+// The restart loop of the greedy seeders. A pass fixes the UAVs one by one
+// in `order` and can fail on one that earlier ones boxed in; that UAV then
+// goes first in the next pass. The passes end when the one that failed was
+// already first, or after as many passes as there are UAVs. run(order)
+// returns a pass with members `plan` (std::optional<Solution>), `failed`
+// (scenario index) and `why`; finish(order, pass) turns the first complete
+// pass into the seed. When none completes, the note is the first pass's why.
+template <class RunPass, class Finish>
+SeedResult greedy_passes(const std::string& seeder, std::vector<int> order, RunPass&& run, Finish&& finish) {
+  std::string why;
+  for (std::size_t pass = 0; pass < order.size(); ++pass) {
+    auto result = run(std::as_const(order));
+    if (result.plan) return finish(std::as_const(order), std::move(result));
+    if (pass == 0) why = result.why;
+    const auto failed = std::find(order.begin(), order.end(), result.failed);
+    if (failed == order.begin() || failed == order.end()) break;
+    std::rotate(order.begin(), failed, failed + 1);
+  }
+  return seed_failure(seeder, why);
+}
 
 }  // namespace deconflict

@@ -170,30 +170,16 @@ SeedResult TwoVelocitySeeder::seed(const Scenario& scenario, const Detector& det
   const std::vector<Conflict> conflicts = detector.report(scenario, plan);
   if (conflicts.empty()) return finish_seed(kName, scenario, detector, plan, "the nominal plan is conflict-free");
 
-  const std::vector<int> variables = conflicting_uavs(conflicts);
-  std::vector<int> order = earliest_conflict_order(conflicts);
-
-  std::vector<int> not_variable;
-  for (int i = 0; i < scenario.size(); ++i)
-    if (!std::binary_search(variables.begin(), variables.end(), i)) not_variable.push_back(i);
-
-  // A greedy pass can fail on a UAV that earlier ones boxed in; it then goes
-  // first in the next pass, at most once each.
-  std::string why;
-  for (std::size_t pass = 0; pass < order.size(); ++pass) {
-    const Pass p = greedy_pass(scenario, detector, options_, plan, order, not_variable);
-    if (p.plan) {
-      std::ostringstream note;
-      note << "order " << id_list(scenario, order) << "; largest speed cost " << p.worst_cost;
-      if (p.waited > 0) note << "; " << p.waited << " UAV(s) wait at their start";
-      return finish_seed(kName, scenario, detector, std::move(*p.plan), note.str());
-    }
-    if (pass == 0) why = p.why;
-    if (order.front() == p.failed) break;
-    order.erase(std::find(order.begin(), order.end(), p.failed));
-    order.insert(order.begin(), p.failed);
-  }
-  return seed_failure(kName, why);
+  const std::vector<int> not_variable = fixed_uavs(scenario, conflicting_uavs(conflicts));
+  return greedy_passes(
+      kName, earliest_conflict_order(conflicts),
+      [&](const std::vector<int>& order) { return greedy_pass(scenario, detector, options_, plan, order, not_variable); },
+      [&](const std::vector<int>& order, Pass pass) {
+        std::ostringstream note;
+        note << "order " << id_list(scenario, order) << "; largest speed cost " << pass.worst_cost;
+        if (pass.waited > 0) note << "; " << pass.waited << " UAV(s) wait at their start";
+        return finish_seed(kName, scenario, detector, std::move(*pass.plan), note.str());
+      });
 }
 
 }  // namespace deconflict

@@ -141,26 +141,18 @@ SeedResult VerticalSeeder::seed(const Scenario& scenario, const Detector& detect
   if (conflicts.empty()) return finish_seed(kName, scenario, detector, plan, "the nominal plan is conflict-free");
 
   const std::vector<int> variables = conflicting_uavs(conflicts);
-  std::vector<int> order = earliest_conflict_order(conflicts);
-  std::vector<int> not_variable;
-  for (int i = 0; i < scenario.size(); ++i)
-    if (!std::binary_search(variables.begin(), variables.end(), i)) not_variable.push_back(i);
+  const std::vector<int> not_variable = fixed_uavs(scenario, variables);
   const std::vector<double> levels = offsets(scenario, variables, options_);
-
-  std::string why;
-  for (std::size_t pass = 0; pass < order.size(); ++pass) {
-    Pass p = greedy_pass(scenario, detector, conflicts, levels, plan, order, not_variable);
-    if (p.plan) {
-      std::ostringstream note;
-      note << "order " << id_list(scenario, order) << "; largest height offset " << p.highest << " m";
-      return finish_seed(kName, scenario, detector, std::move(*p.plan), note.str());
-    }
-    if (pass == 0) why = p.why;
-    if (order.front() == p.failed) break;
-    order.erase(std::find(order.begin(), order.end(), p.failed));
-    order.insert(order.begin(), p.failed);
-  }
-  return seed_failure(kName, why);
+  return greedy_passes(
+      kName, earliest_conflict_order(conflicts),
+      [&](const std::vector<int>& order) {
+        return greedy_pass(scenario, detector, conflicts, levels, plan, order, not_variable);
+      },
+      [&](const std::vector<int>& order, Pass pass) {
+        std::ostringstream note;
+        note << "order " << id_list(scenario, order) << "; largest height offset " << pass.highest << " m";
+        return finish_seed(kName, scenario, detector, std::move(*pass.plan), note.str());
+      });
 }
 
 }  // namespace deconflict

@@ -478,6 +478,59 @@ TEST(Vertical, LevelStepIsUsed) {
 
 // -------------------------------------------------------------- roundabout
 
+// A fake pass over four UAVs: 2 fails unless it goes first, then 3 fails
+// unless it goes before 1.
+struct FakePass {
+  std::optional<Solution> plan;
+  int failed = -1;
+  std::string why;
+};
+
+FakePass fake_pass(const std::vector<int>& order) {
+  const auto at = [&](int i) { return std::find(order.begin(), order.end(), i) - order.begin(); };
+  if (at(2) != 0) return FakePass{std::nullopt, 2, "2 boxed in"};
+  if (at(3) > at(1)) return FakePass{std::nullopt, 3, "3 boxed in"};
+  return FakePass{Solution{}, -1, ""};
+}
+
+TEST(GreedyPasses, TheUavThatFailedGoesFirstUntilAPassCompletes) {
+  std::vector<std::vector<int>> tried;
+  const SeedResult r = greedy_passes(
+      "fake", {0, 1, 2, 3},
+      [&](const std::vector<int>& order) {
+        tried.push_back(order);
+        return fake_pass(order);
+      },
+      [](const std::vector<int>& order, FakePass) {
+        std::string ids;
+        for (const int i : order) ids += (ids.empty() ? "" : ",") + std::to_string(i);
+        return SeedResult{Solution{}, "fake: " + ids};
+      });
+  ASSERT_TRUE(r.solution.has_value());
+  EXPECT_EQ(tried, (std::vector<std::vector<int>>{{0, 1, 2, 3}, {2, 0, 1, 3}, {3, 2, 0, 1}, {2, 3, 0, 1}}));
+  EXPECT_EQ(r.note, "fake: 2,3,0,1");
+}
+
+TEST(GreedyPasses, StopsWhenTheUavThatFailedIsAlreadyFirstAndGivesTheFirstReason) {
+  int passes = 0;
+  const SeedResult r = greedy_passes(
+      "fake", {0, 1, 2},
+      [&](const std::vector<int>&) {
+        ++passes;
+        return FakePass{std::nullopt, 1, passes == 1 ? "first reason" : "later reason"};
+      },
+      [](const std::vector<int>&, FakePass) { return SeedResult{Solution{}, "unexpected"}; });
+  EXPECT_FALSE(r.solution.has_value());
+  EXPECT_EQ(passes, 2);  // 1 moved to the front once, then it fails first
+  EXPECT_EQ(r.note, "fake: first reason");
+}
+
+TEST(GreedyPasses, FixedUavsAreTheComplementOfTheVariables) {
+  const Scenario s = test::random_scenario(5, 0);
+  EXPECT_EQ(fixed_uavs(s, {1, 3}), (std::vector<int>{0, 2, 4}));
+  EXPECT_EQ(fixed_uavs(s, {}), (std::vector<int>{0, 1, 2, 3, 4}));
+}
+
 TEST(Roundabout, HeadOnPairCirclesCounterClockwiseOutsideTheRing) {
   const Scenario s = head_on_swap();
   const SeedResult r = checked_seed(RoundaboutSeeder(), s);
