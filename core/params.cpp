@@ -16,14 +16,6 @@ std::string format_number(double v) {
   return out.str();
 }
 
-// The names of items (specs or components), ", " between them.
-template <class Named>
-std::string joined_names(const std::vector<Named>& items) {
-  std::string out;
-  for (const Named& item : items) out += (out.empty() ? "" : ", ") + item.name;
-  return out;
-}
-
 // The parameters' names for a "(known: ...)", "none" when there are none.
 std::string known_params(const std::vector<ParamSpec>& specs) {
   const std::string names = joined_names(specs);

@@ -6,6 +6,7 @@
 
 #include <map>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace deconflict {
@@ -38,6 +39,21 @@ class ParamValues {
   std::vector<ParamSpec> specs_;
   std::map<std::string, double> values_;
 };
+
+// "A, B, C": the names of items (strings, or anything with a `name` member:
+// specs, components, families), for the "(known: ...)" of error messages.
+template <class Named>
+std::string joined_names(const std::vector<Named>& items) {
+  std::string out;
+  for (const Named& item : items) {
+    out += out.empty() ? "" : ", ";
+    if constexpr (std::is_convertible_v<const Named&, const std::string&>)
+      out += item;
+    else
+      out += item.name;
+  }
+  return out;
+}
 
 // Checks value against spec (range, integrality); InputError naming owner,
 // the parameter, the value and the allowed range otherwise.

@@ -3,6 +3,7 @@
 #include "generators/family_support.hpp"
 
 #include "core/error.hpp"
+#include "core/params.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -107,18 +108,15 @@ const std::vector<Family>& families() {
 const Family& find_family(const std::string& name) {
   for (const Family& f : families())
     if (f.name == name) return f;
-  std::string known;
-  for (const Family& f : families()) known += (known.empty() ? "" : ", ") + f.name;
-  throw InputError("unknown family '" + name + "' (known: " + known + ")");
+  throw InputError("unknown family '" + name + "' (known: " + joined_names(families()) + ")");
 }
 
 const Field& find_field(const Family& family, const std::string& name) {
   if (std::find(family.params.begin(), family.params.end(), name) != family.params.end())
     for (const Field& field : fields())
       if (field.spec.name == name) return field;
-  std::string known;
-  for (const std::string& p : family.params) known += (known.empty() ? "" : ", ") + p;
-  throw InputError("family " + family.name + " has no parameter '" + name + "' (known: " + known + ")");
+  throw InputError("family " + family.name + " has no parameter '" + name + "' (known: " +
+                   joined_names(family.params) + ")");
 }
 
 ParamSpec spec_of(const Family& family, const Field& field) {

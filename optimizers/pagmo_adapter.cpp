@@ -1,6 +1,7 @@
 #include "optimizers/pagmo_adapter.hpp"
 
 #include "core/error.hpp"
+#include "core/params.hpp"
 
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/bee_colony.hpp>
@@ -518,11 +519,7 @@ void evolve(Run& run, const AlgorithmDef& def, const ParamValues& v, pagmo::popu
 PagmoOptimizer::PagmoOptimizer(std::string algorithm, ParamValues params, std::uint64_t seed)
     : algorithm_(std::move(algorithm)), seed_(seed) {
   const AlgorithmDef* def = find_definition(algorithm_);
-  if (!def) {
-    std::string known;
-    for (const AlgorithmDef& d : definitions()) known += (known.empty() ? "" : ", ") + d.name;
-    throw InputError("unknown pagmo algorithm '" + algorithm_ + "' (known: " + known + ")");
-  }
+  if (!def) throw InputError("unknown pagmo algorithm '" + algorithm_ + "' (known: " + joined_names(definitions()) + ")");
   params_ = ParamValues(def->params, params.values(), name());
   if (def->refusal)
     if (const std::string why = def->refusal(params_); !why.empty()) throw InputError(name() + ": " + why);
