@@ -10,6 +10,7 @@
 #include "optimizers/random_search.hpp"
 #include "problems/catalog.hpp"
 #include "solver/solve.hpp"
+#include "tests/solve_support.hpp"
 #include "tests/support.hpp"
 
 #include <gtest/gtest.h>
@@ -101,18 +102,8 @@ TEST(Ga, IterationBudgetCountsGenerationsAndElitesAreNotEvaluatedAgain) {
 TEST(Ga, SameSeedSameResultSerialAndParallelOtherSeedOtherResult) {
   const Scenario sc = random_scenario(5, 1);
   SolveOptions o = options("ga", 4000);
-  const SolveResult a = solve(sc, o);
-  const SolveResult b = solve(sc, o);
-  o.parallel = true;
-  const SolveResult c = solve(sc, o);
-  ASSERT_EQ(a.record.extra["improved_by"], "ga");  // else the comparison below is of seeds
-  EXPECT_TRUE(same_trajectories(a.record.solution, b.record.solution));
-  EXPECT_TRUE(same_trajectories(a.record.solution, c.record.solution));
-  EXPECT_EQ(a.record.cost.total(), c.record.cost.total());
-  ASSERT_EQ(a.record.trace.size(), c.record.trace.size());
-  for (std::size_t k = 0; k < a.record.trace.size(); ++k)
-    EXPECT_EQ(a.record.trace[k].evaluations, c.record.trace[k].evaluations);
-  o.parallel = false;
+  const SolveResult a = test::expect_same_serially_and_in_parallel(sc, o);
+  ASSERT_EQ(a.record.extra["improved_by"], "ga");  // else the comparison was of seeds
   o.seed = 6;
   const SolveResult d = solve(sc, o);
   EXPECT_FALSE(same_trajectories(a.record.solution, d.record.solution));
@@ -442,14 +433,12 @@ TEST(RandomSearch, IterationsAreBatches) {
 
 TEST(RandomSearch, SameSeedSameResultSerialAndParallel) {
   const Scenario sc = random_scenario(2, 1);
+  // The one-at-a-time seed is late, so random points improve on it and the
+  // comparison is of random points, not of seeds.
   SolveOptions o = options("random", 3000);
-  const SolveResult a = solve(sc, o);
-  o.parallel = true;
-  const SolveResult b = solve(sc, o);
-  EXPECT_TRUE(same_trajectories(a.record.solution, b.record.solution));
-  ASSERT_EQ(a.record.trace.size(), b.record.trace.size());
-  for (std::size_t k = 0; k < a.record.trace.size(); ++k)
-    EXPECT_EQ(a.record.trace[k].evaluations, b.record.trace[k].evaluations);
+  o.seeder = "one-at-a-time";
+  const SolveResult a = test::expect_same_serially_and_in_parallel(sc, o);
+  EXPECT_EQ(a.record.extra["improved_by"], "random");
 }
 
 TEST(RandomSearch, IsWorseThanPsoAndGaOnFiveUavs) {

@@ -12,6 +12,7 @@
 #include "optimizers/pagmo_adapter.hpp"
 #include "problems/catalog.hpp"
 #include "solver/solve.hpp"
+#include "tests/solve_support.hpp"
 #include "tests/support.hpp"
 
 #include <gtest/gtest.h>
@@ -113,18 +114,7 @@ TEST_P(EveryPagmoAlgorithm, IsFeasibleNoWorseThanItsSeedAndSpendsTheBudgetExactl
 
 TEST_P(EveryPagmoAlgorithm, SameSeedSameResultSeriallyAndInParallel) {
   const Scenario sc = random_scenario(3, 1);
-  SolveOptions o = options(GetParam(), 1500);
-  const SolveResult a = solve(sc, o);
-  const SolveResult b = solve(sc, o);
-  o.parallel = true;
-  const SolveResult c = solve(sc, o);
-  EXPECT_TRUE(same_trajectories(a.record.solution, b.record.solution));
-  EXPECT_TRUE(same_trajectories(a.record.solution, c.record.solution));
-  EXPECT_EQ(a.record.cost.total(), c.record.cost.total());
-  EXPECT_EQ(a.summary.iterations, c.summary.iterations);
-  ASSERT_EQ(a.record.trace.size(), c.record.trace.size());
-  for (std::size_t k = 0; k < a.record.trace.size(); ++k)
-    EXPECT_EQ(a.record.trace[k].evaluations, c.record.trace[k].evaluations);
+  test::expect_same_serially_and_in_parallel(sc, options(GetParam(), 1500));
 }
 
 TEST_P(EveryPagmoAlgorithm, HonoursATimeBudgetWithin50ms) {

@@ -8,6 +8,7 @@
 #include "optimizers/registry.hpp"
 #include "problems/catalog.hpp"
 #include "solver/solve.hpp"
+#include "tests/solve_support.hpp"
 #include "tests/support.hpp"
 
 #include <Eigen/Geometry>
@@ -60,16 +61,7 @@ TEST(Solve, TheTraceOnlyImproves) {
 TEST(Solve, SameSeedSameResultSerialAndParallel) {
   const Scenario sc = random_scenario(5, 1);
   SolveOptions o = pso_options(4000);
-  const SolveResult a = solve(sc, o);
-  const SolveResult b = solve(sc, o);
-  o.parallel = true;
-  const SolveResult c = solve(sc, o);
-  EXPECT_TRUE(same_trajectories(a.record.solution, b.record.solution));
-  EXPECT_TRUE(same_trajectories(a.record.solution, c.record.solution));
-  EXPECT_EQ(a.record.cost.total(), c.record.cost.total());
-  ASSERT_EQ(a.record.trace.size(), c.record.trace.size());
-  for (std::size_t k = 0; k < a.record.trace.size(); ++k)
-    EXPECT_EQ(a.record.trace[k].evaluations, c.record.trace[k].evaluations);
+  const SolveResult a = test::expect_same_serially_and_in_parallel(sc, o);
   o.seed = 6;
   const SolveResult d = solve(sc, o);
   EXPECT_FALSE(same_trajectories(a.record.solution, d.record.solution));
