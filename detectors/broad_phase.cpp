@@ -269,8 +269,11 @@ bool may_meet(const Piece& p, const Piece& q, const std::vector<Box>& bounds) {
       if (std::abs(d0[k]) > h[k]) return false;
       continue;
     }
-    double x = (-h[k] - d0[k]) / dv[k];
-    double y = (h[k] - d0[k]) / dv[k];
+    // One division per axis: the reciprocal's extra rounding moves the
+    // times by an ulp, far inside the slack in h.
+    const double inverse = 1.0 / dv[k];
+    double x = (-h[k] - d0[k]) * inverse;
+    double y = (h[k] - d0[k]) * inverse;
     if (x > y) std::swap(x, y);
     lo = std::max(lo, x);
     hi = std::min(hi, y);
@@ -279,23 +282,35 @@ bool may_meet(const Piece& p, const Piece& q, const std::vector<Box>& bounds) {
   return true;
 }
 
+// Four floats compared lane by lane in one instruction where the target has
+// one (GCC and Clang vector extensions; elsewhere lane by lane).
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+
+// True when every lane of a is <= the same lane of b.
+inline bool all_less_equal(const Float4& a, const Float4& b) {
+  const Int4 m = a <= b;  // -1 where true, 0 where false
+#if defined(__SSE__)
+  return __builtin_ia32_movmskps(reinterpret_cast<Float4>(m)) == 0xf;
+#else
+  return (m[0] & m[1] & m[2] & m[3]) != 0;
+#endif
+}
+
 // What the cell scan reads of a piece, copied into the grid so that a
-// cell's pieces lie side by side in memory: its box, times, UAV, first cell
-// and where the whole piece is (for the motion test).
+// cell's pieces lie side by side in memory: its box and times as two
+// 4-vectors (x, y, z, t), UAV, first cell and where the whole piece is (for
+// the motion test).
 struct Entry {
-  float lo[3];
-  float hi[3];
-  float t0;
-  float t1;
+  Float4 lo;  // box low corner, then t0
+  Float4 hi;  // box high corner, then t1
   std::int32_t uav;
   std::uint32_t piece;
   std::int16_t ix0, iy0;
 
   explicit Entry(const Piece& p, std::uint32_t index)
-      : lo{p.lo[0], p.lo[1], p.lo[2]},
-        hi{p.hi[0], p.hi[1], p.hi[2]},
-        t0(p.t0),
-        t1(p.t1),
+      : lo{p.lo[0], p.lo[1], p.lo[2], p.t0},
+        hi{p.hi[0], p.hi[1], p.hi[2], p.t1},
         uav(p.uav),
         piece(index),
         ix0(p.ix0),
@@ -303,15 +318,14 @@ struct Entry {
   Entry() = default;
 
   // Closed tests, without branches: their outcome is close to a coin toss,
-  // so evaluating everything beats mispredicting. Two pieces sharing several
+  // so evaluating everything beats mispredicting, and the four lanes
+  // (x, y, z, t) of each side compare at once. Two pieces sharing several
   // cells are looked at in one only: the cell at the low corner of where
   // their cell ranges meet.
   bool may_overlap(const Entry& o, int ix, int iy) const {
-    return static_cast<bool>(
-        static_cast<int>(uav != o.uav) & static_cast<int>(lo[0] <= o.hi[0]) & static_cast<int>(o.lo[0] <= hi[0]) &
-        static_cast<int>(lo[1] <= o.hi[1]) & static_cast<int>(o.lo[1] <= hi[1]) & static_cast<int>(lo[2] <= o.hi[2]) &
-        static_cast<int>(o.lo[2] <= hi[2]) & static_cast<int>(t0 <= o.t1) & static_cast<int>(o.t0 <= t1) &
-        static_cast<int>(ix == std::max(ix0, o.ix0)) & static_cast<int>(iy == std::max(iy0, o.iy0)));
+    return static_cast<bool>(static_cast<int>(all_less_equal(lo, o.hi)) & static_cast<int>(all_less_equal(o.lo, hi)) &
+                             static_cast<int>(uav != o.uav) & static_cast<int>(ix == std::max(ix0, o.ix0)) &
+                             static_cast<int>(iy == std::max(iy0, o.iy0)));
   }
 };
 
@@ -351,13 +365,27 @@ struct Counts {
   std::size_t motion_tests = 0;
 };
 
-// Everything one worker reuses from slice to slice.
+// What one worker gathers over the slices it takes during one call.
 struct SliceScratch {
-  std::vector<Piece> moving;
-  Grid grid;
   PairKeys keys;
   Counts counts;
 };
+
+// The pieces and grid of one slice: rebuilt for every slice, so the memory
+// is kept per thread from call to call (TBB's workers live as long as the
+// process). Allocating it afresh each call cost about 1 MB of page faults per
+// 1,000-UAV call, and a page fault costs microseconds in a virtual machine.
+// Safe under TBB's work stealing because a slice's body never waits, so no
+// other slice can start on the same thread while one holds the buffers.
+struct SliceBuffers {
+  std::vector<Piece> moving;
+  Grid grid;
+};
+
+SliceBuffers& slice_buffers() {
+  thread_local SliceBuffers buffers;
+  return buffers;
+}
 
 // The scene the slices share, read-only.
 struct Scene {
@@ -374,16 +402,21 @@ struct Scene {
 // Moving against moving and still against moving during slice k.
 void scan_slice(const Scene& scene, int k, SliceScratch& w) {
   const Layout& layout = scene.layout;
-  w.moving.clear();
-  scene.maker.add_slice(scene.followed, k, w.moving);
-  w.counts.pieces += w.moving.size();
-  if (w.moving.empty()) return;
-  w.grid.build(w.moving, layout);
-  const Grid& g = w.grid;
+  SliceBuffers& buffers = slice_buffers();
+  std::vector<Piece>& moving = buffers.moving;
+  moving.clear();
+  scene.maker.add_slice(scene.followed, k, moving);
+  w.counts.pieces += moving.size();
+  if (moving.empty()) return;
+  buffers.grid.build(moving, layout);
+  const Grid& g = buffers.grid;
+  // Counted in locals, not in w, so that the hot loop keeps them in registers.
+  std::size_t piece_pairs = 0;
+  std::size_t motion_tests = 0;
   const auto consider = [&](const Entry& e, const Piece& p, const Entry& f, const Piece& q, int ix, int iy) {
-    ++w.counts.piece_pairs;
+    ++piece_pairs;
     if (!e.may_overlap(f, ix, iy)) return;
-    ++w.counts.motion_tests;
+    ++motion_tests;
     if (may_meet(p, q, scene.bounds)) add_pair(w.keys, p.uav, q.uav);
   };
   for (int iy = 0; iy < layout.ny; ++iy) {
@@ -394,7 +427,7 @@ void scan_slice(const Scene& scene, int k, SliceScratch& w) {
         const Entry& e = g.entry[a];
         for (std::uint32_t b = a + 1; b < end; ++b) {
           const Entry& f = g.entry[b];
-          consider(e, w.moving[e.piece], f, w.moving[f.piece], ix, iy);
+          consider(e, moving[e.piece], f, moving[f.piece], ix, iy);
         }
       }
     }
@@ -407,11 +440,13 @@ void scan_slice(const Scene& scene, int k, SliceScratch& w) {
         const std::size_t c = layout.xy(ix, iy);
         for (std::uint32_t b = g.begin[c]; b < g.begin[c + 1]; ++b) {
           const Entry& f = g.entry[b];
-          consider(e, p, f, w.moving[f.piece], ix, iy);
+          consider(e, p, f, moving[f.piece], ix, iy);
         }
       }
     }
   }
+  w.counts.piece_pairs += piece_pairs;
+  w.counts.motion_tests += motion_tests;
 }
 
 // Still against still, per cell.
