@@ -3,7 +3,8 @@
 // (5 UAVs in a 10 m square, 2 segments each), at 50 and at 1,000 UAVs, for the
 // exact and the sampled (0.1 s) detector on the same inputs; the 1,000-UAV
 // full report with about 1 % of pairs in conflict; and the broad phase on and
-// off at growing UAV counts, which sets kDefaultBroadPhaseMinUavs.
+// off at growing UAV counts, which sets kDefaultBroadPhaseMinUavs; and exact
+// against sampled at 5 UAVs on longer missions.
 //
 // Inputs are built here (not by generators/, so that these figures do not move
 // when the families do): each UAV crosses the square from one side to another
@@ -139,11 +140,10 @@ void evaluate(benchmark::State& state, const D& detector) {
 void BM_DetectionEvaluateExact(benchmark::State& state) { evaluate(state, ExactDetector()); }
 void BM_DetectionEvaluateSampled(benchmark::State& state) { evaluate(state, SampledDetector(0.1)); }
 
-// Detection alone (severity), to separate the detectors from the cost terms.
+// The detector's severity on one core, cycling through the inputs.
 template <class D>
-void detect(benchmark::State& state, const D& detector) {
+void severity_loop(benchmark::State& state, const std::vector<Input>& set, const D& detector) {
   const tbb::global_control one = threads_at_most(1);
-  const std::vector<Input>& set = inputs(static_cast<int>(state.range(0)));
   std::size_t k = 0;
   for (auto _ : state) {
     const Input& in = set[k];
@@ -152,8 +152,50 @@ void detect(benchmark::State& state, const D& detector) {
   }
 }
 
+// Detection alone (severity), to separate the detectors from the cost terms.
+template <class D>
+void detect(benchmark::State& state, const D& detector) {
+  severity_loop(state, inputs(static_cast<int>(state.range(0))), detector);
+}
+
 void BM_DetectionSeverityExact(benchmark::State& state) { detect(state, ExactDetector()); }
 void BM_DetectionSeveritySampled(benchmark::State& state) { detect(state, SampledDetector(0.1)); }
+
+// Exact against sampled as the missions get longer: 5 UAVs on squares of
+// side 10 m (the paper's), 20, 40 and 80 m, so each flies about 1, 2, 4 and 8
+// times as long. Sampling costs per sample, the exact walk per breakpoint
+// (two segments each, whatever the length), so the ratio grows with the
+// flight time over the step; counter samples_per_pair: (flight time of the
+// pair together) / step, averaged over the pairs.
+const std::vector<Input>& inputs_on_side(double side) {
+  static std::map<double, std::vector<Input>> cache;
+  auto it = cache.find(side);
+  if (it == cache.end()) it = cache.emplace(side, make_inputs(5, side, 64)).first;
+  return it->second;
+}
+
+double samples_per_pair(const std::vector<Input>& set, double step) {
+  double total = 0.0;
+  long long pairs = 0;
+  for (const Input& in : set) {
+    const auto& t = in.solution.trajectories;
+    for (std::size_t a = 0; a < t.size(); ++a)
+      for (std::size_t b = a + 1; b < t.size(); ++b, ++pairs)
+        total += (std::max(t[a].end_time(), t[b].end_time()) - std::min(t[a].start_time(), t[b].start_time())) / step;
+  }
+  return total / static_cast<double>(pairs);
+}
+
+template <class D>
+void detect_on_side(benchmark::State& state, const D& detector) {
+  const std::vector<Input>& set = inputs_on_side(static_cast<double>(state.range(0)));
+  severity_loop(state, set, detector);
+  state.counters["conflict_pairs_pct"] = conflict_pair_percent(set);
+  state.counters["samples_per_pair"] = samples_per_pair(set, 0.1);
+}
+
+void BM_DetectionMissionExact(benchmark::State& state) { detect_on_side(state, ExactDetector()); }
+void BM_DetectionMissionSampled(benchmark::State& state) { detect_on_side(state, SampledDetector(0.1)); }
 
 void BM_DetectionAnyConflictExact(benchmark::State& state) {
   const std::vector<Input>& set = inputs(static_cast<int>(state.range(0)));
@@ -214,15 +256,8 @@ void BM_DetectionBroadPhase(benchmark::State& state) {
 // detector, kDefaultSampledBroadPhaseMinUavs for the sampled one.
 template <class D>
 void threshold(benchmark::State& state, const D& detector) {
-  const tbb::global_control one = threads_at_most(1);
   const int uavs = static_cast<int>(state.range(0));
-  const std::vector<Input> set = make_inputs(uavs, 10.0 * std::sqrt(uavs / 5.0), 8);
-  std::size_t k = 0;
-  for (auto _ : state) {
-    const Input& in = set[k];
-    benchmark::DoNotOptimize(detector.severity(in.scenario, in.solution));
-    k = (k + 1) % set.size();
-  }
+  severity_loop(state, make_inputs(uavs, 10.0 * std::sqrt(uavs / 5.0), 8), detector);
 }
 
 void BM_DetectionThreshold(benchmark::State& state) {
@@ -249,6 +284,8 @@ BENCHMARK(deconflict::BM_DetectionEvaluateSampled)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(deconflict::BM_DetectionSeverityExact)->ArgName("uavs")->Arg(5)->Arg(50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(deconflict::BM_DetectionSeveritySampled)->ArgName("uavs")->Arg(5)->Arg(50)->Unit(benchmark::kMicrosecond);
+BENCHMARK(deconflict::BM_DetectionMissionExact)->ArgName("side")->ArgsProduct({{10, 20, 40, 80}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(deconflict::BM_DetectionMissionSampled)->ArgName("side")->ArgsProduct({{10, 20, 40, 80}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(deconflict::BM_DetectionAnyConflictExact)->ArgName("uavs")->Arg(5)->Arg(50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(deconflict::BM_DetectionReportExact)
     ->ArgNames({"uavs", "grid", "threads"})
