@@ -163,10 +163,11 @@ void BM_DetectionSeveritySampled(benchmark::State& state) { detect(state, Sample
 
 // Exact against sampled as the missions get longer: 5 UAVs on squares of
 // side 10 m (the paper's), 20, 40 and 80 m, so each flies about 1, 2, 4 and 8
-// times as long. Sampling costs per sample, the exact walk per breakpoint
-// (two segments each, whatever the length), so the ratio grows with the
-// flight time over the step; counter samples_per_pair: (flight time of the
-// pair together) / step, averaged over the pairs.
+// times as long. Sampling a pair costs per sample, the exact walk per
+// breakpoint (two segments each, whatever the length); but the broad phase
+// hands the sampled detector only the pairs that come near each other, and
+// on a larger square fewer do. Counters: samples_per_pair, (time the pair
+// exists together) / step averaged over all pairs, and conflict_pairs_pct.
 const std::vector<Input>& inputs_on_side(double side) {
   static std::map<double, std::vector<Input>> cache;
   auto it = cache.find(side);

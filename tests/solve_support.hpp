@@ -1,7 +1,8 @@
 // The determinism check several optimizer test programs share: the same
 // seed gives the same run, serially and with parallel batch evaluation.
-// gtest assertions inside a helper: a failure names this file, so each
-// caller wraps the call in SCOPED_TRACE. Header only, like support.hpp.
+// The assertions are inside the helper: a failure is reported at a line of
+// this file, under the name of the test that called it. Header only, like
+// support.hpp.
 #pragma once
 
 #include "solver/solve.hpp"
