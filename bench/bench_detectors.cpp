@@ -285,8 +285,14 @@ BENCHMARK(deconflict::BM_DetectionEvaluateSampled)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(deconflict::BM_DetectionSeverityExact)->ArgName("uavs")->Arg(5)->Arg(50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(deconflict::BM_DetectionSeveritySampled)->ArgName("uavs")->Arg(5)->Arg(50)->Unit(benchmark::kMicrosecond);
-BENCHMARK(deconflict::BM_DetectionMissionExact)->ArgName("side")->ArgsProduct({{10, 20, 40, 80}})->Unit(benchmark::kMicrosecond);
-BENCHMARK(deconflict::BM_DetectionMissionSampled)->ArgName("side")->ArgsProduct({{10, 20, 40, 80}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(deconflict::BM_DetectionMissionExact)
+    ->ArgName("side")
+    ->ArgsProduct({{10, 20, 40, 80}})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(deconflict::BM_DetectionMissionSampled)
+    ->ArgName("side")
+    ->ArgsProduct({{10, 20, 40, 80}})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(deconflict::BM_DetectionAnyConflictExact)->ArgName("uavs")->Arg(5)->Arg(50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(deconflict::BM_DetectionReportExact)
     ->ArgNames({"uavs", "grid", "threads"})

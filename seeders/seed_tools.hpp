@@ -11,6 +11,7 @@
 #include "seeders/seeder.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -109,19 +110,47 @@ SeedResult finish_seed(const std::string& seeder, const Scenario& scenario, cons
 // One line for a failure: "<seeder>: <reason>".
 SeedResult seed_failure(const std::string& seeder, const std::string& reason);
 
-// The restart loop of the greedy seeders. A pass fixes the UAVs one by one
-// in `order` and can fail on one that earlier ones boxed in; that UAV then
-// goes first in the next pass. The passes end when the one that failed was
-// already first, or after as many passes as there are UAVs. run(order)
-// returns a pass with members `plan` (std::optional<Solution>), `failed`
-// (scenario index) and `why`; finish(order, pass) turns the first complete
-// pass into the seed. When none completes, the note is the first pass's why.
+// The outcome of one greedy pass: the plan when every UAV found a place,
+// else the UAV that found none and why.
+struct GreedyPass {
+  std::optional<Solution> plan;
+  int failed = -1;
+  std::string why;
+};
+
+// One greedy pass of the greedy seeders: the UAVs of `order` one by one, each
+// tested against those fixed so far (`fixed`, then the ones of `order`
+// already placed). place(i, checker, plan, fixed) returns UAV i's trajectory
+// clear of them (checker holds them), or nothing; then the pass stops with
+// why "<id>: <failure> avoids <ids fixed so far>".
+template <class Place>
+GreedyPass greedy_pass(const Scenario& scenario, const Detector& detector, Solution plan, const std::vector<int>& order,
+                       std::vector<int> fixed, const std::string& failure, Place&& place) {
+  for (const int i : order) {
+    const auto ui = static_cast<std::size_t>(i);
+    PairwiseChecker checker(scenario, detector, i);
+    for (const int f : fixed) checker.add_other(f, plan.trajectories[static_cast<std::size_t>(f)]);
+    std::optional<Trajectory4D> chosen = place(i, checker, std::as_const(plan), std::as_const(fixed));
+    if (!chosen)
+      return GreedyPass{std::nullopt, i, scenario.uavs[ui].id + ": " + failure + " avoids " + id_list(scenario, fixed)};
+    plan.trajectories[ui] = std::move(*chosen);
+    fixed.push_back(i);
+  }
+  return GreedyPass{std::move(plan), -1, ""};
+}
+
+// The restart loop of the greedy seeders. A pass can fail on a UAV that
+// earlier ones boxed in; that UAV then goes first in the next pass. The
+// passes end when the one that failed was already first, or after as many
+// passes as there are UAVs. run(order) gives a GreedyPass; finish(order,
+// pass) turns the first complete one into the seed. When none completes,
+// the note is the first pass's why.
 template <class RunPass, class Finish>
 SeedResult greedy_passes(const std::string& seeder, std::vector<int> order, RunPass&& run, Finish&& finish) {
   std::string why;
   for (std::size_t pass = 0; pass < order.size(); ++pass) {
-    auto result = run(std::as_const(order));
-    if (result.plan) return finish(std::as_const(order), std::move(result));
+    GreedyPass result = run(std::as_const(order));
+    if (result.plan) return finish(std::as_const(order), std::move(*result.plan));
     if (pass == 0) why = result.why;
     const auto failed = std::find(order.begin(), order.end(), result.failed);
     if (failed == order.begin() || failed == order.end()) break;

@@ -84,54 +84,36 @@ std::vector<double> departures(const UavSpec& uav, const std::vector<double>& ar
   return out;
 }
 
-// The outcome of one greedy pass over the variables in a given order.
-struct Pass {
-  std::optional<Solution> plan;
-  int failed = -1;  // the UAV no pair and no departure fitted
-  std::string why;
+// What a two-velocity pass took, for the note.
+struct Taken {
   int waited = 0;
   double worst_cost = 0.0;
 };
 
-Pass greedy_pass(const Scenario& scenario, const Detector& detector, const TwoVelocityOptions& options,
-                 Solution plan, const std::vector<int>& order, std::vector<int> fixed) {
-  Pass pass;
-  for (const int i : order) {
-    const UavSpec& uav = uav_at(scenario, i);
-    PairwiseChecker checker(scenario, detector, i);
-    for (const int f : fixed) checker.add_other(f, plan.trajectories[static_cast<std::size_t>(f)]);
-
-    std::optional<Trajectory4D> chosen;
-    for (const Candidate& c : candidates(uav, options, scenario.cost.k)) {
-      Trajectory4D traj = two_velocity_trajectory(uav, c.s, c.u1, c.u2);
-      if (checker.clear(traj)) {
-        chosen = std::move(traj);
-        pass.worst_cost = std::max(pass.worst_cost, c.cost);
-        break;
-      }
+// UAV i's trajectory clear of the checker's others: the first clear
+// (change point, speeds) pair nearest nominal, else a wait at its start until
+// one of the fixed UAVs has arrived and then the nominal flight.
+std::optional<Trajectory4D> place_uav(const Scenario& scenario, const TwoVelocityOptions& options, int i,
+                                      PairwiseChecker& checker, const Solution& plan, const std::vector<int>& fixed,
+                                      Taken& taken) {
+  const UavSpec& uav = uav_at(scenario, i);
+  for (const Candidate& c : candidates(uav, options, scenario.cost.k)) {
+    Trajectory4D traj = two_velocity_trajectory(uav, c.s, c.u1, c.u2);
+    if (checker.clear(traj)) {
+      taken.worst_cost = std::max(taken.worst_cost, c.cost);
+      return traj;
     }
-    if (!chosen) {
-      std::vector<double> arrivals;
-      for (const int f : fixed) arrivals.push_back(plan.trajectories[static_cast<std::size_t>(f)].end_time());
-      for (const double depart : departures(uav, arrivals, options.wait_step)) {
-        Trajectory4D traj = wait_then_fly(uav, depart);
-        if (checker.clear(traj)) {
-          chosen = std::move(traj);
-          ++pass.waited;
-          break;
-        }
-      }
-    }
-    if (!chosen) {
-      pass.failed = i;
-      pass.why = uav.id + ": no speed pair and no departure time avoids " + id_list(scenario, fixed);
-      return pass;
-    }
-    plan.trajectories[static_cast<std::size_t>(i)] = std::move(*chosen);
-    fixed.push_back(i);
   }
-  pass.plan = std::move(plan);
-  return pass;
+  std::vector<double> arrivals;
+  for (const int f : fixed) arrivals.push_back(plan.trajectories[static_cast<std::size_t>(f)].end_time());
+  for (const double depart : departures(uav, arrivals, options.wait_step)) {
+    Trajectory4D traj = wait_then_fly(uav, depart);
+    if (checker.clear(traj)) {
+      ++taken.waited;
+      return traj;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -171,14 +153,21 @@ SeedResult TwoVelocitySeeder::seed(const Scenario& scenario, const Detector& det
   if (conflicts.empty()) return finish_seed(kName, scenario, detector, plan, "the nominal plan is conflict-free");
 
   const std::vector<int> not_variable = fixed_uavs(scenario, conflicting_uavs(conflicts));
+  Taken taken;  // in the current pass
+  const auto place = [&](int i, PairwiseChecker& checker, const Solution& so_far, const std::vector<int>& fixed) {
+    return place_uav(scenario, options_, i, checker, so_far, fixed, taken);
+  };
   return greedy_passes(
       kName, earliest_conflict_order(conflicts),
-      [&](const std::vector<int>& order) { return greedy_pass(scenario, detector, options_, plan, order, not_variable); },
-      [&](const std::vector<int>& order, Pass pass) {
+      [&](const std::vector<int>& order) {
+        taken = Taken{};
+        return greedy_pass(scenario, detector, plan, order, not_variable, "no speed pair and no departure time", place);
+      },
+      [&](const std::vector<int>& order, Solution chosen) {
         std::ostringstream note;
-        note << "order " << id_list(scenario, order) << "; largest speed cost " << pass.worst_cost;
-        if (pass.waited > 0) note << "; " << pass.waited << " UAV(s) wait at their start";
-        return finish_seed(kName, scenario, detector, std::move(*pass.plan), note.str());
+        note << "order " << id_list(scenario, order) << "; largest speed cost " << taken.worst_cost;
+        if (taken.waited > 0) note << "; " << taken.waited << " UAV(s) wait at their start";
+        return finish_seed(kName, scenario, detector, std::move(chosen), note.str());
       });
 }
 

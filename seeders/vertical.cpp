@@ -94,41 +94,19 @@ std::vector<double> offsets(const Scenario& scenario, const std::vector<int>& va
   return out;
 }
 
-struct Pass {
-  std::optional<Solution> plan;
-  int failed = -1;
-  std::string why;
-  double highest = 0.0;  // the largest |offset| taken
-};
-
-Pass greedy_pass(const Scenario& scenario, const Detector& detector, const std::vector<Conflict>& conflicts,
-                 const std::vector<double>& levels, Solution plan, const std::vector<int>& order,
-                 std::vector<int> fixed) {
-  Pass pass;
-  for (const int i : order) {
-    PairwiseChecker checker(scenario, detector, i);
-    for (const int f : fixed) checker.add_other(f, plan.trajectories[static_cast<std::size_t>(f)]);
-    const std::vector<Lift> lifts = lifts_of(scenario, conflicts, i);
-    std::optional<Trajectory4D> chosen;
-    for (const double dz : levels) {
-      std::optional<Trajectory4D> traj = lifted(scenario, i, lifts, dz);
-      if (traj && checker.clear(*traj)) {
-        chosen = std::move(traj);
-        pass.highest = std::max(pass.highest, std::abs(dz));
-        break;
-      }
+// The least of `levels` at which UAV i, lifted or lowered by it, is clear of
+// the checker's others; its |offset| in `taken`.
+std::optional<Trajectory4D> least_clear_level(const Scenario& scenario, const std::vector<Lift>& lifts,
+                                              const std::vector<double>& levels, int i, PairwiseChecker& checker,
+                                              double& taken) {
+  for (const double dz : levels) {
+    std::optional<Trajectory4D> traj = lifted(scenario, i, lifts, dz);
+    if (traj && checker.clear(*traj)) {
+      taken = std::abs(dz);
+      return traj;
     }
-    if (!chosen) {
-      pass.failed = i;
-      pass.why = scenario.uavs[static_cast<std::size_t>(i)].id + ": no height offset within the workspace and " +
-                 "speed bounds avoids " + id_list(scenario, fixed);
-      return pass;
-    }
-    plan.trajectories[static_cast<std::size_t>(i)] = std::move(*chosen);
-    fixed.push_back(i);
   }
-  pass.plan = std::move(plan);
-  return pass;
+  return std::nullopt;
 }
 
 }  // namespace
@@ -143,15 +121,25 @@ SeedResult VerticalSeeder::seed(const Scenario& scenario, const Detector& detect
   const std::vector<int> variables = conflicting_uavs(conflicts);
   const std::vector<int> not_variable = fixed_uavs(scenario, variables);
   const std::vector<double> levels = offsets(scenario, variables, options_);
+  double highest = 0.0;  // the largest |offset| taken in the current pass
+  const auto place = [&](int i, PairwiseChecker& checker, const Solution&, const std::vector<int>&) {
+    double taken = 0.0;
+    std::optional<Trajectory4D> traj =
+        least_clear_level(scenario, lifts_of(scenario, conflicts, i), levels, i, checker, taken);
+    highest = std::max(highest, taken);
+    return traj;
+  };
   return greedy_passes(
       kName, earliest_conflict_order(conflicts),
       [&](const std::vector<int>& order) {
-        return greedy_pass(scenario, detector, conflicts, levels, plan, order, not_variable);
+        highest = 0.0;
+        return greedy_pass(scenario, detector, plan, order, not_variable,
+                           "no height offset within the workspace and speed bounds", place);
       },
-      [&](const std::vector<int>& order, Pass pass) {
+      [&](const std::vector<int>& order, Solution chosen) {
         std::ostringstream note;
-        note << "order " << id_list(scenario, order) << "; largest height offset " << pass.highest << " m";
-        return finish_seed(kName, scenario, detector, std::move(*pass.plan), note.str());
+        note << "order " << id_list(scenario, order) << "; largest height offset " << highest << " m";
+        return finish_seed(kName, scenario, detector, std::move(chosen), note.str());
       });
 }
 

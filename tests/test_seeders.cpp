@@ -480,17 +480,11 @@ TEST(Vertical, LevelStepIsUsed) {
 
 // A fake pass over four UAVs: 2 fails unless it goes first, then 3 fails
 // unless it goes before 1.
-struct FakePass {
-  std::optional<Solution> plan;
-  int failed = -1;
-  std::string why;
-};
-
-FakePass fake_pass(const std::vector<int>& order) {
+GreedyPass fake_pass(const std::vector<int>& order) {
   const auto at = [&](int i) { return std::find(order.begin(), order.end(), i) - order.begin(); };
-  if (at(2) != 0) return FakePass{std::nullopt, 2, "2 boxed in"};
-  if (at(3) > at(1)) return FakePass{std::nullopt, 3, "3 boxed in"};
-  return FakePass{Solution{}, -1, ""};
+  if (at(2) != 0) return GreedyPass{std::nullopt, 2, "2 boxed in"};
+  if (at(3) > at(1)) return GreedyPass{std::nullopt, 3, "3 boxed in"};
+  return GreedyPass{Solution{}, -1, ""};
 }
 
 TEST(GreedyPasses, TheUavThatFailedGoesFirstUntilAPassCompletes) {
@@ -501,7 +495,7 @@ TEST(GreedyPasses, TheUavThatFailedGoesFirstUntilAPassCompletes) {
         tried.push_back(order);
         return fake_pass(order);
       },
-      [](const std::vector<int>& order, FakePass) {
+      [](const std::vector<int>& order, Solution) {
         std::string ids;
         for (const int i : order) ids += (ids.empty() ? "" : ",") + std::to_string(i);
         return SeedResult{Solution{}, "fake: " + ids};
@@ -517,12 +511,35 @@ TEST(GreedyPasses, StopsWhenTheUavThatFailedIsAlreadyFirstAndGivesTheFirstReason
       "fake", {0, 1, 2},
       [&](const std::vector<int>&) {
         ++passes;
-        return FakePass{std::nullopt, 1, passes == 1 ? "first reason" : "later reason"};
+        return GreedyPass{std::nullopt, 1, passes == 1 ? "first reason" : "later reason"};
       },
-      [](const std::vector<int>&, FakePass) { return SeedResult{Solution{}, "unexpected"}; });
+      [](const std::vector<int>&, Solution) { return SeedResult{Solution{}, "unexpected"}; });
   EXPECT_FALSE(r.solution.has_value());
   EXPECT_EQ(passes, 2);  // 1 moved to the front once, then it fails first
   EXPECT_EQ(r.note, "fake: first reason");
+}
+
+TEST(GreedyPasses, APassPlacesInOrderAgainstThoseFixedSoFarAndNamesThemWhenOneFails) {
+  const Scenario s = test::random_scenario(4, 0);
+  const Solution nominal = nominal_plan(s);
+  std::map<int, std::vector<int>> fixed_when;
+  const auto place = [&](int i, PairwiseChecker&, const Solution& plan, const std::vector<int>& fixed) {
+    fixed_when[i] = fixed;
+    EXPECT_TRUE(test::same_trajectory(plan.trajectories[static_cast<std::size_t>(i)],
+                                      nominal.trajectories[static_cast<std::size_t>(i)]));
+    return i == 0 ? std::nullopt : std::optional<Trajectory4D>(nominal.trajectories[static_cast<std::size_t>(i)]);
+  };
+  const GreedyPass failed = greedy_pass(s, ExactDetector(), nominal, {2, 3, 0}, {1}, "nothing", place);
+  EXPECT_FALSE(failed.plan.has_value());
+  EXPECT_EQ(failed.failed, 0);
+  EXPECT_EQ(failed.why, s.uavs[0].id + ": nothing avoids " + id_list(s, {1, 2, 3}));
+  EXPECT_EQ(fixed_when[2], (std::vector<int>{1}));
+  EXPECT_EQ(fixed_when[3], (std::vector<int>{1, 2}));
+  EXPECT_EQ(fixed_when[0], (std::vector<int>{1, 2, 3}));
+
+  const GreedyPass done = greedy_pass(s, ExactDetector(), nominal, {3, 2}, {0, 1}, "nothing", place);
+  ASSERT_TRUE(done.plan.has_value());
+  EXPECT_TRUE(test::same_trajectories(*done.plan, nominal));
 }
 
 TEST(GreedyPasses, FixedUavsAreTheComplementOfTheVariables) {
