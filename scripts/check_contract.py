@@ -78,7 +78,12 @@ def solve_and_check(args, scenario):
     cmd = [str(args.cli), "solve", str(scenario), "--quiet", "--out", str(solution)]
     cmd += shlex.split(args.solve_args)
     begin = time.perf_counter()
-    solved = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        # A hung solve fails this scenario instead of stopping the whole check.
+        solved = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                                timeout=max(60.0, 10.0 * args.time_limit))
+    except subprocess.TimeoutExpired:
+        return False, time.perf_counter() - begin, "solve did not end"
     wall = time.perf_counter() - begin
     if solved.returncode not in (0, 1) or not solution.is_file():
         return False, wall, f"solve exit {solved.returncode}: {solved.stderr.strip()}"
