@@ -245,9 +245,14 @@ bool walk_pair(const PairContext& context, int a, int b, TimeSpan span, Piece* p
   const Box& outer_a = single ? ea.boxes().front() : ea.bounds();
   const Box& outer_b = single ? eb.boxes().front() : eb.bounds();
   const Vec3 bounds_offset = outer_a.center - outer_b.center;
-  // The bounds, a prefilter only, get a nanometre of slack: they may be an
-  // ulp tighter than the boxes they hold.
-  const Vec3 bounds_half = outer_a.half_size + outer_b.half_size + Vec3::Constant(single ? 0.0 : 1e-9);
+  // The bounds, a prefilter only, get slack: they are centred elsewhere than
+  // the boxes they hold, so the offsets round differently, by a few ulps of
+  // the largest magnitude involved (1e-10 m within core/limits.hpp; a box far
+  // off the UAV makes that magnitude, and the slack, large).
+  const double magnitude = std::max((outer_a.center.cwiseAbs() + outer_a.half_size).maxCoeff(),
+                                    (outer_b.center.cwiseAbs() + outer_b.half_size).maxCoeff());
+  const double slack = 2.0 * detail::kPrefilterSlack + 16.0 * std::numeric_limits<double>::epsilon() * magnitude;
+  const Vec3 bounds_half = outer_a.half_size + outer_b.half_size + Vec3::Constant(single ? 0.0 : slack);
 
   Cursor ca(context.solution.trajectories[ua], context.velocities.of(ua));
   Cursor cb(context.solution.trajectories[ub], context.velocities.of(ub));
