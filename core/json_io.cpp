@@ -1,6 +1,7 @@
 #include "core/json_io.hpp"
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -120,14 +121,55 @@ std::string as_string(const json& j, const std::string& field, const Where& wher
   return j.get<std::string>();
 }
 
-Vec3 as_vec3(const json& j, const std::string& field, const Where& where) {
+// A number within [-limit, limit] (core/limits.hpp).
+double as_bounded(const json& j, const std::string& field, const Where& where, double limit) {
+  const double x = as_number(j, field, where);
+  if (std::abs(x) > limit)
+    where.fail(field, "must be in [-" + format_number(limit) + ", " + format_number(limit) +
+                          "] (the input limits), got " + format_number(x));
+  return x;
+}
+
+Vec3 as_vec3(const json& j, const std::string& field, const Where& where, double limit) {
   if (!j.is_array() || j.size() != 3) {
     const std::string shape = j.is_array() ? "array of " + std::to_string(j.size()) : j.type_name();
     where.fail(field, "must be 3 numbers [x, y, z], got " + shape);
   }
   Vec3 v;
-  for (std::size_t a = 0; a < 3; ++a) v[static_cast<Eigen::Index>(a)] = as_number(j[a], indexed(field, a), where);
+  for (std::size_t a = 0; a < 3; ++a)
+    v[static_cast<Eigen::Index>(a)] = as_bounded(j[a], indexed(field, a), where, limit);
   return v;
+}
+
+// A misspelt field must not pass silently; "x-..." fields are the user's own
+// annotations and are skipped.
+void only_known_fields(const json& object, const std::string& scope, std::initializer_list<const char*> known,
+                       const Where& where) {
+  for (const auto& item : object.items()) {
+    const std::string& key = item.key();
+    if (key.rfind("x-", 0) == 0) continue;
+    bool listed = false;
+    std::string list;
+    for (const char* k : known) {
+      listed = listed || key == k;
+      list += (list.empty() ? "" : ", ") + std::string(k);
+    }
+    if (!listed) where.fail(scope.empty() ? key : scope + "." + key, "unknown field (known: " + list + "; x-... for notes)");
+  }
+}
+
+// Ids and names: no control characters, bounded length (core/limits.hpp).
+std::string as_name(const json& j, const std::string& field, const Where& where) {
+  std::string text = as_string(j, field, where);
+  if (const std::string problem = limits::name_problem(text); !problem.empty()) where.fail(field, problem);
+  return text;
+}
+
+// A list of at most `most` entries.
+void expect_at_most(const json& j, std::size_t most, const std::string& field, const Where& where) {
+  if (j.size() > most)
+    where.fail(field, "must hold at most " + std::to_string(most) + " entries (the input limits), got " +
+                          std::to_string(j.size()));
 }
 
 double optional_number(const json& object, const std::string& key, const std::string& field, const Where& where,
@@ -140,9 +182,10 @@ double optional_number(const json& object, const std::string& key, const std::st
 
 Workspace read_workspace(const json& j, const Where& where) {
   expect_object(j, "workspace", where);
+  only_known_fields(j, "workspace", {"min", "max"}, where);
   Workspace ws;
-  ws.min = as_vec3(require(j, "min", "workspace.min", where), "workspace.min", where);
-  ws.max = as_vec3(require(j, "max", "workspace.max", where), "workspace.max", where);
+  ws.min = as_vec3(require(j, "min", "workspace.min", where), "workspace.min", where, limits::kCoordinate);
+  ws.max = as_vec3(require(j, "max", "workspace.max", where), "workspace.max", where, limits::kCoordinate);
   for (Eigen::Index a = 0; a < 3; ++a) {
     if (!(ws.min[a] < ws.max[a]))
       where.fail(indexed("workspace.min", static_cast<std::size_t>(a)),
@@ -161,28 +204,36 @@ Presence read_presence(const json& j, const Where& where) {
 
 CostParams read_cost(const json& j, const Where& where) {
   expect_object(j, "cost", where);
+  only_known_fields(j, "cost", {"k", "eta_weight"}, where);
   CostParams cost;
   cost.k = optional_number(j, "k", "cost.k", where, cost.k);
   cost.eta_weight = optional_number(j, "eta_weight", "cost.eta_weight", where, cost.eta_weight);
-  if (cost.k < 0) where.fail("cost.k", "must be >= 0, got " + format_number(cost.k));
-  if (cost.eta_weight < 0) where.fail("cost.eta_weight", "must be >= 0, got " + format_number(cost.eta_weight));
+  if (cost.k < 0 || cost.k > limits::kWeight)
+    where.fail("cost.k", "must be in [0, " + format_number(limits::kWeight) + "], got " + format_number(cost.k));
+  if (cost.eta_weight < 0 || cost.eta_weight > limits::kWeight)
+    where.fail("cost.eta_weight", "must be in [0, " + format_number(limits::kWeight) + "], got " +
+                                      format_number(cost.eta_weight));
   return cost;
 }
 
 Envelope read_envelope(const json& j, const Where& where) {
   expect_array(j, "envelope", where);
   if (j.empty()) where.fail("envelope", "must hold at least one box");
+  expect_at_most(j, limits::kBoxes, "envelope", where);
   std::vector<Box> boxes;
   for (std::size_t b = 0; b < j.size(); ++b) {
     const std::string field = indexed("envelope", b);
     expect_object(j[b], field, where);
+    only_known_fields(j[b], field, {"center", "half_size"}, where);
     Box box;
-    box.center = as_vec3(require(j[b], "center", field + ".center", where), field + ".center", where);
-    box.half_size = as_vec3(require(j[b], "half_size", field + ".half_size", where), field + ".half_size", where);
+    box.center =
+        as_vec3(require(j[b], "center", field + ".center", where), field + ".center", where, limits::kBoxExtent);
+    box.half_size = as_vec3(require(j[b], "half_size", field + ".half_size", where), field + ".half_size", where,
+                            limits::kBoxExtent);
     for (Eigen::Index a = 0; a < 3; ++a)
-      if (!(box.half_size[a] > 0))
+      if (!(box.half_size[a] >= limits::kMinHalfSize))
         where.fail(indexed(field + ".half_size", static_cast<std::size_t>(a)),
-                   "must be > 0, got " + format_number(box.half_size[a]));
+                   "must be >= " + format_number(limits::kMinHalfSize) + ", got " + format_number(box.half_size[a]));
     boxes.push_back(box);
   }
   return Envelope(std::move(boxes));
@@ -191,10 +242,11 @@ Envelope read_envelope(const json& j, const Where& where) {
 std::vector<Vec3> read_waypoints(const json& j, const Workspace& ws, const Where& where) {
   expect_array(j, "waypoints", where);
   if (j.size() < 2) where.fail("waypoints", "must hold at least 2 waypoints, got " + std::to_string(j.size()));
+  expect_at_most(j, limits::kWaypoints, "waypoints", where);
   std::vector<Vec3> waypoints;
   for (std::size_t w = 0; w < j.size(); ++w) {
     const std::string field = indexed("waypoints", w);
-    const Vec3 p = as_vec3(j[w], field, where);
+    const Vec3 p = as_vec3(j[w], field, where, limits::kCoordinate);
     if (!ws.contains(p))
       where.fail(field, format_vec(p) + " is outside the workspace " + format_vec(ws.min) + " to " + format_vec(ws.max));
     waypoints.push_back(p);
@@ -205,6 +257,9 @@ std::vector<Vec3> read_waypoints(const json& j, const Workspace& ws, const Where
 // The checks that need several fields at once.
 void check_timing(const UavSpec& uav, const Where& where) {
   if (!(uav.speed_min > 0)) where.fail("speed_min", "must be > 0, got " + format_number(uav.speed_min));
+  if (uav.speed_max > limits::kSpeed)
+    where.fail("speed_max", "must be <= " + format_number(limits::kSpeed) + " (the input limits), got " +
+                                format_number(uav.speed_max));
   if (uav.speed_min > uav.speed_max)
     where.fail("speed_min", "must be <= speed_max (" + format_number(uav.speed_max) + "), got " +
                                 format_number(uav.speed_min));
@@ -225,12 +280,13 @@ UavSpec read_uav(const json& j, std::size_t index, const Workspace& ws, const Wh
   const Where anonymous = file.within(scope);
   expect_object(j, "", anonymous);
   UavSpec uav;
-  uav.id = as_string(require(j, "id", "id", anonymous), "id", anonymous);
+  uav.id = as_name(require(j, "id", "id", anonymous), "id", anonymous);
   if (uav.id.empty()) anonymous.fail("id", "must not be empty");
   const Where where = file.within(scope + " (id " + json_quoted(uav.id) + ")");
-  uav.start_time = optional_number(j, "start_time", "start_time", where, 0.0);
+  only_known_fields(j, "", {"id", "start_time", "waypoints", "eta", "speed_min", "speed_max", "envelope"}, where);
+  if (const json* start = find_field(j, "start_time")) uav.start_time = as_bounded(*start, "start_time", where, limits::kTime);
   uav.waypoints = read_waypoints(require(j, "waypoints", "waypoints", where), ws, where);
-  uav.eta = as_number(require(j, "eta", "eta", where), "eta", where);
+  uav.eta = as_bounded(require(j, "eta", "eta", where), "eta", where, limits::kTime);
   uav.speed_min = as_number(require(j, "speed_min", "speed_min", where), "speed_min", where);
   uav.speed_max = as_number(require(j, "speed_max", "speed_max", where), "speed_max", where);
   uav.envelope = read_envelope(require(j, "envelope", "envelope", where), where);
@@ -272,6 +328,7 @@ ordered_json scenario_ordered(const Scenario& scenario) {
 Trajectory4D read_trajectory(const json& j, const Where& where) {
   expect_array(j, "trajectory", where);
   if (j.size() < 2) where.fail("trajectory", "must hold at least 2 points, got " + std::to_string(j.size()));
+  expect_at_most(j, limits::kTrajectoryPoints, "trajectory", where);
   Trajectory4D traj;
   for (std::size_t k = 0; k < j.size(); ++k) {
     const std::string field = indexed("trajectory", k);
@@ -280,12 +337,18 @@ Trajectory4D read_trajectory(const json& j, const Where& where) {
       const std::string shape = point.is_array() ? "array of " + std::to_string(point.size()) : point.type_name();
       where.fail(field, "must be 4 numbers [t, x, y, z], got " + shape);
     }
-    const double t = as_number(point[0], indexed(field, 0), where);
-    const Vec3 p(as_number(point[1], indexed(field, 1), where), as_number(point[2], indexed(field, 2), where),
-                 as_number(point[3], indexed(field, 3), where));
+    const double t = as_bounded(point[0], indexed(field, 0), where, limits::kTime);
+    const Vec3 p(as_bounded(point[1], indexed(field, 1), where, limits::kCoordinate),
+                 as_bounded(point[2], indexed(field, 2), where, limits::kCoordinate),
+                 as_bounded(point[3], indexed(field, 3), where, limits::kCoordinate));
     if (!traj.empty() && !(t > traj.end_time()))
       where.fail(indexed(field, 0), "time must be > the previous point's (" + format_number(traj.end_time()) +
                                         "), got " + format_number(t));
+    // Faster than this, the squared speed changes of the cost could overflow.
+    if (!traj.empty() && (p - traj.end()).norm() > limits::kSegmentSpeed * (t - traj.end_time()))
+      where.fail(field, "reached at " + format_number((p - traj.end()).norm() / (t - traj.end_time())) +
+                            " m/s from the previous point, beyond the input limits (" +
+                            format_number(limits::kSegmentSpeed) + " m/s)");
     traj.push_back(t, p);
   }
   return traj;
@@ -420,9 +483,13 @@ bool write_all(int fd, const std::string& content) {
 Scenario scenario_from_json(const json& j, const std::string& source) {
   const Where file(source);
   if (!j.is_object()) file.fail("", "must be a JSON object, " + got(j));
+  only_known_fields(j, "", {"name", "workspace", "presence", "cost", "uavs"}, file);
   Scenario scenario;
   const json* name = find_field(j, "name");
-  scenario.name = name ? as_string(*name, "name", file) : std::filesystem::path(source).stem().string();
+  scenario.name = name ? as_name(*name, "name", file) : std::filesystem::path(source).stem().string();
+  if (!name)
+    if (const std::string problem = limits::name_problem(scenario.name); !problem.empty())
+      file.fail("name", "(taken from the file name) " + problem);
   scenario.workspace = read_workspace(require(j, "workspace", "workspace", file), file);
   if (const json* presence = find_field(j, "presence")) scenario.presence = read_presence(*presence, file);
   if (const json* cost = find_field(j, "cost")) scenario.cost = read_cost(*cost, file);
@@ -430,6 +497,14 @@ Scenario scenario_from_json(const json& j, const std::string& source) {
   const json& uavs = require(j, "uavs", "uavs", file);
   expect_array(uavs, "uavs", file);
   if (uavs.empty()) file.fail("uavs", "must hold at least one UAV");
+  expect_at_most(uavs, limits::kUavs, "uavs", file);
+  std::size_t total_waypoints = 0;
+  for (const json& uav : uavs)
+    if (const json* waypoints = uav.is_object() ? find_field(uav, "waypoints") : nullptr)
+      total_waypoints += waypoints->is_array() ? waypoints->size() : 0;
+  if (total_waypoints > limits::kTotalWaypoints)
+    file.fail("uavs", "must hold at most " + std::to_string(limits::kTotalWaypoints) +
+                          " waypoints in all (the input limits), got " + std::to_string(total_waypoints));
   std::unordered_map<std::string, std::size_t> first_with_id;
   for (std::size_t i = 0; i < uavs.size(); ++i) {
     UavSpec uav = read_uav(uavs[i], i, scenario.workspace, file);
@@ -453,6 +528,10 @@ void write_scenario(const std::string& path, const Scenario& scenario) {
 Solution solution_from_json(const json& j, const Scenario& scenario, const std::string& source) {
   const Where file(source);
   if (!j.is_object()) file.fail("", "must be a JSON object, " + got(j));
+  // A solution judged against another scenario would be scored as nonsense.
+  if (const json* name = find_field(j, "scenario"); name && name->is_string() && *name != scenario.name)
+    file.fail("scenario", "the solution is for scenario " + json_quoted(name->get<std::string>()) + ", not " +
+                              json_quoted(scenario.name));
   const json& uavs = require(j, "uavs", "uavs", file);
   expect_array(uavs, "uavs", file);
 
@@ -469,6 +548,7 @@ Solution solution_from_json(const json& j, const Scenario& scenario, const std::
     expect_object(uavs[k], "", anonymous);
     const std::string id = as_string(require(uavs[k], "id", "id", anonymous), "id", anonymous);
     const Where where = file.within(scope + " (id " + json_quoted(id) + ")");
+    only_known_fields(uavs[k], "", {"id", "trajectory"}, where);
     const auto found = scenario_index.find(id);
     if (found == scenario_index.end()) where.fail("id", "no UAV of the scenario has this id");
     const std::size_t i = found->second;
@@ -497,12 +577,19 @@ json solution_to_json(const Scenario& scenario, const SolutionRecord& record) {
   return json(solution_ordered(scenario, record));
 }
 
+std::string solution_file_text(const Scenario& scenario, const SolutionRecord& record) {
+  return file_text(solution_ordered(scenario, record));
+}
+
 void write_solution(const std::string& path, const Scenario& scenario, const SolutionRecord& record) {
-  write_file_atomically(path, file_text(solution_ordered(scenario, record)));
+  write_file_atomically(path, solution_file_text(scenario, record));
 }
 
 json read_json_file(const std::string& path) {
   const std::string text = read_whole_file(path);
+  // The parser stops at a NUL byte and would ignore what follows it.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw InputError(one_line(path + ": malformed JSON at byte " + std::to_string(nul) + ": a NUL byte"));
   try {
     return parse_rejecting_duplicate_keys(text, path);
   } catch (const json::parse_error& e) {
@@ -513,9 +600,34 @@ json read_json_file(const std::string& path) {
   }
 }
 
-void write_file_atomically(const std::string& path, const std::string& content) {
-  const auto refuse = [&path](int err) {
-    throw InputError(one_line(path + ": cannot write: " + system_message(err)));
+namespace {
+
+// Where writing `path` really goes: a symbolic link is written through to its
+// target (the link stays a link); anything that exists and is not a regular
+// file (a FIFO, a device, a folder) is refused rather than replaced.
+std::string write_target(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path target(path);
+  for (int hops = 0; fs::is_symlink(fs::symlink_status(target, ec)); ++hops) {
+    if (hops == 40) throw InputError(one_line(path + ": cannot write: too many levels of symbolic links"));
+    const fs::path link = fs::read_symlink(target, ec);
+    if (ec) throw InputError(one_line(path + ": cannot write: " + ec.message()));
+    target = link.is_absolute() ? link : target.parent_path() / link;
+  }
+  const fs::file_status status = fs::status(target, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status))
+    throw InputError(one_line(path + ": cannot write: not a regular file (give a file path, or - for standard output "
+                                     "where the command allows it)"));
+  return target.string();
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& requested, const std::string& content) {
+  const std::string path = write_target(requested);
+  const auto refuse = [&requested](int err) {
+    throw InputError(one_line(requested + ": cannot write: " + system_message(err)));
   };
   // O_EXCL with a random name rather than mkstemp: mkstemp creates the file
   // 0600, and the renamed result should get the usual 0666 & ~umask.

@@ -49,13 +49,17 @@ nlohmann::json cost_to_json(const CostBreakdown& cost);
 // key of the same name, as json::update would).
 nlohmann::json solution_to_json(const Scenario& scenario, const SolutionRecord& record);
 void write_solution(const std::string& path, const Scenario& scenario, const SolutionRecord& record);
+// What write_solution writes, for standard output.
+std::string solution_file_text(const Scenario& scenario, const SolutionRecord& record);
 
 // Parses a JSON file, InputError naming the file on failure (also for a
 // number too large for a double and for an object with a repeated key).
 nlohmann::json read_json_file(const std::string& path);
 // Writes to a temporary file beside path, then renames it over path: path
-// holds either its old content or all of the new, never a part. On failure
-// the temporary is removed and InputError("PATH: cannot write: REASON") thrown.
+// holds either its old content or all of the new, never a part. A symbolic
+// link is written through to its target; a path that exists and is not a
+// regular file (FIFO, device, folder) is refused. On failure the temporary is
+// removed and InputError("PATH: cannot write: REASON") thrown.
 void write_file_atomically(const std::string& path, const std::string& content);
 
 }  // namespace deconflict

@@ -179,8 +179,8 @@ TEST_F(JsonIo, OptionalScenarioFieldsTakeTheirDefaults) {
   j.erase("presence");
   j.erase("cost");
   j["uavs"][0].erase("start_time");
-  j["uavs"][0]["colour"] = "red";  // unknown fields are ignored
-  j["comment"] = {1, 2, 3};
+  j["uavs"][0]["x-colour"] = "red";  // the user's own annotations are ignored
+  j["x-comment"] = {1, 2, 3};
   const std::string file = write_text("minimal-2.json", j.dump());
   const Scenario s = read_scenario(file);
   EXPECT_EQ(s.name, "minimal-2");  // the file's stem
@@ -292,7 +292,7 @@ TEST_F(JsonIo, SolutionEntriesMayComeInAnyOrderAndExtraFieldsAreIgnored) {
   const Scenario s = scenario_from_json(valid_scenario_json(), "memory");
   const json j = {{"cost", "not even a number"},
                   {"uavs",
-                   {{{"id", "B"}, {"trajectory", {{0, 5, 1, 1.5}, {8, 5, 9, 1.5}}}, {"note", 1}},
+                   {{{"id", "B"}, {"trajectory", {{0, 5, 1, 1.5}, {8, 5, 9, 1.5}}}, {"x-note", 1}},
                     {{"id", "A"}, {"trajectory", {{0, 1, 5, 1.5}, {4, 5, 5, 1.5}, {9, 9, 5, 1.5}}}}}}};
   const Solution sol = read_solution(write_text("sol.json", j.dump()), s);
   ASSERT_EQ(sol.trajectories.size(), 2u);
@@ -448,13 +448,13 @@ TEST_F(JsonIo, RefusesAnEnvelopeWithoutBoxes) {
 TEST_F(JsonIo, RefusesAnEmptyBox) {
   json j = valid_scenario_json();
   j["uavs"][1]["envelope"][1]["half_size"][2] = 0;
-  expect_refusal(scenario_refusal(j), "uavs[1] (id \"B\"): envelope[1].half_size[2]: must be > 0, got 0");
+  expect_refusal(scenario_refusal(j), "uavs[1] (id \"B\"): envelope[1].half_size[2]: must be >= 1e-06, got 0");
 }
 
 TEST_F(JsonIo, RefusesANegativeBox) {
   json j = valid_scenario_json();
   j["uavs"][0]["envelope"][0]["half_size"][0] = -0.5;
-  expect_refusal(scenario_refusal(j), "uavs[0] (id \"A\"): envelope[0].half_size[0]: must be > 0, got -0.5");
+  expect_refusal(scenario_refusal(j), "uavs[0] (id \"A\"): envelope[0].half_size[0]: must be >= 1e-06, got -0.5");
 }
 
 TEST_F(JsonIo, RefusesAWaypointOutsideTheWorkspace) {
@@ -462,6 +462,47 @@ TEST_F(JsonIo, RefusesAWaypointOutsideTheWorkspace) {
   j["uavs"][1]["waypoints"][1] = {5, 11, 1.5};
   expect_refusal(scenario_refusal(j),
                  "uavs[1] (id \"B\"): waypoints[1]: [5, 11, 1.5] is outside the workspace [0, 0, 0] to [10, 10, 3]");
+}
+
+TEST_F(JsonIo, RefusesAMisspeltFieldAnywhere) {
+  json j = valid_scenario_json();
+  j["uavs"][0]["start_tim"] = 5;
+  expect_refusal(scenario_refusal(j), "uavs[0] (id \"A\"): start_tim: unknown field");
+  j = valid_scenario_json();
+  j["presense"] = "in_flight";
+  expect_refusal(scenario_refusal(j), ": presense: unknown field");
+  j = valid_scenario_json();
+  j["workspace"]["maxx"] = {1, 1, 1};
+  expect_refusal(scenario_refusal(j), ": workspace.maxx: unknown field");
+  j = valid_scenario_json();
+  j["uavs"][1]["envelope"][0]["centre"] = {0, 0, 0};
+  expect_refusal(scenario_refusal(j), "uavs[1] (id \"B\"): envelope[0].centre: unknown field");
+}
+
+TEST_F(JsonIo, RefusesNumbersBeyondTheInputLimits) {
+  json j = valid_scenario_json();
+  j["uavs"][0]["envelope"].push_back({{"center", {0, 0, 1e16}}, {"half_size", {0.005, 0.005, 0.005}}});
+  expect_refusal(scenario_refusal(j), "envelope[2].center[2]: must be in [-1000, 1000] (the input limits), got 1e+16");
+  j = valid_scenario_json();
+  j["uavs"][0]["start_time"] = -1e300;
+  expect_refusal(scenario_refusal(j), "start_time: must be in [-1e+07, 1e+07]");
+  j = valid_scenario_json();
+  j["workspace"]["max"] = {1e308, 10, 3};
+  expect_refusal(scenario_refusal(j), "workspace.max[0]: must be in [-1e+06, 1e+06]");
+  j = valid_scenario_json();
+  j["uavs"][0]["speed_max"] = 1e9;
+  expect_refusal(scenario_refusal(j), "speed_max: must be <= 1000");
+}
+
+TEST_F(JsonIo, RefusesANulByteAndWhatFollowsIt) {
+  const std::string text = valid_scenario_json().dump();
+  const std::string file = write_text("nul.json", text + std::string(1, '\0') + "{\"uavs\": 7}");
+  try {
+    read_scenario(file);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("a NUL byte"));
+  }
 }
 
 TEST_F(JsonIo, RefusesAnUnknownPresence) {
@@ -473,13 +514,13 @@ TEST_F(JsonIo, RefusesAnUnknownPresence) {
 TEST_F(JsonIo, RefusesANegativeK) {
   json j = valid_scenario_json();
   j["cost"]["k"] = -0.5;
-  expect_refusal(scenario_refusal(j), ": cost.k: must be >= 0, got -0.5");
+  expect_refusal(scenario_refusal(j), ": cost.k: must be in [0, 1e+06], got -0.5");
 }
 
 TEST_F(JsonIo, RefusesANegativeEtaWeight) {
   json j = valid_scenario_json();
   j["cost"]["eta_weight"] = -10;
-  expect_refusal(scenario_refusal(j), ": cost.eta_weight: must be >= 0, got -10");
+  expect_refusal(scenario_refusal(j), ": cost.eta_weight: must be in [0, 1e+06], got -10");
 }
 
 TEST_F(JsonIo, RefusesAWorkspaceWithoutVolume) {
