@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "detectors/pairs.hpp"
 
 namespace deconflict {
@@ -69,6 +70,8 @@ struct SampleRange {
   long long last = -1;
 };
 
+constexpr long long kMaxSamplesPerPair = 1'000'000;
+
 SampleRange samples_in(TimeSpan span, double h0, double step) {
   const double slack = 1e-9 * step;
   const auto time = [&](long long k) { return h0 + static_cast<double>(k) * step; };
@@ -93,6 +96,13 @@ bool sample_pair(const PairContext& context, int a, int b, TimeSpan span, double
   Cursor cb(context.solution.trajectories[ub], context.velocities.of(ub));
   const double h0 = context.horizon.begin;
   const SampleRange range = samples_in(span, h0, step);
+  // A baseline, not worth unbounded time: a horizon of 10^7 s at 0.1 s would
+  // be 10^8 samples a pair, beyond any budget's reach (the exact detector has
+  // no such limit).
+  if (range.last - range.first > kMaxSamplesPerPair)
+    throw InputError("sampled detector: " + std::to_string(range.last - range.first + 1) + " samples of " +
+                     std::to_string(step) + " s a pair over this horizon; at most " +
+                     std::to_string(kMaxSamplesPerPair) + ": raise its step or use the exact detector");
   Run run{0.0, 0.0, 0.0};
   bool in_run = false;
   for (long long k = range.first; k <= range.last; ++k) {
