@@ -19,6 +19,7 @@
 #include <cstring>
 #include <ctime>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -109,6 +110,35 @@ class AppendFile {
   int fd_;
 };
 
+// An exclusive lock on a study folder for the life of one `study run`: two
+// runs appending to the same runs.csv would duplicate and lose rows. flock
+// locks are released by the kernel when the process dies, so a killed run
+// never leaves the folder locked.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& folder) {
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec) throw InputError(folder.string() + ": cannot create directory: " + ec.message());
+    const std::string path = (folder / ".lock").string();
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(path + ": cannot open: " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      ::close(fd_);
+      if (err == EWOULDBLOCK)
+        throw InputError(folder.string() + ": another `study run` is using this folder; wait for it or choose another --out");
+      throw InputError(path + ": cannot lock: " + std::strerror(err));
+    }
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 json run_meta(const std::string& name, long long total, const Shard& shard, long long in_shard, bool complete) {
   return {{"study", name},      {"runs_total", total}, {"shard", shard.text()}, {"runs_in_shard", in_shard},
           {"complete", complete}};
@@ -157,6 +187,12 @@ bool prepare_folder(const Study& study, const Shard& shard, const fs::path& out,
       return false;
     }
     const json meta = read_json_file(path_in(out, kRunMeta));
+    const bool well_formed = meta.is_object() && meta.contains("shard") && meta["shard"].is_string() &&
+                             meta.contains("runs_total") && meta["runs_total"].is_number_integer() &&
+                             meta.contains("complete") && meta["complete"].is_boolean();
+    if (!well_formed)
+      throw InputError(path_in(out, kRunMeta) + ": not the run record deconflict writes (shard, runs_total, "
+                                                "complete); remove it to start the folder again");
     const std::string was = meta.value("shard", std::string("?"));
     if (was != shard.text())
       throw InputError(out.string() + ": holds shard " + was + ", not " + shard.text() + "; choose another --out");
@@ -273,6 +309,7 @@ StudyRunSummary run_study(const Study& study, const StudyRunOptions& o) {
   for (long long id = shard.index - 1; id < total; id += shard.count) ids.push_back(id);
   const auto t_call = std::chrono::steady_clock::now();
   const fs::path out(o.out);
+  const FolderLock folder_lock(out);
   const bool was_complete = prepare_folder(study, shard, out, static_cast<long long>(ids.size()));
 
   StudyRunSummary summary;

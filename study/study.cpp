@@ -2,8 +2,12 @@
 
 #include "core/error.hpp"
 #include "core/json_io.hpp"
+#include "core/limits.hpp"
 #include "generators/families.hpp"
+#include "detectors/catalog.hpp"
 #include "optimizers/registry.hpp"
+#include "problems/catalog.hpp"
+#include "seeders/catalog.hpp"
 #include "study/csv.hpp"
 
 #include <tbb/parallel_for.h>
@@ -11,6 +15,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <set>
 
 namespace deconflict {
@@ -19,6 +25,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+// Sizes a study may have (docs/FORMATS.md): checked before anything is
+// allocated for them.
+constexpr long long kMaxProblems = 100'000;
+constexpr long long kMaxRepetitions = 100'000;
+constexpr long long kMaxRuns = 10'000'000;
 
 // Every complaint is one line: the file, the field, what is wrong.
 class Reader {
@@ -49,7 +61,7 @@ class Reader {
     if (!j.is_string()) fail(field, std::string("must be a string, got ") + j.type_name());
     const std::string s = j.get<std::string>();
     if (s.empty()) fail(field, "must not be empty");
-    if (s.find_first_of("\n\r") != std::string::npos) fail(field, "must not hold a line break");
+    if (const std::string problem = limits::name_problem(s); !problem.empty()) fail(field, problem);
     return s;
   }
 
@@ -60,11 +72,12 @@ class Reader {
     return v;
   }
 
-  long long integer(const json& j, const std::string& field, long long min) const {
+  long long integer(const json& j, const std::string& field, long long min, long long max) const {
     const double v = number(j, field);
     if (v != std::floor(v) || std::fabs(v) > 9.0e15) fail(field, "must be a whole number, got " + csv::number(v));
     const auto n = static_cast<long long>(v);
-    if (n < min) fail(field, "must be at least " + std::to_string(min) + ", got " + std::to_string(n));
+    if (n < min || n > max)
+      fail(field, "must be from " + std::to_string(min) + " to " + std::to_string(max) + ", got " + std::to_string(n));
     return n;
   }
 
@@ -128,7 +141,7 @@ void add_family(const Reader& r, const json& entry, const std::string& field, in
         ps.uavs.push_back(static_cast<int>(n));
       }
     } else if (key == "count") {
-      ps.count = static_cast<int>(r.integer(value, f, 1));
+      ps.count = static_cast<int>(r.integer(value, f, 1, kMaxProblems));
     } else {
       ps.options[key] = r.number(value, f);
     }
@@ -150,6 +163,8 @@ void add_family(const Reader& r, const json& entry, const std::string& field, in
   }
   const std::size_t first = study.problems.size();
   const auto count = static_cast<std::size_t>(ps.count);
+  if (first + per_size.size() * count > static_cast<std::size_t>(kMaxProblems))
+    r.fail(field, "the study would hold more than " + std::to_string(kMaxProblems) + " problems");
   study.problems.resize(first + per_size.size() * count);
   try {
     tbb::parallel_for(std::size_t{0}, per_size.size() * count, [&](std::size_t k) {
@@ -311,10 +326,33 @@ std::vector<std::map<std::string, double>> combinations(const std::map<std::stri
   return out;
 }
 
+// The parameter value a component has when none is given (nullopt for a
+// name no catalog knows).
+std::optional<double> default_of(const std::string& component, const std::string& name) {
+  for (const std::vector<ComponentInfo>& catalog :
+       {optimizer_catalog(), seeder_catalog(), encoding_catalog(), detector_catalog()})
+    for (const ComponentInfo& info : catalog)
+      if (info.name == component)
+        for (const ParamSpec& p : info.params)
+          if (p.name == name) return p.default_value;
+  return std::nullopt;
+}
+
+// What a configuration runs, whatever its label says: "pso" and
+// "pso[swarm=40]" (the default swarm) are the same run and get the same key.
+std::string run_key(const SolveOptions& o) {
+  std::string key = o.optimizer + "|" + o.seeder + "|" + o.encoding + "|" + o.detector + "|" + (o.all_uavs ? "1" : "0");
+  for (const auto& [component, values] : o.params)
+    for (const auto& [name, value] : values)
+      if (default_of(component, name) != value) key += "|" + component + "." + name + "=" + csv::number(value);
+  return key;
+}
+
 void read_optimizers(const Reader& r, const json& j, Study& study) {
   if (!j.is_array()) r.fail("optimizers", std::string("must be a list, got ") + j.type_name());
   if (j.empty()) r.fail("optimizers", "the list is empty");
   std::set<std::string> labels;
+  std::map<std::string, std::string> label_of_run;
   for (std::size_t k = 0; k < j.size(); ++k) {
     const std::string field = "optimizers[" + std::to_string(k) + "]";
     const Entry e = read_entry(r, j[k], field);
@@ -337,6 +375,8 @@ void read_optimizers(const Reader& r, const json& j, Study& study) {
         r.fail(field, c.label + ": " + err.what());
       }
       if (!labels.insert(c.label).second) r.fail(field, "configuration '" + c.label + "' appears twice");
+      if (const auto [it, added] = label_of_run.emplace(run_key(o), c.label); !added)
+        r.fail(field, "configuration '" + c.label + "' runs the same as '" + it->second + "' (defaults included)");
       study.configs.push_back(std::move(c));
     }
   }
@@ -348,11 +388,12 @@ Budget read_budget(const Reader& r, const json& j) {
   r.object(j, "budget");
   r.only_keys(j, "budget", {"evaluations", "iterations", "time", "target"});
   Budget b;
-  if (j.contains("evaluations")) b.evaluations = r.integer(j["evaluations"], "budget.evaluations", 1);
-  if (j.contains("iterations")) b.iterations = r.integer(j["iterations"], "budget.iterations", 0);
+  if (j.contains("evaluations"))
+    b.evaluations = r.integer(j["evaluations"], "budget.evaluations", 1, 1'000'000'000'000LL);
+  if (j.contains("iterations")) b.iterations = r.integer(j["iterations"], "budget.iterations", 0, 1'000'000'000'000LL);
   if (j.contains("time")) {
     b.time_s = r.number(j["time"], "budget.time");
-    if (!(*b.time_s > 0.0)) r.fail("budget.time", "must be positive (seconds)");
+    if (!(*b.time_s > 0.0) || *b.time_s > 1e6) r.fail("budget.time", "must be in (0, 1e6] seconds");
   }
   if (j.contains("target")) b.target_cost = r.number(j["target"], "budget.target");
   if (!b.evaluations && !b.iterations && !b.time_s)
@@ -370,7 +411,7 @@ Checkpoints read_checkpoints(const Reader& r, const json& j, const Budget& budge
     if (!list.is_array() || list.empty()) r.fail("checkpoints.evaluations", "must be a non-empty list");
     for (std::size_t k = 0; k < list.size(); ++k) {
       const std::string f = "checkpoints.evaluations[" + std::to_string(k) + "]";
-      const long long e = r.integer(list[k], f, 1);
+      const long long e = r.integer(list[k], f, 1, 1'000'000'000'000LL);
       if (budget.evaluations && e > *budget.evaluations)
         r.fail(f, std::to_string(e) + " is beyond the budget of " + std::to_string(*budget.evaluations) +
                       " evaluations");
@@ -437,13 +478,17 @@ Study study_from_json(const json& j, const std::string& source) {
   study.source = source;
   study.json = j;
   study.name = j.contains("name") ? r.string(j["name"], "name") : fs::path(source).stem().string();
-  if (study.name.find('/') != std::string::npos) r.fail("name", "must not hold '/' (it names the output folder)");
+  if (study.name.find('/') != std::string::npos || study.name == "." || study.name == "..")
+    r.fail("name", "must be a plain folder name (no '/', not . or ..): it names the output folder");
+  if (const std::string problem = limits::name_problem(study.name); !problem.empty()) r.fail("name", problem);
   if (j.contains("description") && !j["description"].is_string()) r.fail("description", "must be a string");
   for (const std::string key : {"problems", "optimizers", "budget"})
     if (!j.contains(key)) r.fail(key, "missing");
   study.budget = read_budget(r, j["budget"]);
-  if (j.contains("repetitions")) study.repetitions = static_cast<int>(r.integer(j["repetitions"], "repetitions", 1));
-  if (j.contains("seed")) study.first_seed = static_cast<std::uint64_t>(r.integer(j["seed"], "seed", 0));
+  if (j.contains("repetitions"))
+    study.repetitions = static_cast<int>(r.integer(j["repetitions"], "repetitions", 1, kMaxRepetitions));
+  if (j.contains("seed"))
+    study.first_seed = static_cast<std::uint64_t>(r.integer(j["seed"], "seed", 0, 9'000'000'000'000'000LL));
   if (j.contains("checkpoints")) study.checkpoints = read_checkpoints(r, j["checkpoints"], study.budget);
   if (j.contains("solutions")) {
     if (!j["solutions"].is_boolean()) r.fail("solutions", "must be true or false");
@@ -451,6 +496,9 @@ Study study_from_json(const json& j, const std::string& source) {
   }
   read_optimizers(r, j["optimizers"], study);
   read_problems(r, j["problems"], study);
+  if (run_count(study) > kMaxRuns)
+    r.fail("(top level)", std::to_string(run_count(study)) + " runs (problems × optimizers × repetitions); at most " +
+                              std::to_string(kMaxRuns) + " in one study: shard it into several");
   return study;
 }
 
