@@ -36,6 +36,8 @@ void ProgressObserver::print(double cost, long long evaluations, double wall_s) 
 
 void ProgressObserver::on_improvement(const TraceEntry& entry) { best_ = entry.cost; }
 
+bool ProgressObserver::stop_requested() const { return InterruptGuard::interrupted(); }
+
 bool ProgressObserver::on_iteration(const IterationInfo& info) {
   if (enabled_ && std::chrono::steady_clock::now() - last_ > std::chrono::milliseconds(100))
     print(info.best_cost, info.evaluations, info.wall_s);
@@ -47,8 +49,20 @@ void ProgressObserver::finish() {
   if (InterruptGuard::interrupted()) std::cerr << "deconflict: interrupted; writing the best solution so far\n";
 }
 
-InterruptGuard::InterruptGuard() : previous_(std::signal(SIGINT, on_sigint)) { g_interrupted.store(false); }
-InterruptGuard::~InterruptGuard() { std::signal(SIGINT, previous_); }
+namespace {
+constexpr int kStopSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  g_interrupted.store(false);
+  struct sigaction action {};
+  action.sa_handler = on_sigint;
+  sigemptyset(&action.sa_mask);
+  for (int k = 0; k < 3; ++k) ::sigaction(kStopSignals[k], &action, &previous_[k]);
+}
+InterruptGuard::~InterruptGuard() {
+  for (int k = 0; k < 3; ++k) ::sigaction(kStopSignals[k], &previous_[k], nullptr);
+}
 bool InterruptGuard::interrupted() { return g_interrupted.load(); }
 
 void print_solve_summary(std::ostream& out, const Scenario& sc, const SolveResult& result, const std::string& path) {

@@ -27,6 +27,7 @@ class ProgressObserver final : public Observer {
   explicit ProgressObserver(bool enabled);
   void on_improvement(const TraceEntry& entry) override;
   bool on_iteration(const IterationInfo& info) override;
+  bool stop_requested() const override;
   void finish();
 
  private:
@@ -37,8 +38,10 @@ class ProgressObserver final : public Observer {
   std::chrono::steady_clock::time_point last_;
 };
 
-// While alive, SIGINT sets a flag instead of killing the process; the
-// observer ends the run at the next iteration. Restores the handler after.
+// While alive, SIGINT, SIGTERM and SIGHUP (Ctrl-C, `timeout` and schedulers,
+// a closed terminal) set a flag instead of killing the process; the observer
+// ends the run at the next iteration and the best plan so far is written.
+// Restores the handlers after.
 class InterruptGuard {
  public:
   InterruptGuard();
@@ -48,7 +51,7 @@ class InterruptGuard {
   static bool interrupted();
 
  private:
-  void (*previous_)(int);
+  struct sigaction previous_[3];
 };
 
 void print_solve_summary(std::ostream& out, const Scenario& sc, const SolveResult& result, const std::string& path);

@@ -71,13 +71,23 @@ std::optional<Evaluation> Run::evaluate(std::span<const double> x) {
 std::size_t Run::evaluate_batch(std::span<const std::vector<double>> xs, std::vector<Evaluation>& out) {
   out.assign(xs.size(), Evaluation{});
   const auto n = static_cast<std::size_t>(std::min<long long>(static_cast<long long>(xs.size()), evaluations_left()));
-  problem_.evaluate_batch(xs.first(n), std::span<Evaluation>(out).first(n), parallel_);
-  // Serial bookkeeping in index order: the same incumbent and trace as a serial run.
-  for (std::size_t k = 0; k < n; ++k) {
-    ++evaluations_;
-    consider(out[k], xs[k]);
+  // In chunks, so that a huge batch (a swarm of 10^5) cannot outlast a time
+  // budget or a stop; chunking changes no result, only where a clock may cut.
+  constexpr std::size_t kChunk = 256;
+  std::size_t done_so_far = 0;
+  while (done_so_far < n) {
+    if (done_so_far > 0 && done()) break;
+    const std::size_t size = std::min(kChunk, n - done_so_far);
+    problem_.evaluate_batch(xs.subspan(done_so_far, size), std::span<Evaluation>(out).subspan(done_so_far, size),
+                            parallel_);
+    // Serial bookkeeping in index order: the same incumbent and trace as a serial run.
+    for (std::size_t k = done_so_far; k < done_so_far + size; ++k) {
+      ++evaluations_;
+      consider(out[k], xs[k]);
+    }
+    done_so_far += size;
   }
-  return n;
+  return done_so_far;
 }
 
 void Run::end_iteration() {

@@ -42,6 +42,10 @@ class Observer {
   virtual void on_improvement(const TraceEntry& /*entry*/) {}
   // Returning false ends the run after this iteration.
   virtual bool on_iteration(const IterationInfo& /*info*/) { return true; }
+  // Whether the user asked to stop (a signal). Unlike the two calls above it
+  // may be called from any thread, often: the parts of a resolution by parts
+  // poll it so that a stop is seen within one of their iterations.
+  virtual bool stop_requested() const { return false; }
 };
 
 struct Incumbent {

@@ -355,15 +355,17 @@ Problem make_part_problem(const SubProblem& sub, const SolveOptions& o) {
 // (the user's own observer is only ever called from the solve's thread).
 class StopObserver final : public Observer {
  public:
-  StopObserver(const std::atomic<bool>& stop, std::optional<Clock::time_point> deadline)
-      : stop_(stop), deadline_(deadline) {}
+  StopObserver(const std::atomic<bool>& stop, std::optional<Clock::time_point> deadline, const Observer* user)
+      : stop_(stop), deadline_(deadline), user_(user) {}
   bool on_iteration(const IterationInfo&) override {
-    return !stop_.load(std::memory_order_relaxed) && (!deadline_ || Clock::now() < *deadline_);
+    return !stop_.load(std::memory_order_relaxed) && (!deadline_ || Clock::now() < *deadline_) &&
+           (user_ == nullptr || !user_->stop_requested());
   }
 
  private:
   const std::atomic<bool>& stop_;
   std::optional<Clock::time_point> deadline_;
+  const Observer* user_;
 };
 
 using OwnPlan = std::vector<Trajectory4D>;
@@ -438,7 +440,9 @@ class Decomposition {
 
   double elapsed() const { return seconds(t0_, Clock::now()); }
   bool out_of_time() const { return deadline_ && Clock::now() >= *deadline_; }
-  bool stopped() const { return stop_.load() || out_of_time(); }
+  bool stopped() const {
+    return stop_.load() || out_of_time() || (o_.observer != nullptr && o_.observer->stop_requested());
+  }
 
   // UAV i's share of J apart from the penalty: L_i + k Δv_i² + w_eta |t_n − e_i|.
   double own_cost(int i, const Trajectory4D& traj) const {
@@ -603,7 +607,7 @@ class Decomposition {
     if (shared_ == nullptr)
       built = make_optimizer(o_.optimizer, o_.params, part_seed(o_.seed, part.members.front(), attempt));
     const Optimizer& optimizer = shared_ != nullptr ? *shared_ : *built;
-    StopObserver stop(stop_, deadline_);
+    StopObserver stop(stop_, deadline_, o_.observer);
     Run run(problem, budget, &stop, false);
     for (const Seed& s : seeds) run.offer(s);
     optimizer.run(run, starts);
