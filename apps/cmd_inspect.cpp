@@ -72,6 +72,7 @@ int run_evaluate(const InspectOptions& o) {
   const auto detector = chosen_detector(o);
   const std::vector<Conflict> conflicts = detector->report(sc, sol);
   const CostBreakdown cost = evaluate_cost(sc, sol, conflict_severity(conflicts));
+  const Violations broken = kinematic_violations(sc, sol);
   const bool feasible = cost.collision == 0.0;
   const bool punctual = on_time(sc, sol);
   if (o.json) {
@@ -79,7 +80,11 @@ int run_evaluate(const InspectOptions& o) {
                      {"on_time", punctual},
                      {"cost", cost.total()},
                      {"cost_breakdown", cost_to_json(cost)},
-                     {"conflicts", conflicts_to_json(sc, conflicts)}};
+                     {"conflicts", conflicts_to_json(sc, conflicts)},
+                     {"violations",
+                      {{"speed_excess", broken.speed_excess},
+                       {"workspace_excess", broken.workspace_excess},
+                       {"broken_invariants", broken.malformed}}}};
     std::cout << j.dump(1) << "\n";
     return kExitOk;
   }
@@ -91,6 +96,13 @@ int run_evaluate(const InspectOptions& o) {
             << "    speed    " << fixed(cost.speed, 4) << "\n"
             << "    eta      " << fixed(cost.eta, 4) << "\n"
             << "    collision " << fixed(cost.collision, 4) << "\n";
+  // The collision term also counts what is not a conflict: say what it is.
+  if (broken.speed_excess > 0) std::cout << "  speed outside the bounds by " << fixed(broken.speed_excess, 4) << " m/s in all\n";
+  if (broken.workspace_excess > 0)
+    std::cout << "  outside the workspace by " << fixed(broken.workspace_excess, 4) << " m in all\n";
+  if (broken.malformed > 0)
+    std::cout << "  " << broken.malformed << " broken invariant" << (broken.malformed == 1 ? "" : "s")
+              << " (wrong start or end, a skipped route waypoint, a wrong start time)\n";
   print_conflicts(sc, conflicts);
   return kExitOk;
 }

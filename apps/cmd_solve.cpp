@@ -47,8 +47,13 @@ int run_solve(SolveCliOptions& o) {
   o.solve.observer = &progress;
   const SolveResult result = solve(sc, o.solve);
   progress.finish();
-  write_solution(out, sc, result.record);
-  if (!o.quiet) print_solve_summary(std::cout, sc, result, out);
+  if (out == "-") {  // the solution is the output; the summary goes to stderr
+    std::cout << solution_file_text(sc, result.record) << std::flush;
+    if (!o.quiet) print_solve_summary(std::cerr, sc, result, "standard output");
+  } else {
+    write_solution(out, sc, result.record);
+    if (!o.quiet) print_solve_summary(std::cout, sc, result, out);
+  }
   return result.record.feasible ? kExitOk : kExitNoFeasible;
 }
 
@@ -60,7 +65,7 @@ void add_solve(CLI::App& app, Action& action) {
       "solve", "resolve the conflicts anytime-style and write a solution file (default budget: 100 iterations, "
                "at most 10 s)");
   cmd->add_option("SCENARIO", o->scenario, "scenario file (SPEC §2)")->required();
-  cmd->add_option("--out", o->out, "solution file to write (default: SCENARIO's stem + .sol.json, here)");
+  cmd->add_option("--out", o->out, "solution file to write (default: SCENARIO's stem + .sol.json, here; - for standard output)");
   cmd->add_option("--set", o->sets, "parameter COMPONENT.KEY=VALUE, repeatable (e.g. pso.swarm=40)");
   cmd->add_flag("--quiet", o->quiet, "no progress line and no summary");
   add_solve_options(*cmd, o->solve);

@@ -40,6 +40,20 @@ int main(int argc, char** argv) {
   cli::add_demo(app, action);
   cli::add_plot(app, action);
   cli::add_study(app, action);
+  // CLI11 would answer a misspelt command with "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == word;
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "deconflict: unknown command '" << word << "' (commands: " << names << "; see --help)\n";
+      return cli::kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

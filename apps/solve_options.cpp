@@ -3,7 +3,23 @@
 #include "core/error.hpp"
 #include "core/params.hpp"
 
+#include <array>
+#include <charconv>
+#include <cmath>
+
 namespace deconflict::cli {
+
+namespace {
+
+constexpr double kMaxTimeBudget = 1e6;  // s, as a study's budget.time
+
+std::string format_number(double x) {
+  std::array<char, 32> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  return std::string(buffer.data(), result.ptr);
+}
+
+}  // namespace
 
 void apply_sets(const std::vector<std::string>& sets, SolveOptions& options) {
   for (const std::string& text : sets) {
@@ -17,7 +33,11 @@ void apply_sets(const std::vector<std::string>& sets, SolveOptions& options) {
 
 Budget make_budget(std::optional<double> time_s, std::optional<long long> evaluations,
                    std::optional<long long> iterations, std::optional<double> target) {
-  if (time_s && !(*time_s > 0.0)) throw InputError("--time must be positive, got " + std::to_string(*time_s));
+  // A budget that can never end is refused, not run until killed.
+  if (time_s && !(*time_s > 0.0 && *time_s <= kMaxTimeBudget))
+    throw InputError("--time must be in (0, " + format_number(kMaxTimeBudget) + "] seconds, got " +
+                     format_number(*time_s));
+  if (target && !std::isfinite(*target)) throw InputError("--target must be a finite cost, got " + format_number(*target));
   if (evaluations && *evaluations < 1) throw InputError("--evaluations must be at least 1");
   if (iterations && *iterations < 0) throw InputError("--iterations must not be negative");
   Budget b{time_s, evaluations, iterations, target};
@@ -35,7 +55,10 @@ void add_solve_options(CLI::App& cmd, SolveOptions& s) {
       ->capture_default_str();
   cmd.add_option("--encoding", s.encoding, "encoding: waypoint-speed (the paper) or speed-only")->capture_default_str();
   cmd.add_option("--detector", s.detector, "detector used while optimising: exact or sampled")->capture_default_str();
+  // Checked as text: CLI11 would read -1 into the unsigned seed as 2^64 - 1.
+  // 2^53 - 1 is the largest seed a JSON number holds exactly.
   cmd.add_option("--seed", s.seed, "random seed; the same seed and budget give the same result")
+      ->check(CLI::Range(0.0, 9007199254740991.0))
       ->capture_default_str();
   cmd.add_flag("--all-uavs", s.all_uavs, "make every UAV a variable, not only those in conflict");
   cmd.add_flag("--parallel", s.parallel, "evaluate batches on all cores (results identical to serial)");

@@ -146,7 +146,10 @@ double derived_size(const FamilyOptions& options) {
     // Never so small that a route cannot fit across the square.
     return std::max(side, options.route_length + 2.0);
   }
-  return options.uavs <= kPaperUavs ? kPaperSize : kPaperSize * options.uavs / kPaperUavs;
+  // Capped at the largest size the family accepts, so every UAV count that
+  // `list` allows gives a scenario.
+  constexpr double kLargestSize = 100000.0;
+  return options.uavs <= kPaperUavs ? kPaperSize : std::min(kLargestSize, kPaperSize * options.uavs / kPaperUavs);
 }
 
 FamilyOptions family_options(const std::string& family_name, const std::map<std::string, double>& values) {

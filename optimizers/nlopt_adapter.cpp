@@ -348,6 +348,8 @@ void NloptOptimizer::run(Run& run, const std::vector<Seed>& seeds) const {
   }
 }
 
+void check_nlopt_offered(const std::string& algorithm) { find_algorithm(algorithm); }
+
 std::vector<std::string> nlopt_algorithms() {
   std::vector<std::string> names;
   for (const Algorithm& a : kAlgorithms) names.emplace_back(a.name);

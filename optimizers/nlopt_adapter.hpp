@@ -116,6 +116,10 @@ class NloptOptimizer final : public Optimizer {
 
 // The algorithms offered, e.g. "LN_COBYLA" (registered as "nlopt:LN_COBYLA").
 std::vector<std::string> nlopt_algorithms();
+// InputError saying why `algorithm` (no prefix) is not offered: one of
+// NLopt's own names refused above with its reason, one that needs gradients,
+// or an unknown name with the list. Returns for an offered algorithm.
+void check_nlopt_offered(const std::string& algorithm);
 // The local optimizers MLSL may use, in the order of its `local` parameter.
 std::vector<std::string> nlopt_local_algorithms();
 // One registry entry per offered algorithm.

@@ -1,6 +1,8 @@
 #include "optimizers/registry.hpp"
 
 #include "core/error.hpp"
+
+#include <algorithm>
 #include "optimizers/ceres_polish.hpp"
 #include "optimizers/chain.hpp"
 #include "optimizers/ga.hpp"
@@ -60,7 +62,13 @@ std::vector<std::string> optimizer_stages(const std::string& name) {
   for (const OptimizerEntry& e : optimizer_registry()) registered.push_back(e.info);
   for (const std::string& stage : stages)
     if (stage == kChain.name) throw InputError("'chain' is not an optimizer; join names with '+', e.g. pso+ceres");
-  for (const std::string& stage : stages) params_of(registered, "optimizer", stage, {});
+  for (const std::string& stage : stages) {
+    // NLopt's own names that are not offered get their reason, not the list.
+    const bool registered_stage = std::any_of(registered.begin(), registered.end(),
+                                              [&stage](const ComponentInfo& info) { return info.name == stage; });
+    if (!registered_stage && stage.starts_with("nlopt:")) check_nlopt_offered(stage.substr(6));
+    params_of(registered, "optimizer", stage, {});
+  }
   return stages;
 }
 
