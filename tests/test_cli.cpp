@@ -2,6 +2,7 @@
 // line on stderr for bad input with nothing written, and the files it writes.
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include "cli_support.hpp"
 #include <nlohmann/json.hpp>
 
 #include <csignal>
@@ -20,48 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct Result {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("deconflict-cli-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + DECONFLICT_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
-                            err.string() + "' </dev/null";
-    const int raw = std::system(cmd.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-  }
-  std::string example(const std::string& name) const {
-    return std::string(DECONFLICT_SOURCE_DIR) + "/examples/scenarios/" + name;
-  }
-  fs::path dir_;
-};
-
-int lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
+using namespace deconflict::test;
 
 TEST_F(Cli, DetectListsAllPairsOfAnEightUavCircle) {
   ASSERT_EQ(run("generate circle --uavs 8 --out '" + dir_.string() + "/sc'").status, 0);

@@ -1,0 +1,402 @@
+#!/usr/bin/env python3
+"""Seeded mutation fuzzing of the scenario, solution and study readers, as a
+hostile user would drive them: through the `deconflict` command line.
+
+Each case mutates a file from the corpus (tests/fuzz/corpus, plus scenarios
+made with `deconflict generate`) at the JSON level (a number made extreme,
+a field dropped or misspelt, a string given control characters, a list
+emptied or doubled, a type changed) or at the byte level (cut short, a NUL,
+a flipped byte), runs the reader's commands and checks the properties every
+input must keep:
+
+- the exit status is 0, 1, 2 or 130; exit 2 prints one line on stderr and
+  writes no file;
+- whatever is accepted is reported with finite numbers only (no NaN, no
+  infinity, no null in a number's place);
+- a plan reported feasible has no conflict by an independent all-pairs exact
+  check (scripts/exact_check.py), and `detect` misses no conflict of the
+  nominal plan;
+- every solution `solve` writes is accepted by `evaluate`, which agrees on
+  its feasibility;
+- `solve --time T` ends within T + 0.5 s plus the process start.
+
+A case that breaks a property is kept in OUT/failures/ with what broke.
+
+usage:
+  fuzz.py BUILD OUT [--cases N] [--seconds S] [--seed K] [--corpus DIR] [--readers scenario,solution,study]
+
+Exit 0 when no property broke, 1 otherwise, 2 for bad arguments.
+"""
+import argparse
+import copy
+import json
+import math
+import os
+import random
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import exact_check  # noqa: E402
+
+SOLVE_TIME = 0.2
+# Process start of the CLI (libraries loaded, files read) on a loaded 2-core
+# machine, on top of the budget's own 0.5 s of slack.
+PROCESS_SLACK = 1.0
+# Depth below which an overlap found by the checker may be rounding.
+DEPTH_TOLERANCE = 1e-9
+
+EXTREME_NUMBERS = [0, -0.0, 1e-300, 1e-9, 0.5, -1, 1e9, 1e16, -1e16, 1e300, -1e300, 1.7e308, -1.7e308,
+                   2 ** 31, 2 ** 53 + 1, 2 ** 63, -(2 ** 63), 1e6, -1e6, 1e7 + 1]
+HOSTILE_STRINGS = ["", "a\nb", "x\ry", "\u0000", "\u001b[31mred", "..", "../x", "a/b", "é", "x" * 300, "pso", "none"]
+HOSTILE_VALUES = [None, True, [], {}, "1", [1, 2, 3], {"x": 1}]
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("build", type=Path, help="build folder holding apps/deconflict")
+    p.add_argument("out", type=Path, help="working folder (emptied first)")
+    p.add_argument("--cases", type=int, default=1000, help="mutated inputs per reader")
+    p.add_argument("--seconds", type=float, default=0.0, help="stop each reader after this long (0 = no limit)")
+    p.add_argument("--seed", type=int, default=1, help="the mutations' random seed")
+    p.add_argument("--corpus", type=Path, default=Path(__file__).resolve().parent.parent / "tests" / "fuzz" / "corpus")
+    p.add_argument("--readers", default="scenario,solution,study", help="which readers to fuzz")
+    args = p.parse_args(argv)
+    args.cli = args.build / "apps" / "deconflict"
+    if not args.cli.is_file():
+        p.error(f"{args.cli}: not found (build first)")
+    if args.cases < 1:
+        p.error("--cases must be at least 1")
+    args.readers = [r for r in args.readers.split(",") if r]
+    for r in args.readers:
+        if r not in ("scenario", "solution", "study"):
+            p.error(f"--readers: unknown reader '{r}'")
+    return args
+
+
+# ------------------------------------------------------------ mutations
+
+def paths_of(node, prefix=()):
+    """Every (path, value) in a JSON tree, the root included."""
+    yield prefix, node
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from paths_of(v, prefix + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from paths_of(v, prefix + (i,))
+
+
+def set_at(root, path, value):
+    if not path:
+        return value
+    node = root
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return root
+
+
+def mutate_json(doc, rng):
+    doc = copy.deepcopy(doc)
+    nodes = list(paths_of(doc))
+    path, value = rng.choice(nodes)
+    kind = rng.random()
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and kind < 0.6:
+        choice = rng.random()
+        if choice < 0.4:  # gentle: most such files stay valid and reach the solver
+            new = value + rng.uniform(-0.2, 0.2) * max(1.0, abs(value))
+        elif choice < 0.7:
+            new = rng.choice(EXTREME_NUMBERS)
+        elif choice < 0.9:
+            new = value * rng.choice([-1, 10, 1e3, 1e6, 1e-6, 1 + 1e-12])
+        else:
+            new = value + rng.choice([-1e-9, 1e-9, -1, 1])
+        return set_at(doc, path, new)
+    if isinstance(value, str) and kind < 0.6:
+        return set_at(doc, path, rng.choice(HOSTILE_STRINGS))
+    if isinstance(value, dict) and value and kind < 0.5:
+        key = rng.choice(list(value))
+        action = rng.random()
+        if action < 0.4:
+            del value[key]
+        elif action < 0.8:
+            value[key[:-1] + "x" if len(key) > 1 else key + "x"] = value[key]  # a misspelling beside or instead
+            if rng.random() < 0.5:
+                del value[key]
+        else:
+            value["x-note"] = "annotations are allowed"
+        return doc
+    if isinstance(value, list) and kind < 0.5:
+        action = rng.random()
+        if action < 0.3 and value:
+            del value[rng.randrange(len(value))]
+        elif action < 0.6 and value:
+            value.insert(rng.randrange(len(value) + 1), copy.deepcopy(rng.choice(value)))
+        elif action < 0.8:
+            value.clear()
+        else:
+            value.reverse()
+        return doc
+    return set_at(doc, path, rng.choice(HOSTILE_VALUES + EXTREME_NUMBERS[:4]))
+
+
+def mutate_bytes(text, rng):
+    data = bytearray(text.encode())
+    action = rng.random()
+    if not data:
+        return b"{"
+    if action < 0.4:
+        return bytes(data[: rng.randrange(len(data))])
+    if action < 0.7:
+        at = rng.randrange(len(data))
+        return bytes(data[:at] + b"\x00" + data[at:])
+    at = rng.randrange(len(data))
+    data[at] ^= 1 << rng.randrange(8)
+    return bytes(data)
+
+
+def swap_routes(doc, rng):
+    """Two UAVs trade routes, or one takes another's reversed: new conflicts."""
+    uavs = doc.get("uavs") if isinstance(doc, dict) else None
+    if not isinstance(uavs, list) or len(uavs) < 2 or not all(isinstance(u, dict) and "waypoints" in u for u in uavs):
+        return doc
+    a, b = rng.sample(range(len(uavs)), 2)
+    if rng.random() < 0.5:
+        uavs[a]["waypoints"], uavs[b]["waypoints"] = uavs[b]["waypoints"], uavs[a]["waypoints"]
+    else:
+        uavs[a]["waypoints"] = list(reversed(copy.deepcopy(uavs[b]["waypoints"])))
+    return doc
+
+
+def mutant(doc, rng):
+    """Bytes of a mutated copy of doc: one to three JSON mutations, sometimes
+    a byte-level one on top, sometimes NaN/Infinity (which JSON lacks)."""
+    if rng.random() < 0.2:
+        doc = swap_routes(copy.deepcopy(doc), rng)
+    for _ in range(rng.choice([0, 1, 1, 2, 3])):
+        doc = mutate_json(doc, rng)
+    text = json.dumps(doc, allow_nan=True, indent=1)
+    if rng.random() < 0.1:
+        return mutate_bytes(text, rng)
+    return text.encode()
+
+
+# ------------------------------------------------------------ properties
+
+class Failure(Exception):
+    pass
+
+
+def strict_json(text, what):
+    """Parses output, refusing NaN, Infinity and null numbers."""
+    def refuse(constant):
+        raise Failure(f"{what}: non-finite number {constant}")
+    try:
+        doc = json.loads(text, parse_constant=refuse)
+    except json.JSONDecodeError as e:
+        raise Failure(f"{what}: not JSON ({e})")
+    for path, value in paths_of(doc):
+        if isinstance(value, float) and not math.isfinite(value):
+            raise Failure(f"{what}: non-finite number at {path}")
+        if value is None and path and path[-1] in ("cost", "length", "speed", "eta", "collision", "penetration",
+                                                    "t_begin", "t_end", "wall_s"):
+            raise Failure(f"{what}: null where a number belongs at {path}")
+    return doc
+
+
+def run(cmd, timeout):
+    start = time.monotonic()
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, errors="replace")
+    except subprocess.TimeoutExpired:
+        raise Failure(f"hung: {' '.join(map(str, cmd))} ran over {timeout} s")
+    return p, time.monotonic() - start
+
+
+def check_status(p, what, allowed=(0, 1, 2, 130)):
+    if p.returncode not in allowed:
+        raise Failure(f"{what}: exit status {p.returncode}: {p.stderr.strip()[:300]}")
+    if p.returncode == 2:
+        lines = [line for line in p.stderr.splitlines() if line.strip()]
+        if len(lines) != 1:
+            raise Failure(f"{what}: exit 2 with {len(lines)} lines on stderr")
+
+
+def nominal_plan(scenario):
+    """Every UAV on its route at its nominal speed (docs/FORMATS.md)."""
+    plan = {"uavs": []}
+    for u in scenario["uavs"]:
+        wps = u["waypoints"]
+        legs = [math.dist(a, b) for a, b in zip(wps, wps[1:])]
+        total = sum(legs)
+        t0, eta = u.get("start_time", 0.0), u["eta"]
+        points, done = [[t0] + list(wps[0])], 0.0
+        for leg, p in zip(legs, wps[1:]):
+            done += leg
+            points.append([t0 + (eta - t0) * done / total] + list(p))
+        plan["uavs"].append({"id": u["id"], "trajectory": points})
+    return plan
+
+
+def small(scenario):
+    uavs = scenario.get("uavs", [])
+    return len(uavs) <= 12 and all(len(u.get("waypoints", [])) <= 40 for u in uavs)
+
+
+def check_scenario_case(args, path, work):
+    p, _ = run([args.cli, "detect", path, "--json"], 30)
+    check_status(p, "detect", (0, 2))
+    if p.returncode == 2:
+        return "refused"
+    report = strict_json(p.stdout, "detect --json")
+    scenario = json.loads(Path(path).read_text())
+    if small(scenario) and not report["conflicts"]:
+        pairs, worst = exact_check.check(scenario, nominal_plan(scenario))
+        if worst > DEPTH_TOLERANCE:
+            raise Failure(f"detect missed {pairs} conflicting pair(s) of the nominal plan (depth {worst:g} m)")
+    if small(scenario):
+        check_solve(args, path, scenario, work)
+    return "accepted"
+
+
+def check_solve(args, path, scenario, work):
+    sol = work / "case.sol.json"
+    if sol.exists():
+        sol.unlink()
+    p, wall = run([args.cli, "solve", path, "--time", str(SOLVE_TIME), "--quiet", "--out", sol], 60)
+    check_status(p, "solve")
+    if wall > SOLVE_TIME + 0.5 + PROCESS_SLACK:
+        raise Failure(f"solve --time {SOLVE_TIME} took {wall:.2f} s")
+    if p.returncode == 2:
+        if sol.exists():
+            raise Failure("solve exited 2 but wrote its solution file")
+        return
+    doc = strict_json(sol.read_text(), "solution file")
+    check_evaluated(args, path, sol, scenario, doc.get("feasible"))
+
+
+def check_evaluated(args, scenario_path, sol, scenario, claimed_feasible=None):
+    p, _ = run([args.cli, "evaluate", scenario_path, sol, "--json"], 30)
+    check_status(p, "evaluate", (0, 2))
+    if p.returncode == 2:
+        if claimed_feasible is not None:
+            raise Failure(f"evaluate refused the solution solve wrote: {p.stderr.strip()}")
+        return "refused"
+    result = strict_json(p.stdout, "evaluate --json")
+    if claimed_feasible is not None and result["feasible"] != claimed_feasible:
+        raise Failure(f"solve wrote feasible={claimed_feasible}, evaluate says {result['feasible']}")
+    if result["feasible"] and small(scenario):
+        pairs, worst = exact_check.check(scenario, json.loads(Path(sol).read_text()))
+        if worst > DEPTH_TOLERANCE:
+            raise Failure(f"reported feasible with {pairs} conflicting pair(s) (depth {worst:g} m)")
+    return "accepted"
+
+
+def check_study_case(args, path, work):
+    out = work / "study-out"
+    if out.exists():
+        shutil.rmtree(out)
+    p, _ = run([args.cli, "study", "run", path, "--out", out, "--jobs", "1", "--quiet"], 120)
+    check_status(p, "study run")
+    if p.returncode == 2 and out.exists() and any(out.iterdir()):
+        raise Failure(f"study run exited 2 but wrote {sorted(f.name for f in out.iterdir())}")
+    return "refused" if p.returncode == 2 else "accepted"
+
+
+# ------------------------------------------------------------ the bases
+
+def make_bases(args, work):
+    """Corpus files by reader, plus a few generated scenarios and solutions."""
+    gen = work / "generated"
+    gen.mkdir()
+    for family, uavs in (("random", 3), ("circle", 4), ("head-on", 2), ("crossing", 3)):
+        subprocess.run([args.cli, "generate", family, "--uavs", str(uavs), "--count", "1", "--out", gen],
+                       check=True, capture_output=True)
+    bases = {"scenario": [], "solution": [], "study": [], "corpus-scenario": [], "corpus-study": []}
+    for f in sorted(gen.glob("*.json")):
+        bases["scenario"].append(json.loads(f.read_text()))
+    for f in sorted(args.corpus.glob("*.json")) if args.corpus.is_dir() else []:
+        try:
+            doc = json.loads(f.read_text())
+        except ValueError:
+            continue
+        kind = "study" if "optimizers" in doc else "solution" if "trajectory" in json.dumps(doc) else "scenario"
+        if kind == "solution":
+            continue  # solutions are made against their scenarios below
+        bases["corpus-" + kind].append(doc)
+    for k, scenario in enumerate(bases["scenario"][:4]):
+        sc, sol = work / f"base{k}.json", work / f"base{k}.sol.json"
+        sc.write_text(json.dumps(scenario))
+        p = subprocess.run([args.cli, "solve", sc, "--quiet", "--iterations", "5", "--out", sol], capture_output=True)
+        if p.returncode in (0, 1):
+            bases["solution"].append((scenario, json.loads(sol.read_text())))
+    bases["study"].append({"name": "fuzz", "problems": [{"family": "random", "uavs": 3, "count": 1}],
+                           "optimizers": ["none", {"name": "pso", "params": {"swarm": 5}}],
+                           "budget": {"evaluations": 30}, "repetitions": 1})
+    bases["study"].append({"name": "fuzz2", "problems": [{"family": "circle", "uavs": [2, 4], "count": 1}],
+                           "optimizers": [{"name": "ga", "params": {"pop": [6, 8]}}, "random"],
+                           "budget": {"evaluations": 40, "time": 1}, "repetitions": 2, "seed": 3,
+                           "checkpoints": {"evaluations": [10, 40]}})
+    return bases
+
+
+def fuzz_reader(args, reader, bases, rng, work, failures):
+    counts = {"accepted": 0, "refused": 0, "failed": 0}
+    start = time.monotonic()
+    for case in range(args.cases):
+        if args.seconds and time.monotonic() - start > args.seconds:
+            break
+        try:
+            if reader == "solution":
+                scenario, solution = rng.choice(bases["solution"])
+                sc_path = work / "case.scenario.json"
+                sc_path.write_text(json.dumps(scenario))
+                path = work / "case.sol.json"
+                path.write_bytes(mutant(solution, rng))
+                outcome = check_evaluated(args, sc_path, path, scenario)
+            else:
+                path = work / "case.json"
+                corpus = bases["corpus-" + reader]
+                pool = corpus if corpus and rng.random() < 0.2 else bases[reader]
+                path.write_bytes(mutant(rng.choice(pool), rng))
+                check = check_scenario_case if reader == "scenario" else check_study_case
+                outcome = check(args, path, work)
+            counts[outcome] += 1
+        except Failure as broken:
+            counts["failed"] += 1
+            keep = failures / f"{reader}-{case:05d}"
+            keep.mkdir(parents=True)
+            for f in work.glob("case*.json"):
+                shutil.copy(f, keep / f.name)
+            (keep / "what-broke.txt").write_text(str(broken) + "\n")
+            print(f"  {reader} case {case}: {broken}", file=sys.stderr)
+    counts["seconds"] = round(time.monotonic() - start, 1)
+    return counts
+
+
+def main(argv):
+    args = parse_args(argv)
+    if args.out.exists():
+        shutil.rmtree(args.out)
+    work = args.out / "work"
+    work.mkdir(parents=True)
+    failures = args.out / "failures"
+    rng = random.Random(args.seed)
+    bases = make_bases(args, work)
+    broken = 0
+    for reader in args.readers:
+        counts = fuzz_reader(args, reader, bases, rng, work, failures)
+        broken += counts["failed"]
+        print(f"{reader:9s} {counts['accepted'] + counts['refused'] + counts['failed']:6d} cases: "
+              f"{counts['accepted']} accepted, {counts['refused']} refused, {counts['failed']} broke a property "
+              f"({counts['seconds']} s)")
+    print(f"fuzz: {broken} case(s) broke a property" + (f"; kept in {failures}" if broken else ""))
+    return 1 if broken else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
