@@ -24,6 +24,7 @@ A case that breaks a property is kept in OUT/failures/ with what broke.
 
 usage:
   fuzz.py BUILD OUT [--cases N] [--seconds S] [--seed K] [--corpus DIR] [--readers scenario,solution,study]
+          [--process-slack S]
 
 Exit 0 when no property broke, 1 otherwise, 2 for bad arguments.
 """
@@ -64,6 +65,8 @@ def parse_args(argv):
     p.add_argument("--seed", type=int, default=1, help="the mutations' random seed")
     p.add_argument("--corpus", type=Path, default=Path(__file__).resolve().parent.parent / "tests" / "fuzz" / "corpus")
     p.add_argument("--readers", default="scenario,solution,study", help="which readers to fuzz")
+    p.add_argument("--process-slack", type=float, default=PROCESS_SLACK,
+                   help="seconds a solve may take beyond its budget's 0.5 s of slack (process start, loaded machine)")
     args = p.parse_args(argv)
     args.cli = args.build / "apps" / "deconflict"
     if not args.cli.is_file():
@@ -269,7 +272,7 @@ def check_solve(args, path, scenario, work):
         sol.unlink()
     p, wall = run([args.cli, "solve", path, "--time", str(SOLVE_TIME), "--quiet", "--out", sol], 60)
     check_status(p, "solve")
-    if wall > SOLVE_TIME + 0.5 + PROCESS_SLACK:
+    if wall > SOLVE_TIME + 0.5 + args.process_slack:
         raise Failure(f"solve --time {SOLVE_TIME} took {wall:.2f} s")
     if p.returncode == 2:
         if sol.exists():

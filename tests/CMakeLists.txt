@@ -35,3 +35,19 @@ foreach(source ${test_sources})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The fuzzing harness, bounded for the suite: a seeded mutation run of the
+# scenario, solution and study readers through the CLI (scripts/fuzz.py says
+# what it checks). A longer run: scripts/fuzz.py build OUT --cases 10000.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  # Under the sanitizers every process starts and runs several times slower.
+  set(fuzz_slack 1.0)
+  if(DECONFLICT_SANITIZE)
+    set(fuzz_slack 8.0)
+  endif()
+  add_test(NAME fuzz_readers
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/fuzz.py ${PROJECT_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/fuzz --cases 300 --seconds 50 --seed 7 --process-slack ${fuzz_slack})
+  set_tests_properties(fuzz_readers PROPERTIES TIMEOUT 400)
+endif()
