@@ -18,13 +18,14 @@ input must keep:
   nominal plan;
 - every solution `solve` writes is accepted by `evaluate`, which agrees on
   its feasibility;
-- `solve --time T` ends within T + 0.5 s plus the process start.
+- `solve --time T` ends within T + 0.5 s by its own clock (the solution's
+  `wall_s`), and the whole process within T + 0.5 s + --process-slack.
 
 A case that breaks a property is kept in OUT/failures/ with what broke.
 
 usage:
   fuzz.py BUILD OUT [--cases N] [--seconds S] [--seed K] [--corpus DIR] [--readers scenario,solution,study]
-          [--process-slack S]
+          [--solve-every K] [--process-slack S]
 
 Exit 0 when no property broke, 1 otherwise, 2 for bad arguments.
 """
@@ -65,14 +66,16 @@ def parse_args(argv):
     p.add_argument("--seed", type=int, default=1, help="the mutations' random seed")
     p.add_argument("--corpus", type=Path, default=Path(__file__).resolve().parent.parent / "tests" / "fuzz" / "corpus")
     p.add_argument("--readers", default="scenario,solution,study", help="which readers to fuzz")
+    p.add_argument("--solve-every", type=int, default=1,
+                   help="run solve on every K-th accepted scenario (detect and evaluate run on all)")
     p.add_argument("--process-slack", type=float, default=PROCESS_SLACK,
                    help="seconds a solve may take beyond its budget's 0.5 s of slack (process start, loaded machine)")
     args = p.parse_args(argv)
     args.cli = args.build / "apps" / "deconflict"
     if not args.cli.is_file():
         p.error(f"{args.cli}: not found (build first)")
-    if args.cases < 1:
-        p.error("--cases must be at least 1")
+    if args.cases < 1 or args.solve_every < 1:
+        p.error("--cases and --solve-every must be at least 1")
     args.readers = [r for r in args.readers.split(",") if r]
     for r in args.readers:
         if r not in ("scenario", "solution", "study"):
@@ -261,7 +264,8 @@ def check_scenario_case(args, path, work):
         pairs, worst = exact_check.check(scenario, nominal_plan(scenario))
         if worst > DEPTH_TOLERANCE:
             raise Failure(f"detect missed {pairs} conflicting pair(s) of the nominal plan (depth {worst:g} m)")
-    if small(scenario):
+    args.accepted_scenarios = getattr(args, "accepted_scenarios", 0) + 1
+    if small(scenario) and args.accepted_scenarios % args.solve_every == 0:
         check_solve(args, path, scenario, work)
     return "accepted"
 
@@ -279,6 +283,10 @@ def check_solve(args, path, scenario, work):
             raise Failure("solve exited 2 but wrote its solution file")
         return
     doc = strict_json(sol.read_text(), "solution file")
+    # The run's own clock, from its start to the plan's completion: what the
+    # budget bounds, whatever the load on the machine does to process start.
+    if isinstance(doc.get("wall_s"), (int, float)) and doc["wall_s"] > SOLVE_TIME + 0.5:
+        raise Failure(f"solve --time {SOLVE_TIME} ran {doc['wall_s']:.2f} s by its own clock")
     check_evaluated(args, path, sol, scenario, doc.get("feasible"))
 
 
