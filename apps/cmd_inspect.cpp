@@ -113,7 +113,7 @@ void add_detect(CLI::App& app, Action& action) {
   auto o = std::make_shared<InspectOptions>();
   CLI::App* cmd = app.add_subcommand(
       "detect", "list the conflicts of the scenario's nominal plan (or of --solution), one per pair and interval");
-  cmd->add_option("SCENARIO", o->scenario, "scenario file (SPEC §2)")->required();
+  cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md)")->required();
   cmd->add_option("--solution", o->solution, "a solution file to check instead of the nominal plan");
   cmd->add_flag("--json", o->json, "print {\"conflicts\": [...]} as JSON on stdout");
   add_detector_options(*cmd, *o);
@@ -123,8 +123,8 @@ void add_detect(CLI::App& app, Action& action) {
 void add_evaluate(CLI::App& app, Action& action) {
   auto o = std::make_shared<InspectOptions>();
   CLI::App* cmd = app.add_subcommand("evaluate", "cost breakdown, feasibility and conflicts of a solution");
-  cmd->add_option("SCENARIO", o->scenario, "scenario file (SPEC §2)")->required();
-  cmd->add_option("SOLUTION", o->solution, "solution file (SPEC §3)")->required();
+  cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md)")->required();
+  cmd->add_option("SOLUTION", o->solution, "solution file (docs/FORMATS.md)")->required();
   cmd->add_flag("--json", o->json, "print feasible, on_time, cost, cost_breakdown and conflicts as JSON");
   add_detector_options(*cmd, *o);
   cmd->callback([o, &action] { action = [o] { return run_evaluate(*o); }; });

@@ -90,8 +90,8 @@ void add_plot(CLI::App& app, Action& action) {
   auto o = std::make_shared<PlotOptions>();
   CLI::App* cmd = app.add_subcommand(
       "plot", "pictures of a solution: top and 3D views, altitude and speed, separation of each pair");
-  cmd->add_option("SCENARIO", o->scenario, "scenario file (SPEC §2)")->required();
-  cmd->add_option("SOL", o->solution, "solution file (SPEC §3)")->required();
+  cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md)")->required();
+  cmd->add_option("SOL", o->solution, "solution file (docs/FORMATS.md)")->required();
   cmd->add_option("--out", o->out,
                   "folder for top.png, 3d.png, altitude-speed.png and separation.png (created if missing)")
       ->capture_default_str();

@@ -64,7 +64,7 @@ void add_solve(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "solve", "resolve the conflicts anytime-style and write a solution file (default budget: 100 iterations, "
                "at most 10 s)");
-  cmd->add_option("SCENARIO", o->scenario, "scenario file (SPEC §2)")->required();
+  cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md)")->required();
   cmd->add_option("--out", o->out, "solution file to write (default: SCENARIO's stem + .sol.json, here; - for standard output)");
   cmd->add_option("--set", o->sets, "parameter COMPONENT.KEY=VALUE, repeatable (e.g. pso.swarm=40)");
   cmd->add_flag("--quiet", o->quiet, "no progress line and no summary");

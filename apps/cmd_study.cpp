@@ -1,5 +1,5 @@
 // `deconflict study run | merge | report`: comparison studies and parameter
-// sweeps (SPEC §5). `run` runs a study file's runs in parallel into a folder,
+// sweeps (README "Studies"). `run` runs a study file's runs in parallel into a folder,
 // resumably and optionally as one shard of several, or, started by mpirun
 // with several ranks, one shard per rank gathered on rank 0; `merge` joins
 // shard folders; `report` hands a folder to scripts/study_report.py.
@@ -310,13 +310,13 @@ int report_command(const std::string& dir) {
 }  // namespace
 
 void add_study(CLI::App& app, Action& action) {
-  CLI::App* study = app.add_subcommand("study", "comparison studies and parameter sweeps (SPEC §5)");
+  CLI::App* study = app.add_subcommand("study", "comparison studies and parameter sweeps (README: Studies)");
   study->require_subcommand(1);
 
   auto run = std::make_shared<StudyRunCli>();
   CLI::App* cmd = study->add_subcommand(
       "run", "run every (problem x configuration x seed) of a study file, in parallel and resumably");
-  cmd->add_option("STUDY", run->study, "study file (SPEC §5; see examples/studies/)")->required();
+  cmd->add_option("STUDY", run->study, "study file (docs/FORMATS.md; see examples/studies/)")->required();
   cmd->add_option("--out", run->out, "output folder (default: the study's name; for a shard NAME-shard-K-of-N)");
   cmd->add_option("--jobs", run->jobs, "runs at once, each on one core (default: one per core)");
   cmd->add_option("--shard", run->shard, "run only shard K of N (runs i with i mod N = K-1), e.g. 2/3");

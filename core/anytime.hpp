@@ -1,7 +1,7 @@
 // Budgets and the anytime record. A Budget may combine any of wall time,
 // evaluations, iterations and a target cost; whichever is reached first ends
 // the run. The trace holds one entry each time the best solution so far
-// improves (SPEC §3 "trace").
+// improves (docs/FORMATS.md "trace").
 #pragma once
 
 #include <optional>

@@ -65,7 +65,7 @@ Violations kinematic_violations(const Scenario& scenario, const Solution& soluti
     if (traj.size() < 2 || !traj.times_increasing()) continue;
     for (std::size_t j = 0; j < traj.segment_count(); ++j) {
       // Decoding arithmetic can leave a hover's ends 1e-12 m apart; that is no
-      // flight. The same threshold as the independent checker of SPEC §1.
+      // flight; docs/FORMATS.md states the same threshold.
       if (traj.segment_length(j) <= kHoverLength) continue;
       const double u = traj.segment_speed(j);
       // A relative slack of kSpeedSlack forgives rounding at a bound, never more.

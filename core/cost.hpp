@@ -1,4 +1,4 @@
-// The cost of SPEC §1 on a Solution:
+// The cost of docs/FORMATS.md on a Solution:
 //   J = Σ_i (L_i + k·Δv_i²) + w_eta·Σ_i |t_n,i − e_i| + ω_c
 // split into its four terms. ω_c (the "collision" term) is zero exactly when
 // the solution is feasible: no conflict, every moving segment within its speed

@@ -39,7 +39,7 @@ class Envelope {
   Box bounds_;
 };
 
-// The two-box quadrotor of the paper's indoor experiment (SPEC §2): a wide flat
+// The two-box quadrotor of the paper's indoor experiment (docs/FORMATS.md): a wide flat
 // airframe box and a narrow tall arm box below it; 1.0 m horizontal and 0.45 m
 // vertical minimum separation between two of them.
 Envelope quadrotor_envelope();

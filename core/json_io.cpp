@@ -66,7 +66,7 @@ std::string without_exception_tag(const std::string& what) {
 }
 
 // Which file, and which part of it (e.g. `uavs[2] (id "QR2")`), a value
-// comes from; fail() turns that into the one-line message of SPEC §2.
+// comes from; fail() turns that into the one-line message of docs/FORMATS.md.
 class Where {
  public:
   explicit Where(std::string source, std::string scope = {})

@@ -1,8 +1,9 @@
-// Reading and writing the files of SPEC §2–3. Readers validate everything
-// SPEC §2 lists and throw InputError with one line naming the file, the UAV,
-// the field and the reason. Writers go through write_file_atomically, so a
-// reader never sees a half-written file. Files are written with their keys in
-// SPEC order, indent 1 and a final newline; doubles print round-trip exact.
+// Reading and writing the files of docs/FORMATS.md. Readers validate every
+// rule and input limit it lists and throw InputError with one line naming
+// the file, the UAV, the field and the reason. Writers go through
+// write_file_atomically, so a reader never sees a half-written file. Files
+// are written with their keys in the order of docs/FORMATS.md, indent 1 and
+// a final newline; doubles print round-trip exact.
 #pragma once
 
 #include "core/anytime.hpp"
@@ -45,7 +46,7 @@ Solution read_solution(const std::string& path, const Scenario& scenario);
 
 nlohmann::json conflicts_to_json(const Scenario& scenario, const std::vector<Conflict>& conflicts);
 nlohmann::json cost_to_json(const CostBreakdown& cost);
-// SPEC §3 fields, then every key of record.extra (which replaces a standard
+// docs/FORMATS.md fields, then every key of record.extra (which replaces a standard
 // key of the same name, as json::update would).
 nlohmann::json solution_to_json(const Scenario& scenario, const SolutionRecord& record);
 void write_solution(const std::string& path, const Scenario& scenario, const SolutionRecord& record);

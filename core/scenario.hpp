@@ -1,4 +1,4 @@
-// A deconfliction scenario (SPEC §1–2): the UAVs with their routes, time
+// A deconfliction scenario (docs/FORMATS.md): the UAVs with their routes, time
 // windows, speed bounds and envelopes, the shared workspace, and the cost
 // weights. Plain value types; validation lives with the JSON reader.
 #pragma once

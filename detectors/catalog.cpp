@@ -8,7 +8,7 @@ namespace deconflict {
 std::vector<ComponentInfo> detector_catalog() {
   return {
       {"exact",
-       "exact continuous-time overlap of the envelopes' boxes (SPEC §1); a grid broad phase for many UAVs",
+       "exact continuous-time overlap of the envelopes' boxes (docs/FORMATS.md); a grid broad phase for many UAVs",
        {{"broad_phase_min_uavs", static_cast<double>(kDefaultBroadPhaseMinUavs), 0.0, 1.0e9,
          "use the broad phase from this many UAVs on (same conflicts, faster for many UAVs)", true}}},
       {"sampled",

@@ -1,4 +1,4 @@
-// The exact continuous-time detector of SPEC §1. Between consecutive
+// The exact continuous-time detector of docs/FORMATS.md. Between consecutive
 // breakpoints of two trajectories the relative motion is linear, so for each
 // box pair and axis the strict overlap |d_i(t)| < H_i holds on one open time
 // interval; intersecting the three axes gives the overlap of that box pair,

@@ -1,5 +1,5 @@
 // A Problem is what an optimizer minimises: a scenario, an encoding of its
-// variable UAVs, and a detector, combined into the cost of SPEC §1.
+// variable UAVs, and a detector, combined into the cost of docs/FORMATS.md.
 // Immutable after construction and safe to share between threads (pagmo2's
 // "constant" thread safety); evaluate_batch may run on TBB and gives the same
 // results as a serial loop.

@@ -377,6 +377,9 @@ def fuzz_reader(args, reader, bases, rng, work, failures):
                 check = check_scenario_case if reader == "scenario" else check_study_case
                 outcome = check(args, path, work)
             counts[outcome] += 1
+            if (case + 1) % 1000 == 0:
+                print(f"  {reader}: {case + 1} cases, {counts['failed']} broke a property "
+                      f"({time.monotonic() - start:.0f} s)", file=sys.stderr, flush=True)
         except Failure as broken:
             counts["failed"] += 1
             keep = failures / f"{reader}-{case:05d}"
@@ -404,8 +407,8 @@ def main(argv):
         broken += counts["failed"]
         print(f"{reader:9s} {counts['accepted'] + counts['refused'] + counts['failed']:6d} cases: "
               f"{counts['accepted']} accepted, {counts['refused']} refused, {counts['failed']} broke a property "
-              f"({counts['seconds']} s)")
-    print(f"fuzz: {broken} case(s) broke a property" + (f"; kept in {failures}" if broken else ""))
+              f"({counts['seconds']} s)", flush=True)
+    print(f"fuzz: {broken} case(s) broke a property" + (f"; kept in {failures}" if broken else ""), flush=True)
     return 1 if broken else 0
 
 

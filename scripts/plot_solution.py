@@ -84,7 +84,7 @@ def vector(value, size, what):
 
 def route_flags(points, route):
     """True for the trajectory points that are the route's waypoints, matched
-    in order (SPEC §1: a resolution may add points, never skip one)."""
+    in order (docs/FORMATS.md: a resolution may add points, never skip one)."""
     flags = []
     k = 0
     for p in points:

@@ -1,4 +1,4 @@
-// The command line as a user runs it: exit statuses of SPEC §4, one clear
+// The command line as a user runs it: exit statuses of docs/FORMATS.md, one clear
 // line on stderr for bad input with nothing written, and the files it writes.
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>

@@ -1,4 +1,4 @@
-// The cost of SPEC §1 term by term, on trajectories whose figures are worked
+// The cost of docs/FORMATS.md term by term, on trajectories whose figures are worked
 // out by hand in the comments. Most speeds are chosen as exact binary
 // fractions so the expected values can be compared exactly.
 #include "core/conflict.hpp"

@@ -1,4 +1,4 @@
-// Scenario and solution files (SPEC §2–3): exact round trips, one test per
+// Scenario and solution files (docs/FORMATS.md): exact round trips, one test per
 // input the reader must refuse, and the atomic writer. Every test writes its
 // own inputs into a fresh temporary directory.
 #include "core/error.hpp"
@@ -164,7 +164,7 @@ TEST_F(JsonIo, ScenarioRoundTripIsExact) {
   expect_same_scenario(read_scenario(file), original);
   expect_same_scenario(scenario_from_json(scenario_to_json(original), "memory"), original);
 
-  // Written like the shared examples: SPEC key order, indent 1, final newline.
+  // Written like the shared examples: the key order of docs/FORMATS.md, indent 1, final newline.
   const std::string text = read_text(file);
   EXPECT_THAT(text, StartsWith("{\n \"name\": \"round-trip\",\n \"workspace\": {\n  \"min\": [\n   -5.0,"));
   EXPECT_EQ(text.back(), '\n');
@@ -270,7 +270,7 @@ TEST_F(JsonIo, SolutionRecordRoundTripKeepsEveryField) {
   EXPECT_EQ(j.at("stopped_by"), "budget");
   EXPECT_EQ(j.at("budget").at("evaluations"), 5000);
 
-  // SPEC §3 key order, then the extra keys; indent 1, final newline.
+  // docs/FORMATS.md key order, then the extra keys; indent 1, final newline.
   const std::string text = read_text(file);
   EXPECT_THAT(text, StartsWith("{\n \"scenario\": \"round-trip\",\n \"feasible\": true,\n"));
   EXPECT_EQ(text.back(), '\n');
