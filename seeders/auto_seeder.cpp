@@ -3,6 +3,7 @@
 #include "core/cost.hpp"
 #include "seeders/identity.hpp"
 #include "seeders/one_at_a_time.hpp"
+#include "seeders/priority_planner.hpp"
 #include "seeders/roundabout.hpp"
 #include "seeders/two_velocity.hpp"
 #include "seeders/vertical.hpp"
@@ -21,6 +22,7 @@ std::vector<std::unique_ptr<Seeder>> default_candidates() {
   c.push_back(std::make_unique<VerticalSeeder>());
   c.push_back(std::make_unique<RoundaboutSeeder>());
   c.push_back(std::make_unique<OneAtATimeSeeder>());
+  c.push_back(std::make_unique<PriorityPlannerSeeder>());
   return c;
 }
 

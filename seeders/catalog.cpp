@@ -3,6 +3,7 @@
 #include "seeders/auto_seeder.hpp"
 #include "seeders/identity.hpp"
 #include "seeders/one_at_a_time.hpp"
+#include "seeders/priority_planner.hpp"
 #include "seeders/roundabout.hpp"
 #include "seeders/two_velocity.hpp"
 #include "seeders/vertical.hpp"
@@ -47,6 +48,37 @@ std::vector<ParamSpec> roundabout_params() {
            false}};
 }
 
+std::vector<ParamSpec> priority_params() {
+  const PriorityOptions d;
+  return {{"orders", static_cast<double>(d.max_orders), 1.0, 1000.0,
+           "priority orders tried freely, then as many sequentially (each UAV also clear of the starts of those "
+           "still to come)",
+           true},
+          {"cruise_step", d.level_step, 0.05, 10.0, "cruise levels in multiples of this fraction of the envelope height",
+           false},
+          {"cruise_levels", static_cast<double>(d.levels), 0.0, 100.0, "cruise levels tried above and below", true},
+          {"offset_step", d.offset_step, 0.05, 10.0,
+           "lateral offsets in multiples of this fraction of the envelope width", false},
+          {"offsets", static_cast<double>(d.offsets), 0.0, 100.0, "lateral offsets tried on each side", true},
+          {"delays", static_cast<double>(d.delays), 0.0, 100.0,
+           "on-time departure delays and early arrivals, spread over the time to spare", true},
+          {"late_steps", static_cast<double>(d.late_steps), 1.0, 1000.0,
+           "late departures tried, up to after every UAV placed before has arrived", true}};
+}
+
+PriorityOptions priority_options(const ParamValues& v, std::optional<std::chrono::steady_clock::time_point> deadline) {
+  PriorityOptions o;
+  o.max_orders = static_cast<int>(v.get_int("orders"));
+  o.level_step = v.get("cruise_step");
+  o.levels = static_cast<int>(v.get_int("cruise_levels"));
+  o.offset_step = v.get("offset_step");
+  o.offsets = static_cast<int>(v.get_int("offsets"));
+  o.delays = static_cast<int>(v.get_int("delays"));
+  o.late_steps = static_cast<int>(v.get_int("late_steps"));
+  o.deadline = deadline;
+  return o;
+}
+
 OneAtATimeOptions one_at_a_time_options(const ParamValues& v) {
   OneAtATimeOptions o;
   o.lift_margin = v.get("lift_margin");
@@ -81,7 +113,8 @@ RoundaboutOptions roundabout_options(const ParamValues& v) {
 
 std::vector<ComponentInfo> seeder_catalog() {
   std::vector<ParamSpec> all;
-  for (const auto& group : {two_velocity_params(), vertical_params(), roundabout_params(), one_at_a_time_params()})
+  for (const auto& group :
+       {two_velocity_params(), vertical_params(), roundabout_params(), one_at_a_time_params(), priority_params()})
     all.insert(all.end(), group.begin(), group.end());
   return {
       {"identity", "the nominal plan, offered only when it is conflict-free", {}},
@@ -100,14 +133,19 @@ std::vector<ComponentInfo> seeder_catalog() {
        "UAVs whose conflicts cluster circle the point counter-clockwise on a slotted ring, on time where speeds "
        "allow (ref. [29]); for head-on and circle scenarios",
        roundabout_params()},
+      {"priority",
+       "prioritized space-time planner: UAVs one by one against those placed as moving obstacles, each taking its "
+       "cheapest clear candidate (speed profiles, cruise levels, lateral offsets; late ones last); for dense traffic",
+       priority_params()},
       {"auto",
-       "the cheapest of identity, two-velocity, vertical, roundabout and one-at-a-time (default); takes their "
-       "parameters",
+       "the cheapest of identity, two-velocity, vertical, roundabout, one-at-a-time and priority (default); takes "
+       "their parameters",
        all},
   };
 }
 
-std::unique_ptr<Seeder> make_seeder(const std::string& name, const ParamValues& params) {
+std::unique_ptr<Seeder> make_seeder(const std::string& name, const ParamValues& params,
+                                    std::optional<std::chrono::steady_clock::time_point> deadline) {
   const std::vector<ComponentInfo> catalog = seeder_catalog();
   // Checked against this seeder's own specs, whatever params were built against.
   const ParamValues v = checked_params(component_of(catalog, "seeder", name), "seeder", params.values());
@@ -116,6 +154,7 @@ std::unique_ptr<Seeder> make_seeder(const std::string& name, const ParamValues& 
   if (name == "two-velocity") return std::make_unique<TwoVelocitySeeder>(two_velocity_options(v));
   if (name == "vertical") return std::make_unique<VerticalSeeder>(vertical_options(v));
   if (name == "roundabout") return std::make_unique<RoundaboutSeeder>(roundabout_options(v));
+  if (name == "priority") return std::make_unique<PriorityPlannerSeeder>(priority_options(v, deadline));
   // "auto": component_of() refused every other name.
   std::vector<std::unique_ptr<Seeder>> candidates;
   candidates.push_back(std::make_unique<IdentitySeeder>());
@@ -123,6 +162,7 @@ std::unique_ptr<Seeder> make_seeder(const std::string& name, const ParamValues& 
   candidates.push_back(std::make_unique<VerticalSeeder>(vertical_options(v)));
   candidates.push_back(std::make_unique<RoundaboutSeeder>(roundabout_options(v)));
   candidates.push_back(std::make_unique<OneAtATimeSeeder>(one_at_a_time_options(v)));
+  candidates.push_back(std::make_unique<PriorityPlannerSeeder>(priority_options(v, deadline)));
   return std::make_unique<AutoSeeder>(std::move(candidates));
 }
 

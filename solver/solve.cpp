@@ -39,9 +39,16 @@ std::vector<int> changed_uavs(const Solution& plan, const Solution& nominal) {
 }
 
 // The seeders `auto` tries, fastest first so that the first feasible plan
-// comes early: every success becomes a seed (and a special particle).
+// comes early: every success becomes a seed (and a special particle). From
+// kPriorityFirstUavs UAVs on the prioritized planner goes first: there the
+// greedy seeders box themselves in and one-at-a-time's turns are long, and
+// the planner's plan is the one that fits; below, it comes last, after the
+// seeders the paper's small cases were tuned with.
 const std::vector<std::string> kAutoOrder = {"identity", "one-at-a-time", "vertical", "roundabout",
-                                              "two-velocity"};
+                                              "two-velocity", "priority"};
+const std::vector<std::string> kAutoOrderDense = {"identity", "priority", "one-at-a-time", "vertical", "roundabout",
+                                                   "two-velocity"};
+constexpr int kPriorityFirstUavs = 13;
 
 // Only the parameters of `auto` that this candidate knows.
 std::map<std::string, double> known_params(const std::string& seeder, const std::map<std::string, double>& all) {
@@ -58,12 +65,22 @@ std::map<std::string, double> known_params(const std::string& seeder, const std:
 std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const SolveOptions& o,
                              std::chrono::steady_clock::time_point t0, std::string& note) {
   const bool automatic = o.seeder == "auto";
-  const std::vector<std::string> names = automatic ? kAutoOrder : std::vector<std::string>{o.seeder};
+  const std::vector<std::string>& order = sc.size() >= kPriorityFirstUavs ? kAutoOrderDense : kAutoOrder;
+  const std::vector<std::string> names = automatic ? order : std::vector<std::string>{o.seeder};
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  if (o.budget.time_s)
+    deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(*o.budget.time_s));
   std::vector<Seed> seeds;
   for (const std::string& name : names) {
+    // Past the time budget, a seed in hand is enough.
+    if (automatic && !seeds.empty() && deadline && std::chrono::steady_clock::now() >= *deadline) {
+      note += "; " + name + ": not run (time budget spent)";
+      continue;
+    }
     const std::map<std::string, double> given = params_for(o, o.seeder);
     const auto seeder = make_seeder(
-        name, params_of(seeder_catalog(), "seeder", name, automatic ? known_params(name, given) : given));
+        name, params_of(seeder_catalog(), "seeder", name, automatic ? known_params(name, given) : given), deadline);
     SeedResult r = seeder->seed(sc, detector);
     note += (note.empty() ? "" : "; ") + (r.solution ? name + ": ok" : r.note);
     if (r.solution) seeds.push_back(Seed{name, std::move(*r.solution), std::nullopt, seconds_since(t0)});

@@ -82,7 +82,9 @@ int conflicting_pairs(const std::vector<Conflict>& conflicts);
 
 // Runs the chosen seeder (every candidate for `auto`, fastest first), each
 // seed stamped with the time it was found on the clock started at t0; note
-// says what each did. Shared with the resolution by parts.
+// says what each did. A time budget (from t0) is the planner's deadline, and
+// once it has passed `auto` runs no further seeder if it has a seed. Shared
+// with the resolution by parts.
 std::vector<Seed> find_seeds(const Scenario& scenario, const Detector& detector, const SolveOptions& options,
                              std::chrono::steady_clock::time_point t0, std::string& note);
 

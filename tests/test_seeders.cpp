@@ -645,7 +645,8 @@ TEST(SeederCatalog, NamesParametersAndErrors) {
     EXPECT_FALSE(info.doc.empty());
     EXPECT_EQ(make_seeder(info.name)->name(), info.name);
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"identity", "one-at-a-time", "two-velocity", "vertical", "roundabout", "auto"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"identity", "one-at-a-time", "two-velocity", "vertical", "roundabout",
+                                            "priority", "auto"}));
 
   const std::unique_ptr<Seeder> tv = make_seeder("two-velocity", unchecked({{"grid_s", 5}, {"grid_u", 7}}));
   const auto* two = dynamic_cast<const TwoVelocitySeeder*>(tv.get());
@@ -657,7 +658,7 @@ TEST(SeederCatalog, NamesParametersAndErrors) {
     make_seeder("hover");
     ADD_FAILURE() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("identity, one-at-a-time, two-velocity, vertical, roundabout, auto"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("identity, one-at-a-time, two-velocity, vertical, roundabout, priority, auto"), std::string::npos)
         << e.what();
   }
   EXPECT_THROW(make_seeder("roundabout", unchecked({{"grid_s", 5}})), InputError);

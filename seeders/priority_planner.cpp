@@ -1,0 +1,460 @@
+#include "seeders/priority_planner.hpp"
+
+#include "core/cost.hpp"
+#include "seeders/seed_tools.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+namespace deconflict {
+
+namespace {
+
+constexpr const char* kName = "priority";
+using Clock = std::chrono::steady_clock;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Relative slack on the speed bounds: rounding, not more.
+constexpr double kBoundSlack = 1e-12;
+// Shorter than this (m) is no stretch at all.
+constexpr double kTiny = 1e-9;
+// Candidates tested between two looks at the clock.
+constexpr int kClockEvery = 32;
+
+const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
+
+// A path through every route waypoint, in order.
+using Path = std::vector<Vec3>;
+
+double path_length(const Path& path) {
+  double length = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k) length += (path[k] - path[k - 1]).norm();
+  return length;
+}
+
+// The stretch [in, out] (arc length from the leg's start) of one leg flown
+// displaced, reached over `ramp` before it and left over `ramp` after it.
+struct Window {
+  double in = 0.0;
+  double out = 0.0;
+  double ramp = 0.0;
+};
+
+// Which windows a family of paths displaces.
+enum class Stretch {
+  whole_leg,  // every leg, ramps of one displacement at both ends
+  exit,       // every leg, displaced straight up (or sideways) at its start and back at its end
+  conflicts,  // the legs of the UAV's conflicts, around them
+};
+
+// Horizontal unit vector to the left of a leg (x if the leg is vertical).
+Vec3 left_of(const Vec3& a, const Vec3& b) {
+  const Vec3 d(b.x() - a.x(), b.y() - a.y(), 0.0);
+  const double n = d.norm();
+  return n > kTiny ? Vec3(-d.y() / n, d.x() / n, 0.0) : Vec3(1.0, 0.0, 0.0);
+}
+
+// The route with the window of each leg (if it has one) displaced by
+// `amount`: up (vertical) or to the left of the leg (negative: down, right).
+Path detoured(const UavSpec& uav, const std::vector<std::optional<Window>>& windows, double amount, bool vertical) {
+  Path path{uav.waypoints.front()};
+  for (std::size_t l = 0; l + 1 < uav.waypoints.size(); ++l) {
+    const Vec3& a = uav.waypoints[l];
+    const Vec3& b = uav.waypoints[l + 1];
+    const double leg = (b - a).norm();
+    if (windows[l] && leg > kTiny) {
+      const Window& w = *windows[l];
+      const Vec3 e = (b - a) / leg;
+      const Vec3 shift = vertical ? Vec3(0.0, 0.0, amount) : amount * left_of(a, b);
+      const double s1 = std::max(0.0, w.in - w.ramp);
+      const double s4 = std::min(leg, w.out + w.ramp);
+      if (s1 > kTiny) path.push_back(a + s1 * e);
+      path.push_back(a + w.in * e + shift);
+      if (w.out > w.in + kTiny) path.push_back(a + w.out * e + shift);
+      if (s4 < leg - kTiny) path.push_back(a + s4 * e);
+    }
+    path.push_back(b);
+  }
+  return path;
+}
+
+// Arc length along the route at which each leg starts (and the total last).
+std::vector<double> leg_starts(const UavSpec& uav) {
+  std::vector<double> starts{0.0};
+  for (std::size_t l = 0; l + 1 < uav.waypoints.size(); ++l)
+    starts.push_back(starts.back() + (uav.waypoints[l + 1] - uav.waypoints[l]).norm());
+  return starts;
+}
+
+// The windows of one family for displacement `amount`. `conflict` is the
+// arc-length interval of the route (flown nominally) that meets others.
+std::vector<std::optional<Window>> windows_of(const UavSpec& uav, Stretch stretch, double amount,
+                                              const std::optional<std::pair<double, double>>& conflict, double margin) {
+  const std::vector<double> starts = leg_starts(uav);
+  const double ramp = std::abs(amount);
+  std::vector<std::optional<Window>> windows(uav.waypoints.size() - 1);
+  for (std::size_t l = 0; l + 1 < uav.waypoints.size(); ++l) {
+    const double leg = starts[l + 1] - starts[l];
+    if (stretch == Stretch::exit) {
+      windows[l] = Window{0.0, leg, 0.0};
+    } else if (stretch == Stretch::whole_leg) {
+      windows[l] = leg > 2.0 * ramp ? Window{ramp, leg - ramp, ramp} : Window{0.5 * leg, 0.5 * leg, 0.5 * leg};
+    } else if (conflict) {
+      const double in = std::max(conflict->first - margin, starts[l]) - starts[l];
+      const double out = std::min(conflict->second + margin, starts[l + 1]) - starts[l];
+      if (in <= out) windows[l] = Window{in, out, ramp};
+    }
+  }
+  return windows;
+}
+
+// A path timed: hover at the start until `depart`, then fly it so as to pass
+// arc length knots[k].first at time knots[k].second (the first knot (0,
+// depart), the last (L, arrive)), then hover at the goal until `end` if it is
+// later. Nothing when a moving segment breaks the speed bounds.
+std::optional<Trajectory4D> timed(const UavSpec& uav, const Path& path, const std::vector<std::pair<double, double>>& knots,
+                                  double end) {
+  TrajectoryBuilder b(uav.start_time, path.front());
+  b.hover_until(knots.front().second);
+  const auto time_at = [&](double s) {
+    std::size_t k = 1;
+    while (k + 1 < knots.size() && knots[k].first < s) ++k;
+    const auto& [s0, t0] = knots[k - 1];
+    const auto& [s1, t1] = knots[k];
+    return s1 > s0 ? t0 + (s - s0) / (s1 - s0) * (t1 - t0) : t1;
+  };
+  double arc = 0.0;
+  std::size_t next_knot = 1;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const double piece = (path[k] - path[k - 1]).norm();
+    // Knots strictly inside this piece become points of their own.
+    while (next_knot + 1 < knots.size() && knots[next_knot].first < arc + piece) {
+      const double s = knots[next_knot].first;
+      if (s > arc) b.fly_to_at(path[k - 1] + ((s - arc) / piece) * (path[k] - path[k - 1]), knots[next_knot].second);
+      ++next_knot;
+    }
+    arc += piece;
+    const double t = k + 1 == path.size() ? knots.back().second : time_at(arc);
+    if (!(t > b.time()) && (path[k] - b.position()).norm() > TrajectoryBuilder::kMergeDistance) return std::nullopt;
+    b.fly_to_at(path[k], t);
+  }
+  b.hover_until(end);
+  if (b.build().size() == 1) b.hover_until(uav.eta);  // a route of one place
+  Trajectory4D traj = b.build();
+  const std::vector<Point4D>& p = traj.points();
+  for (std::size_t j = 0; j + 1 < p.size(); ++j) {
+    const double distance = (p[j + 1].p - p[j].p).norm();
+    if (distance == 0.0) continue;  // a hover
+    const double speed = distance / (p[j + 1].t - p[j].t);
+    if (!(speed >= uav.speed_min * (1.0 - kBoundSlack) && speed <= uav.speed_max * (1.0 + kBoundSlack)))
+      return std::nullopt;
+  }
+  return traj;
+}
+
+// UAV i's share of J apart from the penalty.
+double own_cost(const Scenario& scenario, int i, const Trajectory4D& traj) {
+  const UavSpec& uav = uav_at(scenario, i);
+  return trajectory_length(traj) + scenario.cost.k * speed_change_squared(uav, traj) +
+         scenario.cost.eta_weight * std::abs(traj.end_time() - uav.eta);
+}
+
+struct Candidate {
+  double cost = 0.0;
+  Trajectory4D trajectory;
+};
+
+// Builds and prices the candidates of one UAV.
+class Candidates {
+ public:
+  Candidates(const Scenario& scenario, int i) : scenario_(&scenario), i_(i) {}
+
+  void add(const std::optional<Trajectory4D>& traj) {
+    if (traj) list_.push_back(Candidate{own_cost(*scenario_, i_, *traj), *traj});
+  }
+  // Cheapest first; equal costs keep the order they were made in.
+  std::vector<Candidate> sorted() {
+    std::stable_sort(list_.begin(), list_.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+    return std::move(list_);
+  }
+
+ private:
+  const Scenario* scenario_;
+  int i_;
+  std::vector<Candidate> list_;
+};
+
+// The places a UAV's paths go: the route, then each family's displacements,
+// least first, up before down and left before right.
+std::vector<Path> paths_of(const Scenario& scenario, int i, const PriorityOptions& o,
+                           const std::optional<std::pair<double, double>>& conflict, int levels, int offsets) {
+  const UavSpec& uav = uav_at(scenario, i);
+  const Box& bounds = uav.envelope.bounds();
+  const double dz = o.level_step * 2.0 * bounds.half_size.z();
+  const double dxy = o.offset_step * 2.0 * std::max(bounds.half_size.x(), bounds.half_size.y());
+  const double margin = 2.0 * std::max(bounds.half_size.x(), bounds.half_size.y());
+  std::vector<Path> paths{uav.waypoints};
+  const auto inside = [&](const Path& p) {
+    return std::all_of(p.begin(), p.end(), [&](const Vec3& q) { return scenario.workspace.contains(q); });
+  };
+  const auto family = [&](Stretch stretch, bool vertical, double step, int count) {
+    if (!(step > 0.0)) return;
+    if (stretch == Stretch::conflicts && !conflict) return;
+    for (int k = 1; k <= count; ++k)
+      for (const double amount : {k * step, -k * step}) {
+        Path p = detoured(uav, windows_of(uav, stretch, amount, conflict, margin), amount, vertical);
+        if (inside(p)) paths.push_back(std::move(p));
+      }
+  };
+  family(Stretch::conflicts, true, dz, levels);
+  family(Stretch::whole_leg, true, dz, levels);
+  family(Stretch::exit, true, dz, levels);
+  family(Stretch::conflicts, false, dxy, offsets);
+  family(Stretch::whole_leg, false, dxy, offsets);
+  family(Stretch::exit, false, dxy, offsets);
+  return paths;
+}
+
+// Candidates that arrive at the ETA.
+void on_time_candidates(const Scenario& scenario, int i, const std::vector<Path>& paths, const PriorityOptions& o,
+                        Candidates& out) {
+  const UavSpec& uav = uav_at(scenario, i);
+  const double s = uav.start_time;
+  const double e = uav.eta;
+  const double duration = e - s;
+  for (const Path& path : paths) {
+    const double length = path_length(path);
+    out.add(timed(uav, path, {{0.0, s}, {length, e}}, e));
+    const double slack = duration - length / uav.speed_max;
+    if (slack > 0.0)
+      for (int j = 1; j <= o.delays; ++j) {
+        const double delay = slack * j / o.delays;
+        out.add(timed(uav, path, {{0.0, s + delay}, {length, e}}, e));  // later departure, faster
+        out.add(timed(uav, path, {{0.0, s}, {length, e - delay}}, e));  // earlier arrival, hover at the goal
+      }
+    const double v = length / duration;
+    for (const double f : {0.25, 0.5, 0.75})
+      for (const double u1 : {0.5 * (uav.speed_min + v), 0.5 * (v + uav.speed_max)}) {
+        const double split = s + f * length / u1;
+        if (split < e) out.add(timed(uav, path, {{0.0, s}, {f * length, split}, {length, e}}, e));
+      }
+  }
+}
+
+// Candidates that leave later than they can arrive on time: departures on a
+// grid reaching past `all_arrived` (every UAV placed has arrived), and that
+// instant itself (the sequential turn), at nominal and at top speed.
+void late_candidates(const Scenario& scenario, int i, const std::vector<Path>& paths, const PriorityOptions& o,
+                     double all_arrived, Candidates& out) {
+  const UavSpec& uav = uav_at(scenario, i);
+  const double s = uav.start_time;
+  const double reach = std::max(all_arrived - s, 0.0) + uav.duration();
+  std::vector<double> delays;
+  for (int j = 1; j <= o.late_steps; ++j) delays.push_back(reach * j / o.late_steps);
+  if (all_arrived > s) delays.push_back(all_arrived - s);
+  const double cruise = std::clamp(uav.nominal_speed(), uav.speed_min, uav.speed_max);
+  for (const Path& path : paths) {
+    const double length = path_length(path);
+    for (const double delay : delays)
+      for (const double speed : {cruise, uav.speed_max}) {
+        const double arrive = s + delay + length / speed;
+        out.add(timed(uav, path, {{0.0, s + delay}, {length, arrive}}, uav.eta));
+      }
+  }
+}
+
+// The arc-length interval of UAV i's route, flown nominally, in which it
+// meets the UAVs placed so far (their indices in `placed`), if it does.
+std::optional<std::pair<double, double>> conflict_arc(const Scenario& scenario, const Detector& detector,
+                                                      const Solution& plan, const std::vector<int>& placed, int i,
+                                                      const Trajectory4D& nominal) {
+  std::vector<int> members = placed;
+  members.push_back(i);
+  const Scenario sub = sub_scenario(scenario, members);
+  Solution flown;
+  for (const int j : placed) flown.trajectories.push_back(plan.trajectories[static_cast<std::size_t>(j)]);
+  flown.trajectories.push_back(nominal);
+  std::vector<char> active(members.size(), 0);
+  active.back() = 1;
+  double first = kInfinity;
+  double last = -kInfinity;
+  for (const Conflict& c : detector.report_active(sub, flown, active)) {
+    first = std::min(first, c.t_begin);
+    last = std::max(last, c.t_end);
+  }
+  if (!(first <= last)) return std::nullopt;
+  const UavSpec& uav = uav_at(scenario, i);
+  const double v = uav.nominal_speed();
+  const double length = uav.route_length();
+  const auto arc = [&](double t) { return std::clamp((t - uav.start_time) * v, 0.0, length); };
+  return std::make_pair(arc(first), arc(last));
+}
+
+// Least time to spare first, ties by index.
+std::vector<int> slack_order(const Scenario& scenario, std::vector<int> uavs) {
+  const auto slack = [&](int i) {
+    const UavSpec& u = uav_at(scenario, i);
+    return u.duration() - u.route_length() / u.speed_max;
+  };
+  std::stable_sort(uavs.begin(), uavs.end(), [&](int a, int b) { return slack(a) < slack(b); });
+  return uavs;
+}
+
+struct Pass {
+  std::optional<Solution> plan;
+  int failed = -1;   // the UAV that found no clear candidate
+  int blocker = -1;  // what blocked its last candidate
+  bool out_of_time = false;
+};
+
+class Planner {
+ public:
+  Planner(const Scenario& scenario, const Detector& detector, const PriorityOptions& options)
+      : sc_(scenario), detector_(detector), o_(options), nominal_(nominal_plan(scenario)) {}
+
+  SeedResult run() {
+    const std::vector<Conflict> conflicts = detector_.report(sc_, nominal_);
+    if (conflicts.empty()) return finish_seed(kName, sc_, detector_, nominal_, "the nominal plan is conflict-free");
+    const std::vector<int> variables = conflicting_uavs(conflicts);
+    fixed_ = fixed_uavs(sc_, variables);
+    far_ = 1.0;
+    for (const UavSpec& u : sc_.uavs) far_ = std::max(far_, u.eta);
+    for (const int i : variables) far_ += 2.0 * uav_at(sc_, i).duration();
+
+    const std::vector<int> first_order = slack_order(sc_, variables);
+    std::vector<int> order = first_order;
+    std::string why;
+    const int passes = 2 * std::max(o_.max_orders, 1);
+    for (int pass = 0; pass < passes; ++pass) {
+      const bool sequential = pass >= passes / 2;
+      if (pass == passes / 2) order = first_order;
+      const Pass result = run_pass(order, sequential);
+      if (result.plan) return finish(*result.plan, pass, sequential);
+      if (result.out_of_time) {
+        std::ostringstream note;
+        note << "the time budget ran out in pass " << pass + 1 << (why.empty() ? "" : " (" + why + ")");
+        return seed_failure(kName, note.str());
+      }
+      std::ostringstream failure;
+      failure << uav_at(sc_, result.failed).id << " finds no clear candidate"
+              << (result.blocker >= 0 ? ", the last blocked by " + uav_at(sc_, result.blocker).id : "");
+      if (why.empty() || sequential) why = failure.str();
+      const auto failed = std::find(order.begin(), order.end(), result.failed);
+      if (failed == order.begin()) {
+        if (sequential) break;
+        pass = passes / 2 - 1;  // no free order left to try: the sequential passes
+        continue;
+      }
+      std::rotate(order.begin(), failed, failed + 1);
+    }
+    return seed_failure(kName, why + " in every order tried, free and sequential");
+  }
+
+ private:
+  bool past_deadline() const { return o_.deadline && Clock::now() >= *o_.deadline; }
+
+  Pass run_pass(const std::vector<int>& order, bool sequential) const {
+    Pass pass;
+    Solution plan = nominal_;
+    std::vector<int> placed = fixed_;
+    double all_arrived = -kInfinity;
+    for (const int f : fixed_) all_arrived = std::max(all_arrived, plan.trajectories[static_cast<std::size_t>(f)].end_time());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      if (past_deadline()) {
+        pass.out_of_time = true;
+        return pass;
+      }
+      const int i = order[k];
+      PairwiseChecker checker(sc_, detector_, i);
+      for (const int j : placed) checker.add_other(j, plan.trajectories[static_cast<std::size_t>(j)]);
+      if (sequential)
+        for (std::size_t later = k + 1; later < order.size(); ++later) {
+          const UavSpec& u = uav_at(sc_, order[later]);
+          checker.add_other(order[later], parked_at(u.waypoints.front(), u.start_time, far_));
+        }
+      std::optional<Trajectory4D> chosen = place(i, checker, plan, placed, all_arrived, pass);
+      if (pass.out_of_time) return pass;
+      if (!chosen) {
+        pass.failed = i;
+        pass.blocker = checker.last_blocker();
+        return pass;
+      }
+      all_arrived = std::max(all_arrived, chosen->end_time());
+      plan.trajectories[static_cast<std::size_t>(i)] = std::move(*chosen);
+      placed.push_back(i);
+    }
+    pass.plan = std::move(plan);
+    return pass;
+  }
+
+  // The cheapest clear candidate of UAV i: the nominal trajectory, then the
+  // on-time ones, then the late ones.
+  std::optional<Trajectory4D> place(int i, PairwiseChecker& checker, const Solution& plan,
+                                    const std::vector<int>& placed, double all_arrived, Pass& pass) const {
+    const Trajectory4D& nominal = nominal_.trajectories[static_cast<std::size_t>(i)];
+    if (checker.clear(nominal)) return nominal;
+    const std::optional<std::pair<double, double>> conflict = conflict_arc(sc_, detector_, plan, placed, i, nominal);
+    {
+      Candidates on_time(sc_, i);
+      on_time_candidates(sc_, i, paths_of(sc_, i, o_, conflict, o_.levels, o_.offsets), o_, on_time);
+      if (std::optional<Trajectory4D> t = first_clear(on_time.sorted(), checker, pass)) return t;
+    }
+    if (pass.out_of_time) return std::nullopt;
+    Candidates late(sc_, i);
+    late_candidates(sc_, i, paths_of(sc_, i, o_, conflict, std::min(o_.levels, 3), std::min(o_.offsets, 2)), o_,
+                    all_arrived, late);
+    return first_clear(late.sorted(), checker, pass);
+  }
+
+  std::optional<Trajectory4D> first_clear(std::vector<Candidate> candidates, PairwiseChecker& checker,
+                                          Pass& pass) const {
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (k % kClockEvery == kClockEvery - 1 && past_deadline()) {
+        pass.out_of_time = true;
+        return std::nullopt;
+      }
+      if (checker.clear(candidates[k].trajectory)) return std::move(candidates[k].trajectory);
+    }
+    return std::nullopt;
+  }
+
+  SeedResult finish(Solution plan, int pass, bool sequential) const {
+    int changed = 0;
+    int late = 0;
+    double latest = 0.0;
+    for (int i = 0; i < sc_.size(); ++i) {
+      const Trajectory4D& t = plan.trajectories[static_cast<std::size_t>(i)];
+      const Trajectory4D& n = nominal_.trajectories[static_cast<std::size_t>(i)];
+      if (t.points().size() != n.points().size() || t.end_time() != n.end_time() || t.length() != n.length()) ++changed;
+      const double lateness = t.end_time() - uav_at(sc_, i).eta;
+      if (lateness > kOnTimeTolerance) {
+        ++late;
+        latest = std::max(latest, lateness);
+      }
+    }
+    std::ostringstream note;
+    note << "pass " << pass + 1 << (sequential ? " (sequential)" : "") << "; " << changed << " UAV(s) re-planned, "
+         << late << " late";
+    if (late > 0) note << " (latest " << latest << " s after its eta)";
+    return finish_seed(kName, sc_, detector_, std::move(plan), note.str());
+  }
+
+  const Scenario& sc_;
+  const Detector& detector_;
+  const PriorityOptions& o_;
+  const Solution nominal_;
+  std::vector<int> fixed_;
+  double far_ = 1.0;  // after every plan this seeder can make: the end of a parked start
+};
+
+}  // namespace
+
+PriorityPlannerSeeder::PriorityPlannerSeeder(PriorityOptions options) : options_(options) {}
+
+SeedResult PriorityPlannerSeeder::seed(const Scenario& scenario, const Detector& detector) const {
+  return Planner(scenario, detector, options_).run();
+}
+
+}  // namespace deconflict

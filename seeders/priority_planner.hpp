@@ -1,0 +1,67 @@
+// The prioritized space-time planner: the seed for dense traffic, where the
+// greedy seeders box themselves in. The UAVs in conflict are placed one by
+// one in a priority order; each is planned against every UAV placed before
+// it, and every UAV not in conflict, as moving obstacles flying their fixed
+// trajectories (hovering at their starts and goals as the scenario's
+// presence rule says, which the detector takes care of), and takes the
+// cheapest candidate (cost of SPEC §1: length, speed changes, lateness) that
+// the detector finds clear of them all.
+//
+// Candidates are built from paths and timings. Paths keep every route
+// waypoint: the route itself, cruise levels (climb before the UAV's first
+// conflict on a leg, cruise at a height offset, descend after the last;
+// also over the whole leg, and straight up at the start and down at the
+// goal), and lateral offsets built the same way sideways (the last is the
+// sideways exit). Timings: on time at constant speed; later departure flown
+// faster; earlier arrival with a hover at the goal; two speeds (a change at
+// a quarter, half or three quarters of the path). Every candidate keeps its
+// speed bounds and the workspace. Only when no on-time candidate is clear
+// are late ones tried: departures delayed on a grid that reaches past the
+// arrival of every UAV placed so far (waiting, then the sequential turn),
+// over the route and the first levels and offsets.
+//
+// Orders: least time to spare first (slack = D − L/speed_max, ties by
+// index). A UAV that finds no clear candidate goes first in the next pass
+// (the others' plans are made again around it). When max_orders passes
+// fail, the sequential passes begin: each UAV is then also kept clear of
+// the UAVs still to be placed, parked at their starts, so the plan never
+// boxes in a later one; this finds the strictly sequential plan (each flies
+// while the others hover at their starts or goals, leaving sideways or
+// upwards when its route passes a parked UAV) of any order its rotations
+// reach. What still fails is named in the note: the UAV, the one that
+// blocked its last candidate, the passes tried. A deadline ends the search
+// with a note saying so.
+#pragma once
+
+#include "seeders/seeder.hpp"
+
+#include <chrono>
+#include <optional>
+
+namespace deconflict {
+
+struct PriorityOptions {
+  int max_orders = 6;        // free passes before the sequential ones (as many again)
+  double level_step = 0.5;   // cruise levels in multiples of this fraction of the UAV's envelope height
+  int levels = 6;            // cruise levels tried above and below
+  double offset_step = 0.5;  // lateral offsets in multiples of this fraction of the envelope's width
+  int offsets = 4;           // lateral offsets tried on each side
+  int delays = 4;            // on-time departure delays (and early arrivals), evenly spread over the slack
+  int late_steps = 24;       // late departures tried, evenly spread up to after every placed UAV has arrived
+  // Give up (no plan, a note) at this instant; none: no limit.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+};
+
+class PriorityPlannerSeeder : public Seeder {
+ public:
+  explicit PriorityPlannerSeeder(PriorityOptions options = {});
+
+  std::string name() const override { return "priority"; }
+  SeedResult seed(const Scenario& scenario, const Detector& detector) const override;
+  const PriorityOptions& options() const { return options_; }
+
+ private:
+  PriorityOptions options_;
+};
+
+}  // namespace deconflict
