@@ -22,6 +22,11 @@ constexpr double kBoundSlack = 1e-12;
 constexpr double kTiny = 1e-9;
 // Candidates tested between two looks at the clock.
 constexpr int kClockEvery = 32;
+// Displacing placed UAVs: the candidates considered, the most UAVs one may
+// displace, and how often one UAV may be displaced in a pass.
+constexpr std::size_t kBumpCandidates = 48;
+constexpr std::size_t kMaxVictims = 3;
+constexpr int kMaxBumps = 3;
 
 const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
 
@@ -159,6 +164,13 @@ double own_cost(const Scenario& scenario, int i, const Trajectory4D& traj) {
   const UavSpec& uav = uav_at(scenario, i);
   return trajectory_length(traj) + scenario.cost.k * speed_change_squared(uav, traj) +
          scenario.cost.eta_weight * std::abs(traj.end_time() - uav.eta);
+}
+
+bool same_points(const Trajectory4D& a, const Trajectory4D& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (a.points()[k].t != b.points()[k].t || a.points()[k].p != b.points()[k].p) return false;
+  return true;
 }
 
 struct Candidate {
@@ -302,6 +314,51 @@ std::vector<int> slack_order(const Scenario& scenario, std::vector<int> uavs) {
   return uavs;
 }
 
+// Whether UAV a standing at pa and UAV b standing at pb overlap (some box
+// of one strictly overlaps some box of the other on every axis).
+bool standing_overlap(const UavSpec& a, const Vec3& pa, const UavSpec& b, const Vec3& pb) {
+  for (const Box& x : a.envelope.boxes())
+    for (const Box& y : b.envelope.boxes()) {
+      const Vec3 d = (pa + x.center) - (pb + y.center);
+      const Vec3 h = x.half_size + y.half_size;
+      if (std::abs(d.x()) < h.x() && std::abs(d.y()) < h.y() && std::abs(d.z()) < h.z()) return true;
+    }
+  return false;
+}
+
+// `order` (a priority order) made to respect what taking turns needs: a
+// UAV whose goal overlaps another's start flies after that one has left.
+// Kahn's algorithm, taking the earliest UAV of `order` that is free; on a
+// cycle, the earliest one left.
+std::vector<int> turn_order(const Scenario& scenario, const std::vector<int>& order) {
+  const std::size_t m = order.size();
+  std::vector<std::vector<std::size_t>> after(m);  // after[k]: those that must wait for k
+  std::vector<int> waiting_for(m, 0);
+  for (std::size_t a = 0; a < m; ++a)
+    for (std::size_t b = 0; b < m; ++b) {
+      if (a == b) continue;
+      const UavSpec& ua = uav_at(scenario, order[a]);
+      const UavSpec& ub = uav_at(scenario, order[b]);
+      if (standing_overlap(ua, ua.waypoints.back(), ub, ub.waypoints.front())) {  // a lands where b starts
+        after[b].push_back(a);
+        ++waiting_for[a];
+      }
+    }
+  std::vector<char> done(m, 0);
+  std::vector<int> out;
+  for (std::size_t step = 0; step < m; ++step) {
+    std::size_t next = m;
+    for (std::size_t k = 0; k < m && next == m; ++k)
+      if (!done[k] && waiting_for[k] == 0) next = k;
+    for (std::size_t k = 0; k < m && next == m; ++k)
+      if (!done[k]) next = k;
+    done[next] = 1;
+    out.push_back(order[next]);
+    for (const std::size_t w : after[next]) --waiting_for[w];
+  }
+  return out;
+}
+
 struct Pass {
   std::optional<Solution> plan;
   int failed = -1;   // the UAV that found no clear candidate
@@ -323,15 +380,15 @@ class Planner {
     for (const UavSpec& u : sc_.uavs) far_ = std::max(far_, u.eta);
     for (const int i : variables) far_ += 2.0 * uav_at(sc_, i).duration();
 
-    const std::vector<int> first_order = slack_order(sc_, variables);
+    std::vector<int> first_order = slack_order(sc_, variables);
     std::vector<int> order = first_order;
     std::string why;
     const int passes = 2 * std::max(o_.max_orders, 1);
     for (int pass = 0; pass < passes; ++pass) {
       const bool sequential = pass >= passes / 2;
-      if (pass == passes / 2) order = first_order;
+      if (pass == passes / 2) order = turn_order(sc_, first_order);
       const Pass result = run_pass(order, sequential);
-      if (result.plan) return finish(*result.plan, pass, sequential);
+      if (result.plan) return finish(improved(*result.plan, order), pass, sequential);
       if (result.out_of_time) {
         std::ostringstream note;
         note << "the time budget ran out in pass " << pass + 1 << (why.empty() ? "" : " (" + why + ")");
@@ -341,41 +398,86 @@ class Planner {
       failure << uav_at(sc_, result.failed).id << " finds no clear candidate"
               << (result.blocker >= 0 ? ", the last blocked by " + uav_at(sc_, result.blocker).id : "");
       if (why.empty() || sequential) why = failure.str();
-      const auto failed = std::find(order.begin(), order.end(), result.failed);
-      if (failed == order.begin()) {
+      if (!reorder(order, first_order, result, sequential)) {
         if (sequential) break;
         pass = passes / 2 - 1;  // no free order left to try: the sequential passes
-        continue;
       }
-      std::rotate(order.begin(), failed, failed + 1);
     }
     return seed_failure(kName, why + " in every order tried, free and sequential");
   }
 
  private:
+  // The order of the next pass after `failed`: a UAV not in conflict that
+  // blocked it becomes a variable, placed first (it was boxing the other
+  // in); in a sequential pass, a later UAV whose parked start blocked it
+  // goes just before it; otherwise the UAV that failed goes first. False
+  // when nothing changes (it failed while first).
+  bool reorder(std::vector<int>& order, std::vector<int>& first_order, const Pass& failed, bool sequential) {
+    const int b = failed.blocker;
+    const auto fixed_at = std::find(fixed_.begin(), fixed_.end(), b);
+    if (b >= 0 && fixed_at != fixed_.end()) {
+      fixed_.erase(fixed_at);
+      order.insert(order.begin(), b);
+      first_order.insert(first_order.begin(), b);
+      return true;
+    }
+    const auto f = std::find(order.begin(), order.end(), failed.failed);
+    const auto at_b = std::find(order.begin(), order.end(), b);
+    if (sequential && at_b != order.end() && at_b > f) {
+      std::rotate(f, at_b, at_b + 1);
+      return true;
+    }
+    if (f == order.begin()) return false;
+    std::rotate(order.begin(), f, f + 1);
+    return true;
+  }
+
   bool past_deadline() const { return o_.deadline && Clock::now() >= *o_.deadline; }
 
   Pass run_pass(const std::vector<int>& order, bool sequential) const {
     Pass pass;
     Solution plan = nominal_;
     std::vector<int> placed = fixed_;
+    std::vector<int> queue = order;
+    std::vector<int> bumped(static_cast<std::size_t>(sc_.size()), 0);
+    int bumps_left = 4 * static_cast<int>(order.size());
     double all_arrived = -kInfinity;
     for (const int f : fixed_) all_arrived = std::max(all_arrived, plan.trajectories[static_cast<std::size_t>(f)].end_time());
-    for (std::size_t k = 0; k < order.size(); ++k) {
+    for (std::size_t k = 0; k < queue.size(); ++k) {
       if (past_deadline()) {
         pass.out_of_time = true;
         return pass;
       }
-      const int i = order[k];
+      const int i = queue[k];
       PairwiseChecker checker(sc_, detector_, i);
       for (const int j : placed) checker.add_other(j, plan.trajectories[static_cast<std::size_t>(j)]);
       if (sequential)
-        for (std::size_t later = k + 1; later < order.size(); ++later) {
-          const UavSpec& u = uav_at(sc_, order[later]);
-          checker.add_other(order[later], parked_at(u.waypoints.front(), u.start_time, far_));
+        for (std::size_t later = k + 1; later < queue.size(); ++later) {
+          const UavSpec& u = uav_at(sc_, queue[later]);
+          checker.add_other(queue[later], parked_at(u.waypoints.front(), u.start_time, far_));
         }
-      std::optional<Trajectory4D> chosen = place(i, checker, plan, placed, all_arrived, pass);
+      const Trajectory4D& nominal = nominal_.trajectories[static_cast<std::size_t>(i)];
+      if (checker.clear(nominal)) {
+        all_arrived = std::max(all_arrived, nominal.end_time());
+        plan.trajectories[static_cast<std::size_t>(i)] = nominal;
+        placed.push_back(i);
+        continue;
+      }
+      const std::optional<std::pair<double, double>> conflict = conflict_arc(sc_, detector_, plan, placed, i, nominal);
+      std::optional<Trajectory4D> chosen = place(i, checker, conflict, all_arrived, pass);
       if (pass.out_of_time) return pass;
+      if (!chosen && !sequential && bumps_left > 0) {
+        // Placed anyway where it displaces the fewest UAVs placed before it
+        // (each at most kMaxBumps times); they are planned again later.
+        std::vector<int> victims;
+        chosen = bumping(i, checker, conflict, all_arrived, bumped, victims);
+        for (const int v : victims) {
+          placed.erase(std::find(placed.begin(), placed.end(), v));
+          ++bumped[static_cast<std::size_t>(v)];
+          --bumps_left;
+          queue.push_back(v);
+        }
+      }
       if (!chosen) {
         pass.failed = i;
         pass.blocker = checker.last_blocker();
@@ -389,23 +491,58 @@ class Planner {
     return pass;
   }
 
+  std::vector<Candidate> on_time_list(int i, const std::optional<std::pair<double, double>>& conflict) const {
+    Candidates list(sc_, i);
+    on_time_candidates(sc_, i, paths_of(sc_, i, o_, conflict, o_.levels, o_.offsets), o_, list);
+    return list.sorted();
+  }
+
+  std::vector<Candidate> late_list(int i, const std::optional<std::pair<double, double>>& conflict,
+                                   double all_arrived) const {
+    Candidates list(sc_, i);
+    late_candidates(sc_, i, paths_of(sc_, i, o_, conflict, std::min(o_.levels, 3), std::min(o_.offsets, 2)), o_,
+                    all_arrived, list);
+    return list.sorted();
+  }
+
   // The cheapest clear candidate of UAV i: the nominal trajectory, then the
   // on-time ones, then the late ones.
-  std::optional<Trajectory4D> place(int i, PairwiseChecker& checker, const Solution& plan,
-                                    const std::vector<int>& placed, double all_arrived, Pass& pass) const {
+  std::optional<Trajectory4D> place(int i, PairwiseChecker& checker,
+                                    const std::optional<std::pair<double, double>>& conflict, double all_arrived,
+                                    Pass& pass) const {
     const Trajectory4D& nominal = nominal_.trajectories[static_cast<std::size_t>(i)];
     if (checker.clear(nominal)) return nominal;
-    const std::optional<std::pair<double, double>> conflict = conflict_arc(sc_, detector_, plan, placed, i, nominal);
-    {
-      Candidates on_time(sc_, i);
-      on_time_candidates(sc_, i, paths_of(sc_, i, o_, conflict, o_.levels, o_.offsets), o_, on_time);
-      if (std::optional<Trajectory4D> t = first_clear(on_time.sorted(), checker, pass)) return t;
-    }
+    if (std::optional<Trajectory4D> t = first_clear(on_time_list(i, conflict), checker, pass)) return t;
     if (pass.out_of_time) return std::nullopt;
-    Candidates late(sc_, i);
-    late_candidates(sc_, i, paths_of(sc_, i, o_, conflict, std::min(o_.levels, 3), std::min(o_.offsets, 2)), o_,
-                    all_arrived, late);
-    return first_clear(late.sorted(), checker, pass);
+    return first_clear(late_list(i, conflict, all_arrived), checker, pass);
+  }
+
+  // Among the cheapest on-time candidates, then the cheapest late ones, the
+  // one that conflicts with the fewest others, all of them variables that
+  // may still be displaced (fewest first, then cheapest); those in `victims`.
+  std::optional<Trajectory4D> bumping(int i, PairwiseChecker& checker,
+                                      const std::optional<std::pair<double, double>>& conflict, double all_arrived,
+                                      const std::vector<int>& bumped, std::vector<int>& victims) const {
+    std::optional<Trajectory4D> best;
+    std::size_t fewest = kMaxVictims + 1;
+    for (std::vector<Candidate> list : {on_time_list(i, conflict), late_list(i, conflict, all_arrived)}) {
+      const std::size_t tried = std::min(list.size(), kBumpCandidates);
+      for (std::size_t k = 0; k < tried && fewest > 1; ++k) {
+        std::vector<int> met = checker.blockers(list[k].trajectory, fewest - 1);
+        if (met.size() >= fewest) continue;
+        const bool movable = std::all_of(met.begin(), met.end(), [&](int j) {
+          return std::find(fixed_.begin(), fixed_.end(), j) == fixed_.end() &&
+                 bumped[static_cast<std::size_t>(j)] < kMaxBumps;
+        });
+        if (!movable) continue;
+        fewest = met.size();
+        victims = std::move(met);
+        best = std::move(list[k].trajectory);
+      }
+      if (best) break;
+    }
+    if (!best) victims.clear();
+    return best;
   }
 
   std::optional<Trajectory4D> first_clear(std::vector<Candidate> candidates, PairwiseChecker& checker,
@@ -420,6 +557,71 @@ class Planner {
     return std::nullopt;
   }
 
+  // The variables' share of J.
+  double plan_cost(const Solution& plan, const std::vector<int>& variables) const {
+    double total = 0.0;
+    for (const int i : variables) total += own_cost(sc_, i, plan.trajectories[static_cast<std::size_t>(i)]);
+    return total;
+  }
+
+  std::vector<int> late_in(const Solution& plan, const std::vector<int>& order) const {
+    std::vector<int> late;
+    for (const int i : order)
+      if (plan.trajectories[static_cast<std::size_t>(i)].end_time() - uav_at(sc_, i).eta > kOnTimeTolerance)
+        late.push_back(i);
+    return late;
+  }
+
+  // A complete plan with late UAVs made better, as far as the deadline
+  // allows: free passes with the late UAVs first (kept when cheaper), then
+  // each late UAV, and then each re-planned one, planned again against all
+  // the others as they are (kept when cheaper: the trajectory it has is
+  // clear of them, so a plan is never lost).
+  Solution improved(Solution best, std::vector<int> order) const {
+    double best_cost = plan_cost(best, order);
+    for (int round = 0; round < o_.max_orders && !past_deadline(); ++round) {
+      const std::vector<int> late = late_in(best, order);
+      if (late.empty()) break;
+      std::stable_partition(order.begin(), order.end(),
+                            [&](int i) { return std::find(late.begin(), late.end(), i) != late.end(); });
+      const Pass result = run_pass(order, false);
+      if (!result.plan) break;
+      const double cost = plan_cost(*result.plan, order);
+      if (cost >= best_cost) break;
+      best = *result.plan;
+      best_cost = cost;
+    }
+    std::vector<int> again = late_in(best, order);
+    for (const int i : order)
+      if (std::find(again.begin(), again.end(), i) == again.end() &&
+          !same_points(best.trajectories[static_cast<std::size_t>(i)], nominal_.trajectories[static_cast<std::size_t>(i)]))
+        again.push_back(i);
+    for (const int i : again) {
+      if (past_deadline()) break;
+      replan_alone(best, i);
+    }
+    return best;
+  }
+
+  // UAV i planned again against every other UAV's trajectory in plan.
+  void replan_alone(Solution& plan, int i) const {
+    const auto ui = static_cast<std::size_t>(i);
+    PairwiseChecker checker(sc_, detector_, i);
+    std::vector<int> others;
+    for (int j = 0; j < sc_.size(); ++j)
+      if (j != i) {
+        others.push_back(j);
+        checker.add_other(j, plan.trajectories[static_cast<std::size_t>(j)]);
+      }
+    double all_arrived = -kInfinity;
+    for (const int j : others) all_arrived = std::max(all_arrived, plan.trajectories[static_cast<std::size_t>(j)].end_time());
+    Pass pass;
+    const std::optional<std::pair<double, double>> conflict =
+        conflict_arc(sc_, detector_, plan, others, i, nominal_.trajectories[ui]);
+    std::optional<Trajectory4D> t = place(i, checker, conflict, all_arrived, pass);
+    if (t && own_cost(sc_, i, *t) < own_cost(sc_, i, plan.trajectories[ui])) plan.trajectories[ui] = std::move(*t);
+  }
+
   SeedResult finish(Solution plan, int pass, bool sequential) const {
     int changed = 0;
     int late = 0;
@@ -427,7 +629,7 @@ class Planner {
     for (int i = 0; i < sc_.size(); ++i) {
       const Trajectory4D& t = plan.trajectories[static_cast<std::size_t>(i)];
       const Trajectory4D& n = nominal_.trajectories[static_cast<std::size_t>(i)];
-      if (t.points().size() != n.points().size() || t.end_time() != n.end_time() || t.length() != n.length()) ++changed;
+      if (!same_points(t, n)) ++changed;
       const double lateness = t.end_time() - uav_at(sc_, i).eta;
       if (lateness > kOnTimeTolerance) {
         ++late;

@@ -41,7 +41,7 @@
 namespace deconflict {
 
 struct PriorityOptions {
-  int max_orders = 6;        // free passes before the sequential ones (as many again)
+  int max_orders = 16;       // free passes before the sequential ones (as many again)
   double level_step = 0.5;   // cruise levels in multiples of this fraction of the UAV's envelope height
   int levels = 6;            // cruise levels tried above and below
   double offset_step = 0.5;  // lateral offsets in multiples of this fraction of the envelope's width

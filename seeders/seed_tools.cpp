@@ -120,6 +120,17 @@ bool PairwiseChecker::clear(const Trajectory4D& candidate) {
   return true;
 }
 
+std::vector<int> PairwiseChecker::blockers(const Trajectory4D& candidate, std::size_t limit) {
+  std::vector<int> found;
+  for (Pair& pair : pairs_) {
+    pair.solution.trajectories[1] = candidate;
+    if (!detector_->any_conflict(pair.scenario, pair.solution)) continue;
+    found.push_back(pair.other);
+    if (found.size() > limit) break;
+  }
+  return found;
+}
+
 SeedResult finish_seed(const std::string& seeder, const Scenario& scenario, const Detector& detector, Solution plan,
                        const std::string& note) {
   const Violations v = kinematic_violations(scenario, plan);

@@ -86,6 +86,9 @@ class PairwiseChecker {
   bool clear(const Trajectory4D& candidate);
   // Scenario index of the other that blocked the last rejected candidate (-1 if none).
   int last_blocker() const { return last_blocker_; }
+  // Scenario indices of the others the candidate conflicts with, in the
+  // order they are held; stops after more than `limit` are found.
+  std::vector<int> blockers(const Trajectory4D& candidate, std::size_t limit);
 
  private:
   struct Pair {
