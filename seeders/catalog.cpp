@@ -127,7 +127,8 @@ std::vector<ComponentInfo> seeder_catalog() {
        two_velocity_params()},
       {"vertical",
        "greedy, earliest conflict first: each UAV keeps its path's ground track and its timing and crosses its "
-       "conflicts higher or lower (one waypoint per conflict leg), on time; a waypoint-speed vector",
+       "conflicts higher or lower (one waypoint per conflict leg, a waypoint-speed vector; else a cruise level over the "
+       "leg's conflicts), on time",
        vertical_params()},
       {"roundabout",
        "UAVs whose conflicts cluster circle the point counter-clockwise on a slotted ring, on time where speeds "

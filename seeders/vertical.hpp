@@ -8,6 +8,15 @@
 // vector (M = 1, every conflict's leg): optimizers that need a vector to
 // start from get one.
 //
+// Where no peak clears a UAV (a leg crosses a whole flow: the peak is back
+// at the route's height before the flow is passed), it takes a cruise
+// level: on each conflict leg it climbs so as to reach the offset when the
+// leg's first nominal conflict begins, cruises along the ground track, and
+// is back at the route's height once the last is over, every point at its
+// nominal time (so still on time; the plan is then no longer an M = 1
+// vector). Peaks are tried first at every offset, so wherever a peak works
+// the seed is the same as without cruise levels.
+//
 // The UAVs are fixed one at a time, earliest nominal conflict first (ties by
 // index), each taking the smallest offset (0, +s, −s, +2s, …, s = level_step
 // × the tallest envelope) that keeps the waypoint inside the workspace, the

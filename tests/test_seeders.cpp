@@ -464,6 +464,21 @@ TEST(Vertical, SaysWhyWhenTheWorkspaceHasNoRoomAboveOrBelow) {
   EXPECT_NE(r.note.find("no height offset"), std::string::npos) << r.note;
 }
 
+TEST(Vertical, CrossingFlowsTakeCruiseLevelsOnTimeNearTheBound) {
+  // 50 west->east and 50 south->north UAVs in trains: each leg crosses a
+  // whole flow, so a single peak is back at the flow's height before the
+  // flow is passed; a cruise level clears it.
+  FamilyOptions o = family_options("grid", {{"uavs", 100}, {"size", 48.5}});
+  const Scenario s = generate_scenario("grid", o, 0);
+  const SeedResult r = checked_seed(VerticalSeeder(), s);
+  ASSERT_TRUE(r.solution) << r.note;
+  EXPECT_TRUE(on_time(s, *r.solution));
+  EXPECT_NE(r.note.find("on a cruise level"), std::string::npos) << r.note;
+  double bound = 0.0;
+  for (const UavSpec& u : s.uavs) bound += u.route_length();
+  EXPECT_LE(cost_of(s, *r.solution), 1.01 * bound);
+}
+
 TEST(Vertical, LevelStepIsUsed) {
   // A finer step finds a smaller sufficient offset; the note says which.
   const Scenario s = routes_two();
