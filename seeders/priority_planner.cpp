@@ -146,7 +146,7 @@ std::optional<Trajectory4D> timed(const UavSpec& uav, const Path& path, const st
     b.fly_to_at(path[k], t);
   }
   b.hover_until(end);
-  if (b.build().size() == 1) b.hover_until(uav.eta);  // a route of one place
+  if (b.size() == 1) b.hover_until(uav.eta);  // a route of one place
   Trajectory4D traj = b.build();
   const std::vector<Point4D>& p = traj.points();
   for (std::size_t j = 0; j + 1 < p.size(); ++j) {
@@ -188,8 +188,13 @@ class Candidates {
   }
   // Cheapest first; equal costs keep the order they were made in.
   std::vector<Candidate> sorted() {
-    std::stable_sort(list_.begin(), list_.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
-    return std::move(list_);
+    std::vector<std::size_t> rank(list_.size());
+    std::iota(rank.begin(), rank.end(), std::size_t{0});
+    std::stable_sort(rank.begin(), rank.end(), [&](std::size_t a, std::size_t b) { return list_[a].cost < list_[b].cost; });
+    std::vector<Candidate> out;
+    out.reserve(list_.size());
+    for (const std::size_t k : rank) out.push_back(std::move(list_[k]));
+    return out;
   }
 
  private:
@@ -522,10 +527,13 @@ class Planner {
   // may still be displaced (fewest first, then cheapest); those in `victims`.
   std::optional<Trajectory4D> bumping(int i, PairwiseChecker& checker,
                                       const std::optional<std::pair<double, double>>& conflict, double all_arrived,
-                                      const std::vector<int>& bumped, std::vector<int>& victims) const {
+                                      const std::vector<int>& bumped, std::vector<int>& victims,
+                                      bool on_time_only = false) const {
     std::optional<Trajectory4D> best;
     std::size_t fewest = kMaxVictims + 1;
-    for (std::vector<Candidate> list : {on_time_list(i, conflict), late_list(i, conflict, all_arrived)}) {
+    std::vector<std::vector<Candidate>> lists{on_time_list(i, conflict)};
+    if (!on_time_only) lists.push_back(late_list(i, conflict, all_arrived));
+    for (std::vector<Candidate>& list : lists) {
       const std::size_t tried = std::min(list.size(), kBumpCandidates);
       for (std::size_t k = 0; k < tried && fewest > 1; ++k) {
         std::vector<int> met = checker.blockers(list[k].trajectory, fewest - 1);
@@ -574,9 +582,9 @@ class Planner {
 
   // A complete plan with late UAVs made better, as far as the deadline
   // allows: free passes with the late UAVs first (kept when cheaper), then
-  // each late UAV, and then each re-planned one, planned again against all
-  // the others as they are (kept when cheaper: the trajectory it has is
-  // clear of them, so a plan is never lost).
+  // each late UAV planned again against all the others as they are (kept
+  // when cheaper: the trajectory it has is clear of them, so a plan is
+  // never lost), then on time where it displaces a few others.
   Solution improved(Solution best, std::vector<int> order) const {
     double best_cost = plan_cost(best, order);
     for (int round = 0; round < o_.max_orders && !past_deadline(); ++round) {
@@ -591,16 +599,60 @@ class Planner {
       best = *result.plan;
       best_cost = cost;
     }
-    std::vector<int> again = late_in(best, order);
-    for (const int i : order)
-      if (std::find(again.begin(), again.end(), i) == again.end() &&
-          !same_points(best.trajectories[static_cast<std::size_t>(i)], nominal_.trajectories[static_cast<std::size_t>(i)]))
-        again.push_back(i);
-    for (const int i : again) {
+    for (const int i : late_in(best, order)) {
       if (past_deadline()) break;
       replan_alone(best, i);
     }
+    for (const int i : late_in(best, order)) {
+      if (past_deadline()) break;
+      repair_late(best, i);
+    }
     return best;
+  }
+
+  // A checker for UAV i against every other UAV of plan (their indices in `others`).
+  PairwiseChecker checker_against_all(const Solution& plan, int i, std::vector<int>& others) const {
+    PairwiseChecker checker(sc_, detector_, i);
+    for (int j = 0; j < sc_.size(); ++j)
+      if (j != i) {
+        others.push_back(j);
+        checker.add_other(j, plan.trajectories[static_cast<std::size_t>(j)]);
+      }
+    return checker;
+  }
+
+  // Late UAV i on time where it displaces a few others, which are planned
+  // again around it; kept when the UAVs involved cost less in all.
+  void repair_late(Solution& plan, int i) const {
+    const auto ui = static_cast<std::size_t>(i);
+    std::vector<int> others;
+    PairwiseChecker checker = checker_against_all(plan, i, others);
+    const std::optional<std::pair<double, double>> conflict =
+        conflict_arc(sc_, detector_, plan, others, i, nominal_.trajectories[ui]);
+    std::vector<int> victims;
+    const std::vector<int> none(static_cast<std::size_t>(sc_.size()), 0);
+    std::optional<Trajectory4D> on_time = bumping(i, checker, conflict, -kInfinity, none, victims, true);
+    if (!on_time || victims.empty()) return;
+    Solution trial = plan;
+    trial.trajectories[ui] = std::move(*on_time);
+    double before = own_cost(sc_, i, plan.trajectories[ui]);
+    double after = own_cost(sc_, i, trial.trajectories[ui]);
+    for (const int v : victims) {
+      const auto uv = static_cast<std::size_t>(v);
+      before += own_cost(sc_, v, plan.trajectories[uv]);
+      std::vector<int> around;
+      PairwiseChecker vc = checker_against_all(trial, v, around);
+      double all_arrived = -kInfinity;
+      for (const int j : around) all_arrived = std::max(all_arrived, trial.trajectories[static_cast<std::size_t>(j)].end_time());
+      Pass pass;
+      const std::optional<std::pair<double, double>> vconflict =
+          conflict_arc(sc_, detector_, trial, around, v, nominal_.trajectories[uv]);
+      std::optional<Trajectory4D> t = place(v, vc, vconflict, all_arrived, pass);
+      if (!t) return;
+      after += own_cost(sc_, v, *t);
+      trial.trajectories[uv] = std::move(*t);
+    }
+    if (after < before) plan = std::move(trial);
   }
 
   // UAV i planned again against every other UAV's trajectory in plan.

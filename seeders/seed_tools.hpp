@@ -50,6 +50,7 @@ class TrajectoryBuilder {
   void fly_to_at(const Vec3& p, double t);
 
   double time() const { return points_.back().t; }
+  std::size_t size() const { return points_.size(); }
   const Vec3& position() const { return points_.back().p; }
   Trajectory4D build() const { return Trajectory4D(points_); }
 

@@ -1,5 +1,6 @@
 #include "solver/solve.hpp"
 
+#include "core/cost.hpp"
 #include "core/error.hpp"
 #include "detectors/catalog.hpp"
 #include "detectors/exact.hpp"
@@ -39,15 +40,18 @@ std::vector<int> changed_uavs(const Solution& plan, const Solution& nominal) {
 }
 
 // The seeders `auto` tries, fastest first so that the first feasible plan
-// comes early: every success becomes a seed (and a special particle). From
-// kPriorityFirstUavs UAVs on the prioritized planner goes first: there the
-// greedy seeders box themselves in and one-at-a-time's turns are long, and
-// the planner's plan is the one that fits; below, it comes last, after the
-// seeders the paper's small cases were tuned with.
+// comes early: every success becomes a seed (and a special particle).
+// Below kPriorityFirstUavs UAVs (the paper's cases) the prioritized planner
+// comes last and runs only when no seed so far is on time, so wherever the
+// others give an on-time seed the seeds are theirs alone. From
+// kPriorityFirstUavs on it goes first, then vertical (cruise levels for
+// crossing flows); the greedy passes and turns after them cost much on
+// hundreds of UAVs (and fail where the planner is needed), so they run only
+// while no seed is on time.
 const std::vector<std::string> kAutoOrder = {"identity", "one-at-a-time", "vertical", "roundabout",
                                               "two-velocity", "priority"};
-const std::vector<std::string> kAutoOrderDense = {"identity", "priority", "one-at-a-time", "vertical", "roundabout",
-                                                   "two-velocity"};
+const std::vector<std::string> kAutoOrderDense = {"identity", "priority", "vertical", "roundabout", "two-velocity",
+                                                   "one-at-a-time"};
 constexpr int kPriorityFirstUavs = 13;
 
 // Only the parameters of `auto` that this candidate knows.
@@ -72,10 +76,17 @@ std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const
     deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                         std::chrono::duration<double>(*o.budget.time_s));
   std::vector<Seed> seeds;
+  const bool dense = sc.size() >= kPriorityFirstUavs;
+  bool have_on_time = false;
   for (const std::string& name : names) {
     // Past the time budget, a seed in hand is enough.
     if (automatic && !seeds.empty() && deadline && std::chrono::steady_clock::now() >= *deadline) {
       note += "; " + name + ": not run (time budget spent)";
+      continue;
+    }
+    const bool optional = dense ? name != "identity" && name != "priority" && name != "vertical" : name == "priority";
+    if (automatic && have_on_time && optional) {
+      note += "; " + name + ": not run (an on-time seed is in hand)";
       continue;
     }
     const std::map<std::string, double> given = params_for(o, o.seeder);
@@ -83,7 +94,10 @@ std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const
         name, params_of(seeder_catalog(), "seeder", name, automatic ? known_params(name, given) : given), deadline);
     SeedResult r = seeder->seed(sc, detector);
     note += (note.empty() ? "" : "; ") + (r.solution ? name + ": ok" : r.note);
-    if (r.solution) seeds.push_back(Seed{name, std::move(*r.solution), std::nullopt, seconds_since(t0)});
+    if (r.solution) {
+      have_on_time = have_on_time || on_time(sc, *r.solution);
+      seeds.push_back(Seed{name, std::move(*r.solution), std::nullopt, seconds_since(t0)});
+    }
     // The nominal plan is the cheapest plan there is: nothing else can beat it.
     if (automatic && name == "identity" && !seeds.empty()) break;
   }
