@@ -390,5 +390,54 @@ TEST(Decompose, APartBlockedByAnotherPartsUavIsMergedWithThatPart) {
   EXPECT_EQ(r.summary.components, 1);
 }
 
+SolveOptions priority_only() {
+  SolveOptions o = one_at_a_time_only();
+  o.seeder = "priority";
+  return o;
+}
+
+TEST(Decompose, ThePlannerFitsAPartAmongObstaclesThatMoveWithoutMerging) {
+  // The part {A1, A2} of the case above, where one-at-a-time needs C merged
+  // in: the planner takes C as the moving obstacle it is and fits the pair
+  // around it (C keeps its nominal trajectory).
+  const Scenario sc = with_uavs(blocked_pair(), Vec3(12, 12, 3));
+  const SolveResult r = solve(sc, priority_only());
+  EXPECT_TRUE(r.record.feasible);
+  EXPECT_TRUE(ExactDetector().report(sc, r.record.solution).empty());
+  const nlohmann::json& parts = r.record.extra.at("components");
+  ASSERT_EQ(parts.size(), 1u);
+  EXPECT_EQ(ids_of(parts[0]), (std::vector<std::string>{"A1", "A2"}));
+  EXPECT_TRUE(parts[0].at("accepted").get<bool>());
+  EXPECT_TRUE(same_trajectory(r.record.solution.trajectories[2], nominal_trajectory(sc.uavs[2])));
+}
+
+TEST(Decompose, WithThePlannerPartsWhoseObstaclesAreReplannedStaySeparate) {
+  // Both parts change their UAVs, so each part's obstacles (C for the pair,
+  // A1 and A2 for {C, D}) move differently from what the other part saw:
+  // accepted plans are re-checked against the whole, and none is merged.
+  std::vector<UavSpec> uavs = blocked_pair();
+  uavs.push_back(straight("D", {3, 1.5, 1.5}, {9, 1.5, 1.5}, 4, 10));
+  const Scenario sc = with_uavs(uavs, Vec3(12, 12, 3));
+  const SolveResult r = solve(sc, priority_only());
+  EXPECT_TRUE(r.record.feasible);
+  EXPECT_TRUE(ExactDetector().report(sc, r.record.solution).empty());
+  for (const auto& part : r.record.extra.at("components"))
+    EXPECT_LE(part.at("uavs").size(), 2u) << part.dump();
+  EXPECT_EQ(r.summary.components, 2);
+}
+
+TEST(Decompose, DenseSideToSideTrafficIsConflictFreeFromItsSeeds) {
+  // The paper's family at 50 UAVs on half the density-preserving side,
+  // resolved by parts with the default seeders and no optimizer.
+  const Scenario sc =
+      generate_scenario("random", family_options("random", {{"uavs", 50}, {"size", 15.8}, {"seed", 1}}), 0);
+  SolveOptions o;
+  o.optimizer = "none";
+  const SolveResult r = solve(sc, o);
+  EXPECT_TRUE(r.record.feasible) << r.summary.seed_note;
+  EXPECT_TRUE(ExactDetector().report(sc, r.record.solution).empty());
+  EXPECT_GE(r.summary.components, 1);
+}
+
 }  // namespace
 }  // namespace deconflict
