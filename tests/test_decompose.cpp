@@ -289,10 +289,13 @@ TEST(Decompose, TheSameSeedGivesTheSameSolutionOnOneThreadAndOnTwo) {
 TEST(Decompose, APartLeftLateIsMadeOnTimeUavByUavAndWithWhatBlocksIt) {
   // 40 UAVs on a 40 m square, denser than the size law: three components
   // whose seeds do not fit grow into one part of 25 UAVs, seeded by
-  // one-at-a-time (taking turns, so late); PSO cannot undo that for 25 UAVs
-  // at once, but UAV by UAV (with the UAVs in their way) it can.
+  // one-at-a-time (taking turns, so late; `auto` would give the planner's
+  // on-time seed); PSO cannot undo that for 25 UAVs at once, but UAV by UAV
+  // (with the UAVs in their way) it can.
   const Scenario sc = dense_forty();
-  const SolveResult r = solve(sc, by_parts(30));
+  SolveOptions o = by_parts(30);
+  o.seeder = "one-at-a-time";
+  const SolveResult r = solve(sc, o);
   expect_resolved(sc, r);
   bool late_joint_run = false;
   int singles = 0;
