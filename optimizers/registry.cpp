@@ -4,6 +4,7 @@
 #include "optimizers/ceres_polish.hpp"
 #include "optimizers/chain.hpp"
 #include "optimizers/ga.hpp"
+#include "optimizers/lns.hpp"
 #include "optimizers/nlopt_adapter.hpp"
 #include "optimizers/none.hpp"
 #include "optimizers/pagmo_adapter.hpp"
@@ -33,6 +34,7 @@ const std::vector<OptimizerEntry>& optimizer_registry() {
       ceres_entry(),
       ga_entry(),
       random_search_entry(),
+      lns_entry(),
   }));
   return entries;
 }

@@ -309,6 +309,11 @@ std::optional<std::pair<double, double>> conflict_arc(const Scenario& scenario, 
   return std::make_pair(arc(first), arc(last));
 }
 
+std::vector<int> sorted(std::vector<int> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
 // Least time to spare first, ties by index.
 std::vector<int> slack_order(const Scenario& scenario, std::vector<int> uavs) {
   const auto slack = [&](int i) {
@@ -374,7 +379,17 @@ struct Pass {
 class Planner {
  public:
   Planner(const Scenario& scenario, const Detector& detector, const PriorityOptions& options)
-      : sc_(scenario), detector_(detector), o_(options), nominal_(nominal_plan(scenario)) {}
+      : sc_(scenario), detector_(detector), o_(options), nominal_(nominal_plan(scenario)), base_(nominal_) {}
+
+  // The UAVs of `uavs` planned again in that order against every other UAV
+  // of `plan`, which keep their trajectories.
+  std::optional<Solution> replan(const Solution& plan, const std::vector<int>& uavs) {
+    base_ = plan;
+    fixed_ = fixed_uavs(sc_, sorted(uavs));
+    const Pass result = run_pass(uavs, false);
+    if (!result.plan) return std::nullopt;
+    return improved(*result.plan, uavs);
+  }
 
   SeedResult run() {
     const std::vector<Conflict> conflicts = detector_.report(sc_, nominal_);
@@ -441,7 +456,7 @@ class Planner {
 
   Pass run_pass(const std::vector<int>& order, bool sequential) const {
     Pass pass;
-    Solution plan = nominal_;
+    Solution plan = base_;
     std::vector<int> placed = fixed_;
     std::vector<int> queue = order;
     std::vector<int> bumped(static_cast<std::size_t>(sc_.size()), 0);
@@ -699,6 +714,7 @@ class Planner {
   const Detector& detector_;
   const PriorityOptions& o_;
   const Solution nominal_;
+  Solution base_;  // what the UAVs not being placed fly
   std::vector<int> fixed_;
   double far_ = 1.0;  // after every plan this seeder can make: the end of a parked start
 };
@@ -706,6 +722,11 @@ class Planner {
 }  // namespace
 
 PriorityPlannerSeeder::PriorityPlannerSeeder(PriorityOptions options) : options_(options) {}
+
+std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& detector, const Solution& plan,
+                                    const std::vector<int>& uavs, const PriorityOptions& options) {
+  return Planner(scenario, detector, options).replan(plan, uavs);
+}
 
 SeedResult PriorityPlannerSeeder::seed(const Scenario& scenario, const Detector& detector) const {
   return Planner(scenario, detector, options_).run();

@@ -37,6 +37,7 @@
 
 #include <chrono>
 #include <optional>
+#include <vector>
 
 namespace deconflict {
 
@@ -63,5 +64,14 @@ class PriorityPlannerSeeder : public Seeder {
  private:
   PriorityOptions options_;
 };
+
+// The planner as a repair operator (large-neighbourhood search): the UAVs
+// `uavs` of `plan` placed again, in that order, against every other UAV of
+// plan held fixed on its trajectory, each taking its cheapest clear
+// candidate (displacing others of `uavs` where none is clear), late ones
+// then repaired as in a seed. The new plan, or nothing when one of them
+// finds no place (or the deadline passed).
+std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& detector, const Solution& plan,
+                                    const std::vector<int>& uavs, const PriorityOptions& options = {});
 
 }  // namespace deconflict

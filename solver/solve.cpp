@@ -45,9 +45,9 @@ std::vector<int> changed_uavs(const Solution& plan, const Solution& nominal) {
 // comes last and runs only when no seed so far is on time, so wherever the
 // others give an on-time seed the seeds are theirs alone. From
 // kPriorityFirstUavs on it goes first, then vertical (cruise levels for
-// crossing flows); the greedy passes and turns after them cost much on
-// hundreds of UAVs (and fail where the planner is needed), so they run only
-// while no seed is on time.
+// crossing flows) and roundabout (circles); two-velocity's greedy passes
+// and one-at-a-time's turns cost much on hundreds of UAVs (and fail where
+// the planner is needed), so they run only while no seed is on time.
 const std::vector<std::string> kAutoOrder = {"identity", "one-at-a-time", "vertical", "roundabout",
                                               "two-velocity", "priority"};
 const std::vector<std::string> kAutoOrderDense = {"identity", "priority", "vertical", "roundabout", "two-velocity",
@@ -84,7 +84,7 @@ std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const
       note += "; " + name + ": not run (time budget spent)";
       continue;
     }
-    const bool optional = dense ? name != "identity" && name != "priority" && name != "vertical" : name == "priority";
+    const bool optional = dense ? name == "two-velocity" || name == "one-at-a-time" : name == "priority";
     if (automatic && have_on_time && optional) {
       note += "; " + name + ": not run (an on-time seed is in hand)";
       continue;

@@ -1,0 +1,51 @@
+// Large-neighbourhood search (after MAPF-LNS, Li et al. 2021) over whole
+// trajectories: keep a complete plan, free a small neighbourhood of UAVs,
+// place them again against all the others held fixed, and keep the result
+// when the whole plan costs less. The repair operator is the prioritized
+// planner (seeders/priority_planner.hpp), the neighbourhood freed in a
+// random order. Neighbourhoods, of `size` UAVs among the problem's
+// variables:
+//   random   UAVs drawn uniformly;
+//   worst    one of the three UAVs whose share of J exceeds its route length
+//            most (late, detoured, speed changes), with its nearest UAVs;
+//   spatial  a random UAV with its nearest UAVs.
+// "Nearest" is the closest approach of two trajectories sampled at 16
+// instants of the plan's span. The kind is drawn with probability
+// proportional to a weight that follows its recent success (adaptive
+// choice, as in ALNS). While the incumbent has conflicts, the neighbourhood
+// is drawn from the UAVs in them (repair to conflict-free first); without
+// an incumbent the first repair places every variable from the nominal plan.
+//
+// One iteration is one repair; one evaluation is one plan offered to the
+// run (the repair's own detector tests are not counted as evaluations, so
+// compare it with others at equal time, not at equal evaluations). Single
+// threaded and driven by its own seed: the same seed and iteration budget
+// give the same result on any number of threads.
+#pragma once
+
+#include "optimizers/registry.hpp"
+
+namespace deconflict {
+
+struct LnsParams {
+  int size = 4;  // UAVs freed per repair
+
+  static std::vector<ParamSpec> specs();
+  static LnsParams from(const ParamValues& values);
+};
+
+class Lns final : public Optimizer {
+ public:
+  Lns(LnsParams params, std::uint64_t seed);
+  std::string name() const override { return "lns"; }
+  void run(Run& run, const std::vector<Seed>& seeds) const override;
+  const LnsParams& params() const { return params_; }
+
+ private:
+  LnsParams params_;
+  std::uint64_t seed_;
+};
+
+OptimizerEntry lns_entry();
+
+}  // namespace deconflict
