@@ -136,7 +136,14 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
       run.offer(Seed{name(), std::move(*plan), std::nullopt, std::nullopt});
     run.end_iteration();
   }
-  while (!run.done() && run.has_best()) {
+  // When every variable is freed each time, repairs differ only in their
+  // order: once as many as there are orders (at most 24) in a row brought
+  // nothing, there is nothing more to try.
+  long long stalled = 0;
+  long long orders = 1;
+  for (std::size_t k = 2; k <= size && orders < 24; ++k) orders *= static_cast<long long>(k);
+  const bool whole = size == variables.size();
+  while (!run.done() && run.has_best() && !(whole && stalled >= std::min<long long>(orders, 24))) {
     const double before = run.best().evaluation.cost;
     std::vector<int> freed;
     Kind kind = kRandom;
@@ -155,6 +162,7 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
     std::optional<Solution> plan = replan_uavs(sc, problem.detector(), run.best().solution, freed, planner_options(run));
     if (plan) run.offer(Seed{name(), std::move(*plan), std::nullopt, std::nullopt});
     const bool improved = run.best().evaluation.cost < before;
+    stalled = improved ? 0 : stalled + 1;
     weight[kind] = std::max(kFloor, (1.0 - kReaction) * weight[kind] + kReaction * (improved ? 1.0 : 0.0));
     run.end_iteration();
   }

@@ -16,7 +16,9 @@
 // is drawn from the UAVs in them (repair to conflict-free first); without
 // an incumbent the first repair places every variable from the nominal plan.
 //
-// One iteration is one repair; one evaluation is one plan offered to the
+// When the neighbourhood holds every variable, repairs differ only in their
+// order, and the search ends once as many as there are orders (at most 24)
+// in a row brought nothing. One iteration is one repair; one evaluation is one plan offered to the
 // run (the repair's own detector tests are not counted as evaluations, so
 // compare it with others at equal time, not at equal evaluations). Single
 // threaded and driven by its own seed: the same seed and iteration budget
