@@ -47,7 +47,8 @@ std::vector<int> changed_uavs(const Solution& plan, const Solution& nominal) {
 // kPriorityFirstUavs on it goes first, then vertical (cruise levels for
 // crossing flows) and roundabout (circles); two-velocity's greedy passes
 // and one-at-a-time's turns cost much on hundreds of UAVs (and fail where
-// the planner is needed), so they run only while no seed is on time.
+// the planner is needed), so two-velocity runs only while no seed is on
+// time, one-at-a-time only while there is no seed at all.
 const std::vector<std::string> kAutoOrder = {"identity", "one-at-a-time", "vertical", "roundabout",
                                               "two-velocity", "priority"};
 const std::vector<std::string> kAutoOrderDense = {"identity", "priority", "vertical", "roundabout", "two-velocity",
@@ -87,6 +88,12 @@ std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const
     const bool optional = dense ? name == "two-velocity" || name == "one-at-a-time" : name == "priority";
     if (automatic && have_on_time && optional) {
       note += "; " + name + ": not run (an on-time seed is in hand)";
+      continue;
+    }
+    // One-at-a-time is always late, and slowest on large problems: on dense
+    // ones any seed in hand (the planner's, late for a few UAVs) is better.
+    if (automatic && dense && name == "one-at-a-time" && !seeds.empty()) {
+      note += "; " + name + ": not run (a seed is in hand)";
       continue;
     }
     const std::map<std::string, double> given = params_for(o, o.seeder);
