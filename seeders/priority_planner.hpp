@@ -21,16 +21,27 @@
 // over the route and the first levels and offsets.
 //
 // Orders: least time to spare first (slack = D − L/speed_max, ties by
-// index). A UAV that finds no clear candidate goes first in the next pass
-// (the others' plans are made again around it). When max_orders passes
-// fail, the sequential passes begin: each UAV is then also kept clear of
-// the UAVs still to be placed, parked at their starts, so the plan never
-// boxes in a later one; this finds the strictly sequential plan (each flies
-// while the others hover at their starts or goals, leaving sideways or
-// upwards when its route passes a parked UAV) of any order its rotations
-// reach. What still fails is named in the note: the UAV, the one that
-// blocked its last candidate, the passes tried. A deadline ends the search
-// with a note saying so.
+// index). In a free pass a UAV that finds no clear candidate is placed
+// where it displaces the fewest UAVs placed before it (at most three, each
+// displaced at most three times in a pass; never a UAV not in conflict),
+// and those are placed again at the end of the order, as in prioritized
+// planning with re-planning. A pass that still fails starts again with
+// that UAV first (a UAV not in conflict that blocked it becomes a variable,
+// placed first). When max_orders free passes fail, as many sequential
+// passes follow, the order first made to respect who must leave before
+// whom (a UAV whose goal overlaps another's start flies after it): each
+// UAV is then also kept clear of the UAVs still to be placed, parked at
+// their starts, so the plan never boxes in a later one; a later UAV whose
+// parked start blocked one goes just before it in the next pass. This
+// finds the strictly sequential plan (each flies while the others hover at
+// their starts or goals, leaving sideways or upwards when its route passes
+// a parked UAV) of any order these rotations reach, among the candidates
+// above. A complete plan with late UAVs is then improved: free passes with
+// the late UAVs first, each late UAV re-planned against all the others,
+// and on time where it displaces a few others that find new places (each
+// change kept only when cheaper). What still fails is named in the note:
+// the UAV, the one that blocked its last candidate. A deadline ends the
+// search with a note saying so.
 #pragma once
 
 #include "seeders/seeder.hpp"
