@@ -50,6 +50,7 @@ class TrajectoryBuilder {
   void fly_to_at(const Vec3& p, double t);
 
   double time() const { return points_.back().t; }
+  std::size_t size() const { return points_.size(); }
   const Vec3& position() const { return points_.back().p; }
   Trajectory4D build() const { return Trajectory4D(points_); }
 
@@ -86,6 +87,9 @@ class PairwiseChecker {
   bool clear(const Trajectory4D& candidate);
   // Scenario index of the other that blocked the last rejected candidate (-1 if none).
   int last_blocker() const { return last_blocker_; }
+  // Scenario indices of the others the candidate conflicts with, in the
+  // order they are held; stops after more than `limit` are found.
+  std::vector<int> blockers(const Trajectory4D& candidate, std::size_t limit);
 
  private:
   struct Pair {

@@ -1,5 +1,6 @@
 #include "solver/solve.hpp"
 
+#include "core/cost.hpp"
 #include "core/error.hpp"
 #include "detectors/catalog.hpp"
 #include "detectors/exact.hpp"
@@ -40,8 +41,19 @@ std::vector<int> changed_uavs(const Solution& plan, const Solution& nominal) {
 
 // The seeders `auto` tries, fastest first so that the first feasible plan
 // comes early: every success becomes a seed (and a special particle).
+// Below kPriorityFirstUavs UAVs (the paper's cases) the prioritized planner
+// comes last and runs only when no seed so far is on time, so wherever the
+// others give an on-time seed the seeds are theirs alone. From
+// kPriorityFirstUavs on it goes first, then vertical (cruise levels for
+// crossing flows) and roundabout (circles); two-velocity's greedy passes
+// and one-at-a-time's turns cost much on hundreds of UAVs (and fail where
+// the planner is needed), so two-velocity runs only while no seed is on
+// time, one-at-a-time only while there is no seed at all.
 const std::vector<std::string> kAutoOrder = {"identity", "one-at-a-time", "vertical", "roundabout",
-                                              "two-velocity"};
+                                              "two-velocity", "priority"};
+const std::vector<std::string> kAutoOrderDense = {"identity", "priority", "vertical", "roundabout", "two-velocity",
+                                                   "one-at-a-time"};
+constexpr int kPriorityFirstUavs = 13;
 
 // Only the parameters of `auto` that this candidate knows.
 std::map<std::string, double> known_params(const std::string& seeder, const std::map<std::string, double>& all) {
@@ -58,15 +70,41 @@ std::map<std::string, double> known_params(const std::string& seeder, const std:
 std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const SolveOptions& o,
                              std::chrono::steady_clock::time_point t0, std::string& note) {
   const bool automatic = o.seeder == "auto";
-  const std::vector<std::string> names = automatic ? kAutoOrder : std::vector<std::string>{o.seeder};
+  const std::vector<std::string>& order = sc.size() >= kPriorityFirstUavs ? kAutoOrderDense : kAutoOrder;
+  const std::vector<std::string> names = automatic ? order : std::vector<std::string>{o.seeder};
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  if (o.budget.time_s)
+    deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(*o.budget.time_s));
   std::vector<Seed> seeds;
+  const bool dense = sc.size() >= kPriorityFirstUavs;
+  bool have_on_time = false;
   for (const std::string& name : names) {
+    // Past the time budget, a seed in hand is enough.
+    if (automatic && !seeds.empty() && deadline && std::chrono::steady_clock::now() >= *deadline) {
+      note += "; " + name + ": not run (time budget spent)";
+      continue;
+    }
+    const bool optional = dense ? name == "two-velocity" || name == "one-at-a-time" : name == "priority";
+    if (automatic && have_on_time && optional) {
+      note += "; " + name + ": not run (an on-time seed is in hand)";
+      continue;
+    }
+    // One-at-a-time is always late, and slowest on large problems: on dense
+    // ones any seed in hand (the planner's, late for a few UAVs) is better.
+    if (automatic && dense && name == "one-at-a-time" && !seeds.empty()) {
+      note += "; " + name + ": not run (a seed is in hand)";
+      continue;
+    }
     const std::map<std::string, double> given = params_for(o, o.seeder);
     const auto seeder = make_seeder(
-        name, params_of(seeder_catalog(), "seeder", name, automatic ? known_params(name, given) : given));
+        name, params_of(seeder_catalog(), "seeder", name, automatic ? known_params(name, given) : given), deadline);
     SeedResult r = seeder->seed(sc, detector);
     note += (note.empty() ? "" : "; ") + (r.solution ? name + ": ok" : r.note);
-    if (r.solution) seeds.push_back(Seed{name, std::move(*r.solution), std::nullopt, seconds_since(t0)});
+    if (r.solution) {
+      have_on_time = have_on_time || on_time(sc, *r.solution);
+      seeds.push_back(Seed{name, std::move(*r.solution), std::nullopt, seconds_since(t0)});
+    }
     // The nominal plan is the cheapest plan there is: nothing else can beat it.
     if (automatic && name == "identity" && !seeds.empty()) break;
   }

@@ -1,0 +1,88 @@
+// The prioritized space-time planner: the seed for dense traffic, where the
+// greedy seeders box themselves in. The UAVs in conflict are placed one by
+// one in a priority order; each is planned against every UAV placed before
+// it, and every UAV not in conflict, as moving obstacles flying their fixed
+// trajectories (hovering at their starts and goals as the scenario's
+// presence rule says, which the detector takes care of), and takes the
+// cheapest candidate (cost of SPEC §1: length, speed changes, lateness) that
+// the detector finds clear of them all.
+//
+// Candidates are built from paths and timings. Paths keep every route
+// waypoint: the route itself, cruise levels (climb before the UAV's first
+// conflict on a leg, cruise at a height offset, descend after the last;
+// also over the whole leg, and straight up at the start and down at the
+// goal), and lateral offsets built the same way sideways (the last is the
+// sideways exit). Timings: on time at constant speed; later departure flown
+// faster; earlier arrival with a hover at the goal; two speeds (a change at
+// a quarter, half or three quarters of the path). Every candidate keeps its
+// speed bounds and the workspace. Only when no on-time candidate is clear
+// are late ones tried: departures delayed on a grid that reaches past the
+// arrival of every UAV placed so far (waiting, then the sequential turn),
+// over the route and the first levels and offsets.
+//
+// Orders: least time to spare first (slack = D − L/speed_max, ties by
+// index). In a free pass a UAV that finds no clear candidate is placed
+// where it displaces the fewest UAVs placed before it (at most three, each
+// displaced at most three times in a pass; never a UAV not in conflict),
+// and those are placed again at the end of the order, as in prioritized
+// planning with re-planning. A pass that still fails starts again with
+// that UAV first (a UAV not in conflict that blocked it becomes a variable,
+// placed first). When max_orders free passes fail, as many sequential
+// passes follow, the order first made to respect who must leave before
+// whom (a UAV whose goal overlaps another's start flies after it): each
+// UAV is then also kept clear of the UAVs still to be placed, parked at
+// their starts, so the plan never boxes in a later one; a later UAV whose
+// parked start blocked one goes just before it in the next pass. This
+// finds the strictly sequential plan (each flies while the others hover at
+// their starts or goals, leaving sideways or upwards when its route passes
+// a parked UAV) of any order these rotations reach, among the candidates
+// above. A complete plan with late UAVs is then improved: free passes with
+// the late UAVs first, each late UAV re-planned against all the others,
+// and on time where it displaces a few others that find new places (each
+// change kept only when cheaper). What still fails is named in the note:
+// the UAV, the one that blocked its last candidate. A deadline ends the
+// search with a note saying so.
+#pragma once
+
+#include "seeders/seeder.hpp"
+
+#include <chrono>
+#include <optional>
+#include <vector>
+
+namespace deconflict {
+
+struct PriorityOptions {
+  int max_orders = 16;       // free passes before the sequential ones (as many again)
+  double level_step = 0.5;   // cruise levels in multiples of this fraction of the UAV's envelope height
+  int levels = 6;            // cruise levels tried above and below
+  double offset_step = 0.5;  // lateral offsets in multiples of this fraction of the envelope's width
+  int offsets = 4;           // lateral offsets tried on each side
+  int delays = 4;            // on-time departure delays (and early arrivals), evenly spread over the slack
+  int late_steps = 24;       // late departures tried, evenly spread up to after every placed UAV has arrived
+  // Give up (no plan, a note) at this instant; none: no limit.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+};
+
+class PriorityPlannerSeeder : public Seeder {
+ public:
+  explicit PriorityPlannerSeeder(PriorityOptions options = {});
+
+  std::string name() const override { return "priority"; }
+  SeedResult seed(const Scenario& scenario, const Detector& detector) const override;
+  const PriorityOptions& options() const { return options_; }
+
+ private:
+  PriorityOptions options_;
+};
+
+// The planner as a repair operator (large-neighbourhood search): the UAVs
+// `uavs` of `plan` placed again, in that order, against every other UAV of
+// plan held fixed on its trajectory, each taking its cheapest clear
+// candidate (displacing others of `uavs` where none is clear), late ones
+// then repaired as in a seed. The new plan, or nothing when one of them
+// finds no place (or the deadline passed).
+std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& detector, const Solution& plan,
+                                    const std::vector<int>& uavs, const PriorityOptions& options = {});
+
+}  // namespace deconflict
