@@ -30,20 +30,29 @@ StageLimit stage_limit(const Run& run, double fraction) {
 }
 
 void ChainOptimizer::run(Run& run, const std::vector<Seed>& seeds) const {
-  // Stages before the last share `share_` of the budget left now, in equal
-  // parts; the last stage gets the rest.
-  std::vector<StageLimit> limits;
-  for (std::size_t k = 0; k + 1 < stages_.size(); ++k)
-    limits.push_back(stage_limit(run, share_ * static_cast<double>(k + 1) / static_cast<double>(stages_.size() - 1)));
   std::vector<Seed> current = seeds;
-  for (std::size_t k = 0; k < stages_.size() && !run.done(); ++k) {
-    if (k < limits.size()) run.set_stage_limit(limits[k]);
-    stages_[k]->run(run, current);
-    run.clear_stage_limit();
-    if (run.has_best()) {
-      current = seeds;
-      current.insert(current.begin(), Seed{run.best().origin, run.best().solution, run.best().x, std::nullopt});
+  while (!run.done()) {
+    const long long evaluations_before = run.evaluations();
+    const long long iterations_before = run.iterations();
+    // Stages before the last share `share_` of the budget left now, in equal
+    // parts; the last stage gets the rest.
+    std::vector<StageLimit> limits;
+    for (std::size_t k = 0; k + 1 < stages_.size(); ++k)
+      limits.push_back(stage_limit(run, share_ * static_cast<double>(k + 1) / static_cast<double>(stages_.size() - 1)));
+    for (std::size_t k = 0; k < stages_.size() && !run.done(); ++k) {
+      if (k < limits.size()) run.set_stage_limit(limits[k]);
+      const StageUse start{stages_[k]->name(), run.evaluations(), run.iterations(), run.elapsed()};
+      stages_[k]->run(run, current);
+      run.clear_stage_limit();
+      run.record_stage({start.name, run.evaluations() - start.evaluations, run.iterations() - start.iterations,
+                        run.elapsed() - start.wall_s});
+      if (run.has_best()) {
+        current = seeds;
+        current.insert(current.begin(), Seed{run.best().origin, run.best().solution, run.best().x, std::nullopt});
+      }
     }
+    // A pass that used nothing would repeat itself: the stages have nothing more to try.
+    if (run.evaluations() == evaluations_before && run.iterations() == iterations_before) break;
   }
 }
 

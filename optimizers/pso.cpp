@@ -4,22 +4,53 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 namespace deconflict {
 
-std::vector<ParamSpec> PsoParams::specs() {
-  const PsoParams d;
+PsoParams PsoParams::paper() {
+  PsoParams p;
+  p.swarm = 40;
+  p.omega = 0.8;
+  p.phi_p = 0.1;
+  p.phi_g = 0.9;
+  p.v_init = 0.2;
+  p.seeds = true;
+  p.seed_v = 0.2;
+  p.local = 0.0;
+  p.restart = 0;
+  return p;
+}
+
+PsoParams PsoParams::textbook() {
+  PsoParams p = paper();
+  p.swarm = 30;
+  p.omega = 0.7;
+  p.phi_p = 0.9;
+  p.phi_g = 0.9;
+  p.seeds = false;
+  return p;
+}
+
+std::vector<ParamSpec> PsoParams::specs(const PsoParams& d) {
   return {
       {"swarm", static_cast<double>(d.swarm), 2, 100000, "number of particles", true},
       {"omega", d.omega, 0, 2, "inertia weight ω"},
       {"phi_p", d.phi_p, 0, 5, "local (particle best) weight φp"},
       {"phi_g", d.phi_g, 0, 5, "social (swarm best) weight φg"},
-      {"v_init", d.v_init, 0, 2, "initial velocity range, fraction of each bound's width"},
+      {"v_init", d.v_init, 0, 2, "initial speeds of uniform particles, fraction of each bound's width"},
       {"v_clamp", d.v_clamp, 0, 2, "velocity clamp, fraction of each bound's width (0 = off)"},
-      {"constriction", 0, 0, 1, "1 = Clerc's constriction coefficient (needs φp + φg > 4)", true},
+      {"constriction", d.constriction ? 1.0 : 0.0, 0, 1, "1 = Clerc's constriction coefficient (needs φp + φg > 4)",
+       true},
       {"ring", static_cast<double>(d.ring), 0, 1000, "0 = global best; k = ring topology, k neighbours a side",
        true},
+      {"seeds", d.seeds ? 1.0 : 0.0, 0, 1, "1 = each seed the encoding holds is a particle; 0 = none", true},
+      {"seed_v", d.seed_v, 0, 2, "initial speeds of seed particles, fraction of each bound's width"},
+      {"local", d.local, 0, 1, "share of the other particles started around the best seed (0 = all uniform)"},
+      {"radius", d.radius, 1e-6, 1, "largest scale of a local particle, fraction of each bound's width"},
+      {"restart", static_cast<double>(d.restart), 0, 1000000,
+       "iterations without improvement before all but the best are re-spread (0 = never)", true},
   };
 }
 
@@ -33,15 +64,21 @@ PsoParams PsoParams::from(const ParamValues& v) {
   p.v_clamp = v.get("v_clamp");
   p.constriction = v.get_int("constriction") != 0;
   p.ring = static_cast<int>(v.get_int("ring"));
+  p.seeds = v.get_int("seeds") != 0;
+  p.seed_v = v.get("seed_v");
+  p.local = v.get("local");
+  p.radius = v.get("radius");
+  p.restart = static_cast<int>(v.get_int("restart"));
   return p;
 }
 
-Pso::Pso(PsoParams params, std::uint64_t seed) : params_(params), seed_(seed) {
+Pso::Pso(PsoParams params, std::uint64_t seed, std::string name)
+    : params_(params), seed_(seed), name_(std::move(name)) {
   if (params_.constriction) {
     const double phi = params_.phi_p + params_.phi_g;
     if (phi <= 4.0)
-      throw InputError("pso.constriction needs pso.phi_p + pso.phi_g > 4 (Clerc uses 2.05 each), got " +
-                       std::to_string(phi));
+      throw InputError(name_ + ".constriction needs " + name_ + ".phi_p + " + name_ +
+                       ".phi_g > 4 (Clerc uses 2.05 each), got " + std::to_string(phi));
     chi_ = 2.0 / std::abs(2.0 - phi - std::sqrt(phi * phi - 4.0 * phi));
   }
 }
@@ -70,6 +107,32 @@ std::size_t argmin(const std::vector<double>& values) {
   return static_cast<std::size_t>(std::min_element(values.begin(), values.end()) - values.begin());
 }
 
+// Places particles `first`..n−1 of the swarm: the first `local` of them
+// around `centre` (when there is one), each at its own scale, the others
+// uniform in the bounds. The draws for a uniform particle (position, then
+// speed, for each component) are those of the paper's initialisation, so
+// the paper's configuration repeats its results exactly.
+void place(Swarm& s, std::size_t first, std::size_t local, const std::vector<double>* centre, const Bounds& b,
+           const PsoParams& p, std::mt19937_64& rng) {
+  const std::size_t dim = b.size();
+  for (std::size_t i = first; i < s.x.size(); ++i) {
+    if (centre && i - first < local) {
+      const double r = p.radius * std::pow(0.01, uniform01(rng));
+      for (std::size_t d = 0; d < dim; ++d) {
+        const double width = b.upper[d] - b.lower[d];
+        s.x[i][d] = std::clamp((*centre)[d] + r * width * (2.0 * uniform01(rng) - 1.0), b.lower[d], b.upper[d]);
+        s.v[i][d] = r * width * (2.0 * uniform01(rng) - 1.0);
+      }
+      continue;
+    }
+    for (std::size_t d = 0; d < dim; ++d) {
+      const double width = b.upper[d] - b.lower[d];
+      s.x[i][d] = b.lower[d] + uniform01(rng) * width;
+      s.v[i][d] = p.v_init * width * (2.0 * uniform01(rng) - 1.0);
+    }
+  }
+}
+
 }  // namespace
 
 void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
@@ -80,19 +143,30 @@ void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
   std::uint64_t state = seed_;
   std::mt19937_64 rng(splitmix64(state));
   const auto n = static_cast<std::size_t>(params_.swarm);
+  const auto local_count = [&](std::size_t others) {
+    return static_cast<std::size_t>(std::llround(params_.local * static_cast<double>(others)));
+  };
 
   Swarm s;
   s.x.assign(n, std::vector<double>(dim));
   s.v.assign(n, std::vector<double>(dim));
   std::size_t special = 0;
+  if (params_.seeds)
+    for (const Seed& seed : seeds)
+      if (seed.x && special < n) {
+        s.x[special] = *seed.x;
+        for (std::size_t d = 0; d < dim; ++d)
+          s.v[special][d] = params_.seed_v * (b.upper[d] - b.lower[d]) * (2.0 * uniform01(rng) - 1.0);
+        ++special;
+      }
+  // The best seed: the run's incumbent when the encoding holds it (in a
+  // chain, the best so far), else the first seed with a vector.
+  std::optional<std::vector<double>> centre;
+  if (run.has_best() && run.best().x) centre = run.best().x;
   for (const Seed& seed : seeds)
-    if (seed.x && special < n) s.x[special++] = *seed.x;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t d = 0; d < dim; ++d) {
-      const double width = b.upper[d] - b.lower[d];
-      if (i >= special) s.x[i][d] = b.lower[d] + uniform01(rng) * width;
-      s.v[i][d] = params_.v_init * width * (2.0 * uniform01(rng) - 1.0);
-    }
+    if (!centre && seed.x) centre = seed.x;
+  place(s, special, local_count(n - special), centre ? &*centre : nullptr, b, params_, rng);
+
   std::vector<Evaluation> evals;
   run.evaluate_batch(s.x, evals);
   s.best_x = s.x;
@@ -100,41 +174,73 @@ void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
   for (std::size_t i = 0; i < n; ++i) s.best_cost[i] = evals[i].cost;
   // The initial swarm is iteration 0; the budget counts the updates after it.
 
+  double swarm_best = s.best_cost[argmin(s.best_cost)];
+  int stalled = 0;  // iterations since the swarm's best last improved
   while (!run.done()) {
     const std::size_t global = argmin(s.best_cost);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::vector<double>& g = s.best_x[guide_of(s, i, params_.ring, global)];
-      for (std::size_t d = 0; d < dim; ++d) {
-        const double width = b.upper[d] - b.lower[d];
-        const double rp = uniform01(rng);
-        const double rg = uniform01(rng);
-        double vel = params_.constriction ? s.v[i][d] : params_.omega * s.v[i][d];
-        vel += params_.phi_p * rp * (s.best_x[i][d] - s.x[i][d]) + params_.phi_g * rg * (g[d] - s.x[i][d]);
-        vel *= chi_;
-        if (params_.v_clamp > 0.0) vel = std::clamp(vel, -params_.v_clamp * width, params_.v_clamp * width);
-        double pos = s.x[i][d] + vel;
-        if (pos < b.lower[d] || pos > b.upper[d]) {
-          pos = std::clamp(pos, b.lower[d], b.upper[d]);
-          vel = 0.0;
+    const bool respread = params_.restart > 0 && stalled >= params_.restart;
+    if (respread) {
+      // Every particle but the best, placed anew around the swarm's best.
+      std::swap(s.x[0], s.x[global]);
+      std::swap(s.v[0], s.v[global]);
+      std::swap(s.best_x[0], s.best_x[global]);
+      std::swap(s.best_cost[0], s.best_cost[global]);
+      const std::vector<double> best = s.best_x[0];
+      place(s, 1, local_count(n - 1), &best, b, params_, rng);
+      stalled = 0;
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::vector<double>& g = s.best_x[guide_of(s, i, params_.ring, global)];
+        for (std::size_t d = 0; d < dim; ++d) {
+          const double width = b.upper[d] - b.lower[d];
+          const double rp = uniform01(rng);
+          const double rg = uniform01(rng);
+          double vel = params_.constriction ? s.v[i][d] : params_.omega * s.v[i][d];
+          vel += params_.phi_p * rp * (s.best_x[i][d] - s.x[i][d]) + params_.phi_g * rg * (g[d] - s.x[i][d]);
+          vel *= chi_;
+          if (params_.v_clamp > 0.0)
+            vel = std::clamp(vel, -params_.v_clamp * width, params_.v_clamp * width);
+          double pos = s.x[i][d] + vel;
+          if (pos < b.lower[d] || pos > b.upper[d]) {
+            pos = std::clamp(pos, b.lower[d], b.upper[d]);
+            vel = 0.0;
+          }
+          s.x[i][d] = pos;
+          s.v[i][d] = vel;
         }
-        s.x[i][d] = pos;
-        s.v[i][d] = vel;
       }
     }
     const std::size_t evaluated = run.evaluate_batch(s.x, evals);
     for (std::size_t i = 0; i < evaluated; ++i)
-      if (evals[i].cost < s.best_cost[i]) {
+      if (evals[i].cost < s.best_cost[i] || (respread && i > 0)) {
         s.best_cost[i] = evals[i].cost;
         s.best_x[i] = s.x[i];
       }
     if (evaluated < n) break;  // the evaluation budget ended inside this iteration
+    const double now = s.best_cost[argmin(s.best_cost)];
+    stalled = now < swarm_best ? 0 : stalled + 1;
+    swarm_best = std::min(swarm_best, now);
     run.end_iteration();
   }
 }
 
-OptimizerEntry pso_entry() {
-  return {{"pso", "particle swarm (the paper's Algorithm 1), synchronous; gbest or ring topology", PsoParams::specs()},
-          [](const ParamValues& v, std::uint64_t seed) { return std::make_unique<Pso>(PsoParams::from(v), seed); }};
+std::vector<OptimizerEntry> pso_entries() {
+  const auto entry = [](const std::string& name, const std::string& doc, const PsoParams& defaults) {
+    return OptimizerEntry{{name, doc, PsoParams::specs(defaults)},
+                          [name](const ParamValues& v, std::uint64_t seed) {
+                            return std::make_unique<Pso>(PsoParams::from(v), seed, name);
+                          }};
+  };
+  return {entry("pso",
+                "particle swarm, synchronous, gbest or ring; seeds as particles, a share started around the best "
+                "seed, re-spread when it stalls (tuned defaults)",
+                PsoParams{}),
+          entry("pso:paper", "the paper's Algorithm 1 as it gives it (φp 0.1, φg 0.9, ω 0.8, swarm 40, seed particles)",
+                PsoParams::paper()),
+          entry("pso:textbook",
+                "textbook global-best PSO (swarm 30, ω 0.7, φp = φg = 0.9), uniform start, no seed particle: the "
+                "baseline",
+                PsoParams::textbook())};
 }
 
 }  // namespace deconflict

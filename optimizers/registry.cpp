@@ -27,13 +27,14 @@ const std::map<std::string, double>& params_for(const ComponentParams& params, c
 }  // namespace
 
 const std::vector<OptimizerEntry>& optimizer_registry() {
-  static const std::vector<OptimizerEntry> entries = with_pagmo_entries(with_nlopt_entries({
-      none_entry(),
-      pso_entry(),
-      ceres_entry(),
-      ga_entry(),
-      random_search_entry(),
-  }));
+  static const std::vector<OptimizerEntry> entries = [] {
+    std::vector<OptimizerEntry> own = {none_entry()};
+    for (OptimizerEntry& e : pso_entries()) own.push_back(std::move(e));
+    own.push_back(ceres_entry());
+    own.push_back(ga_entry());
+    own.push_back(random_search_entry());
+    return with_pagmo_entries(with_nlopt_entries(std::move(own)));
+  }();
   return entries;
 }
 

@@ -58,6 +58,14 @@ struct StageLimit {
   std::optional<long long> until_iterations;
 };
 
+// What one stage of a chain used, in the run's counters.
+struct StageUse {
+  std::string name;
+  long long evaluations = 0;
+  long long iterations = 0;
+  double wall_s = 0.0;
+};
+
 class Run {
  public:
   // The clock starts at `start` (default: now), so time spent before the run
@@ -97,6 +105,9 @@ class Run {
   // While set, done() also holds once the stage's share is spent.
   void set_stage_limit(const StageLimit& limit) { stage_ = limit; }
   void clear_stage_limit() { stage_ = StageLimit{}; }
+  // A chain's record of each stage it ran, in order (empty for one optimizer).
+  void record_stage(StageUse use) { stages_.push_back(std::move(use)); }
+  const std::vector<StageUse>& stages() const { return stages_; }
   // Name recorded with improvements found by the optimizer (not seeds).
   void set_optimizer_name(std::string name) { optimizer_name_ = std::move(name); }
 
@@ -114,6 +125,7 @@ class Run {
   long long iterations_ = 0;
   bool stop_requested_ = false;
   StageLimit stage_;
+  std::vector<StageUse> stages_;
   Incumbent best_;
   Trace trace_;
   std::optional<double> first_feasible_s_;

@@ -1,59 +1,135 @@
 #!/usr/bin/python3
-"""The small sweep behind the PSO defaults (omega and swarm size).
+"""The sweep behind the PSO defaults, at equal evaluations.
 
-usage: pso_sweep.py BUILD_DIR [--count 50] [--uavs 5] [--evaluations 4000]
+usage: pso_sweep.py BUILD_DIR OUT [--set sweep|targets] [--seeds 5] [--jobs 2]
 
-Runs deconflict_paper_study for each (omega, swarm) on the same generated
-random scenarios at an equal evaluation budget (deterministic, so the result
-does not depend on the machine's load) and prints a markdown table of the
-median final cost and the median gap to the best cost any configuration
-found for each scenario.
+Writes a study file (SPEC §5) and runs it with `deconflict study run`: each
+configuration on the same generated scenarios, one run of 10,000 evaluations
+per scenario and seed, read at the checkpoints 1,000, 3,000 and 10,000
+(PSO's search does not depend on its budget, so a checkpoint is the run with
+that budget). Deterministic: the result does not depend on the machine.
+
+--set sweep   circle, crossing, head-on and sphere at 4, 8 and 12 UAVs and
+              10 random 5-UAV scenarios (the paper's family, seed 1); the
+              tuned default, the paper's and the textbook configuration,
+              random search, and one factor at a time around the default.
+--set targets circle 8, crossing 6, head-on 4, sphere 8, and 10 random
+              scenarios of 5 and of 8 UAVs; pso, pso:paper, pso:textbook,
+              random.
+
+Prints, per family and checkpoint, the median final cost of each
+configuration and, against pso:textbook, the runs (scenario, seed) it won,
+tied and lost.
 """
 import argparse
 import csv
+import json
 import os
 import statistics
 import subprocess
 import sys
-import tempfile
+
+CHECKPOINTS = [1000, 3000, 10000]
+PATTERNS = ["circle", "crossing", "head-on", "sphere"]
+
+# One factor at a time around the default (the first entry).
+SWEEP = [
+    ("pso", {}),
+    ("pso:paper", {}),
+    ("pso:textbook", {}),
+    ("random", {}),
+    ("pso", {"phi_p": 0.1}),
+    ("pso", {"phi_p": 0.5}),
+    ("pso", {"phi_p": 1.5}),
+    ("pso", {"phi_g": 0.5}),
+    ("pso", {"phi_g": 1.5}),
+    ("pso", {"omega": 0.6}),
+    ("pso", {"omega": 0.7}),
+    ("pso", {"omega": 0.9}),
+    ("pso", {"swarm": 20}),
+    ("pso", {"swarm": 80}),
+    ("pso", {"seeds": 0}),
+    ("pso", {"seed_v": 0.2}),
+    ("pso", {"local": 0}),
+    ("pso", {"local": 0.5}),
+    ("pso", {"local": 1}),
+    ("pso", {"radius": 0.01}),
+    ("pso", {"radius": 0.2}),
+    ("pso", {"restart": 0}),
+    ("pso", {"restart": 10}),
+]
+TARGETS = [("pso", {}), ("pso:paper", {}), ("pso:textbook", {}), ("random", {})]
+
+
+def problems(which):
+    if which == "targets":
+        fixed = [("circle", 8), ("crossing", 6), ("head-on", 4), ("sphere", 8)]
+        return ([{"family": f, "uavs": n, "count": 1, "seed": 1} for f, n in fixed] +
+                [{"family": "random", "uavs": [5, 8], "count": 10, "seed": 1}])
+    # The pattern families are deterministic: one scenario per size.
+    return ([{"family": f, "uavs": [4, 8, 12], "count": 1, "seed": 1} for f in PATTERNS] +
+            [{"family": "random", "uavs": 5, "count": 10, "seed": 1}])
+
+
+def family(problem):
+    for f in PATTERNS + ["random"]:
+        if problem.startswith(f + "-"):
+            return f
+    return problem
 
 
 def main(argv):
     ap = argparse.ArgumentParser()
     ap.add_argument("build")
-    ap.add_argument("--count", type=int, default=50)
-    ap.add_argument("--uavs", default="5")
-    ap.add_argument("--evaluations", type=int, default=4000)
-    ap.add_argument("--omegas", default="0.3,0.4,0.5,0.6,0.7,0.8,0.9")
-    ap.add_argument("--swarms", default="10,20,40,80")
+    ap.add_argument("out")
+    ap.add_argument("--set", dest="which", choices=["sweep", "targets"], default="sweep")
+    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args(argv)
-    exe = os.path.join(a.build, "bench", "deconflict_paper_study")
-    results = {}
-    with tempfile.TemporaryDirectory() as tmp:
-        for w in a.omegas.split(","):
-            for s in a.swarms.split(","):
-                out = os.path.join(tmp, f"{w}-{s}")
-                subprocess.run([exe, "--uavs", a.uavs, "--count", str(a.count), "--evaluations", str(a.evaluations),
-                                "--set", f"pso.omega={w}", "--set", f"pso.swarm={s}", "--out", out],
-                               check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-                with open(os.path.join(out, "runs.csv")) as f:
-                    results[(w, s)] = {(r["uavs"], r["index"]): float(r["cost"]) for r in csv.DictReader(f)}
-    best = {}
-    for costs in results.values():
-        for k, c in costs.items():
-            best[k] = min(best.get(k, c), c)
-    swarms = a.swarms.split(",")
-    print(f"median gap to the best of all configurations (median cost), {a.uavs} UAVs, {a.count} scenarios, "
-          f"{a.evaluations} evaluations\n")
-    print("| omega | " + " | ".join(f"swarm {s}" for s in swarms) + " |")
-    print("|---|" + "---|" * len(swarms))
-    for w in a.omegas.split(","):
-        cells = []
-        for s in swarms:
-            costs = results[(w, s)]
-            gap = statistics.median((c - best[k]) / best[k] for k, c in costs.items())
-            cells.append(f"{100 * gap:.2f} % ({statistics.median(costs.values()):.2f})")
-        print(f"| {w} | " + " | ".join(cells) + " |")
+    configs = SWEEP if a.which == "sweep" else TARGETS
+    os.makedirs(a.out, exist_ok=True)
+    study = {
+        "name": f"pso-{a.which}",
+        "problems": problems(a.which),
+        "optimizers": [{"name": n, "params": p} for n, p in configs],
+        "budget": {"evaluations": CHECKPOINTS[-1]},
+        "repetitions": a.seeds,
+        "checkpoints": {"evaluations": CHECKPOINTS},
+    }
+    study_path = os.path.join(a.out, "study.json")
+    with open(study_path, "w") as f:
+        json.dump(study, f, indent=1)
+    runs_dir = os.path.join(a.out, "runs")
+    subprocess.run([os.path.join(a.build, "apps", "deconflict"), "study", "run", study_path, "--out", runs_dir,
+                    "--jobs", str(a.jobs), "--quiet"], check=True)
+    with open(os.path.join(runs_dir, "runs.csv")) as f:
+        rows = list(csv.DictReader(f))
+    # cost[config][checkpoint][(problem, seed)]
+    cost = {}
+    for r in rows:
+        for e in CHECKPOINTS:
+            cost.setdefault(r["config"], {}).setdefault(e, {})[(r["problem"], r["seed"])] = float(r[f"cost_e{e}"])
+    families = sorted({family(p) for p, _ in next(iter(cost.values()))[CHECKPOINTS[0]]},
+                      key=lambda f: (PATTERNS + ["random"]).index(f) if f in PATTERNS + ["random"] else 99)
+    labels = list(dict.fromkeys(r["config"] for r in rows))  # the study's order
+    baseline = "pso:textbook"
+    print(f"{a.which}: median cost per family ({a.seeds} seeds; in brackets won/tied/lost against {baseline}, "
+          "run by run)\n")
+    for e in CHECKPOINTS:
+        print(f"{e} evaluations:\n")
+        print("| configuration | " + " | ".join(families) + " |")
+        print("|---|" + "---|" * len(families))
+        for c in labels:
+            cells = []
+            for fam in families:
+                keys = [k for k in cost[c][e] if family(k[0]) == fam]
+                med = statistics.median(cost[c][e][k] for k in keys)
+                b = cost[baseline][e]
+                won = sum(cost[c][e][k] < b[k] - 1e-9 for k in keys)
+                lost = sum(cost[c][e][k] > b[k] + 1e-9 for k in keys)
+                cells.append(f"{med:.2f} ({won}/{len(keys) - won - lost}/{lost})")
+            print(f"| `{c}` | " + " | ".join(cells) + " |")
+        print()
     return 0
 
 
