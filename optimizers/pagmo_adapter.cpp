@@ -212,11 +212,18 @@ const std::vector<AlgorithmDef>& definitions() {
   static const std::vector<AlgorithmDef> defs = {
       {.name = "cmaes",
        .doc = "pagmo's CMA-ES (Hansen), restarted from the best when its tolerances stop it",
+       // force_bounds 1: pagmo clips each sample into the bounds and learns
+       // from the clipped point. With 0 it learns from the sample itself, at
+       // the cost of its projection: every point beyond a face costs the
+       // same, so the mean drifts out of the box onto that plateau (sphere
+       // 8 UAVs, 10,000 evaluations: 152.6 against 61.6, random search 116.4).
        .params = {pop_param(20, 5),
                   {"sigma0", 0.5, 1e-6, 1, "initial step size, fraction of each bound's width"},
                   {"ftol", 1e-6, 0, 1e6, "restart when the population's costs lie within ftol"},
                   {"xtol", 1e-6, 0, 1e6, "restart when the step is below xtol"},
-                  {"force_bounds", 0, 0, 1, "1 = sample within the bounds (else outside points are projected)",
+                  {"force_bounds", 1, 0, 1,
+                   "1 = samples clipped into the bounds, and learnt from as clipped; 0 = learnt from as drawn, "
+                   "at their projection's cost",
                    true}},
        .make = [](const ParamValues& v, unsigned generations, unsigned seed) {
          return pagmo::algorithm{pagmo::cmaes(generations, -1, -1, -1, -1, v.get("sigma0"), v.get("ftol"), v.get("xtol"), true,

@@ -36,19 +36,19 @@
 namespace deconflict {
 
 struct PsoParams {
-  int swarm = 40;             // particles
-  double omega = 0.8;         // inertia weight
+  int swarm = 20;             // particles
+  double omega = 0.9;         // inertia weight
   double phi_p = 0.9;         // weight of the particle's own best
-  double phi_g = 0.9;         // weight of the swarm's (or neighbourhood's) best
+  double phi_g = 1.5;         // weight of the swarm's (or neighbourhood's) best
   double v_init = 0.2;        // initial speeds of uniform particles within ±v_init·(upper − lower)
   double v_clamp = 0.0;       // |v_d| ≤ v_clamp·(upper_d − lower_d); 0 = no clamping
   bool constriction = false;  // Clerc: χ(v + ...) with χ from φ = φp + φg > 4; ω unused
   int ring = 0;               // 0 = global best; k > 0 = ring with k neighbours each side
   bool seeds = true;          // each seed with a vector is a particle
   double seed_v = 0.02;       // initial speeds of a seed particle within ±seed_v·(upper − lower)
-  double local = 0.8;         // share of the non-seed particles started around the best seed
+  double local = 1.0;         // share of the non-seed particles started around the best seed
   double radius = 0.05;       // largest scale of a local particle, fraction of each bound's width
-  int restart = 3;            // iterations without improvement before re-spreading; 0 = never
+  int restart = 2;            // iterations without improvement before re-spreading; 0 = never
 
   static PsoParams paper();
   static PsoParams textbook();

@@ -41,21 +41,22 @@ SWEEP = [
     ("pso", {"phi_p": 0.1}),
     ("pso", {"phi_p": 0.5}),
     ("pso", {"phi_p": 1.5}),
-    ("pso", {"phi_g": 0.5}),
-    ("pso", {"phi_g": 1.5}),
-    ("pso", {"omega": 0.6}),
+    ("pso", {"phi_g": 0.9}),
+    ("pso", {"phi_g": 2.0}),
     ("pso", {"omega": 0.7}),
-    ("pso", {"omega": 0.9}),
-    ("pso", {"swarm": 20}),
-    ("pso", {"swarm": 80}),
+    ("pso", {"omega": 0.8}),
+    ("pso", {"omega": 0.95}),
+    ("pso", {"swarm": 16}),
+    ("pso", {"swarm": 40}),
     ("pso", {"seeds": 0}),
     ("pso", {"seed_v": 0.2}),
     ("pso", {"local": 0}),
     ("pso", {"local": 0.5}),
-    ("pso", {"local": 1}),
+    ("pso", {"local": 0.8}),
     ("pso", {"radius": 0.01}),
     ("pso", {"radius": 0.2}),
     ("pso", {"restart": 0}),
+    ("pso", {"restart": 3}),
     ("pso", {"restart": 10}),
 ]
 TARGETS = [("pso", {}), ("pso:paper", {}), ("pso:textbook", {}), ("random", {})]
@@ -72,10 +73,11 @@ def problems(which):
 
 
 def family(problem):
-    for f in PATTERNS + ["random"]:
+    """circle-8u-s1-000 -> circle (the pattern sizes pooled); random-5u-s1-003 -> random-5u."""
+    for f in PATTERNS:
         if problem.startswith(f + "-"):
             return f
-    return problem
+    return problem.split("-s")[0]
 
 
 def main(argv):
@@ -110,7 +112,7 @@ def main(argv):
         for e in CHECKPOINTS:
             cost.setdefault(r["config"], {}).setdefault(e, {})[(r["problem"], r["seed"])] = float(r[f"cost_e{e}"])
     families = sorted({family(p) for p, _ in next(iter(cost.values()))[CHECKPOINTS[0]]},
-                      key=lambda f: (PATTERNS + ["random"]).index(f) if f in PATTERNS + ["random"] else 99)
+                      key=lambda f: (PATTERNS.index(f) if f in PATTERNS else len(PATTERNS), f))
     labels = list(dict.fromkeys(r["config"] for r in rows))  # the study's order
     baseline = "pso:textbook"
     print(f"{a.which}: median cost per family ({a.seeds} seeds; in brackets won/tied/lost against {baseline}, "
