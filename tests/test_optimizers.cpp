@@ -2,7 +2,8 @@
 // optimizers/optimizer.hpp: on a small scenario with a fixed seed and an
 // evaluation budget it returns an on-time, conflict-free solution no worse
 // than its seed, stops within its budget, and repeats its result for the same
-// seed; it also solves the shipped example scenarios.
+// seed; it also solves the shipped example scenarios, and where random
+// search can improve on the seeds, it does no worse than random search.
 #include "core/json_io.hpp"
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
@@ -11,7 +12,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
+#include <map>
 #include <set>
 
 namespace deconflict {
@@ -62,6 +65,35 @@ TEST_P(EveryOptimizer, SolvesTheShippedExamples) {
     EXPECT_TRUE(r.record.feasible) << name;
     EXPECT_LE(r.record.cost.total(), *r.summary.seed_cost) << name;
   }
+}
+
+// The median final cost over three scenarios whose best seed is late (of the
+// 200 of `deconflict generate random --uavs 5 --count 200 --seed 1`, the kind
+// where random search moves at all) and optimizer seeds 1-3, at 10,000
+// evaluations.
+double median_on_late_seeds(const std::string& optimizer) {
+  std::vector<double> costs;
+  for (const int index : {35, 108, 142}) {
+    const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 5}, {"seed", 1}}), index);
+    for (const std::uint64_t seed : {1, 2, 3}) {
+      SolveOptions o;
+      o.optimizer = optimizer;
+      o.budget.evaluations = 10000;
+      o.seed = seed;
+      costs.push_back(solve(sc, o).record.cost.total());
+    }
+  }
+  std::sort(costs.begin(), costs.end());
+  return costs[costs.size() / 2];
+}
+
+TEST_P(EveryOptimizer, IsNoWorseThanRandomSearchWhereTheSeedIsLate) {
+  // `none` is the seed itself, and `ceres` polishes a start point the
+  // encoding holds: these seeds (one-at-a-time) are not, so alone it cannot
+  // move. Both belong in chains (seed+ceres, pso+ceres), not on this floor.
+  if (GetParam() == "none" || GetParam() == "ceres") GTEST_SKIP() << "needs a start point; see the comment";
+  static const double random_median = median_on_late_seeds("random");  // 44.20
+  EXPECT_LE(median_on_late_seeds(GetParam()), random_median);
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryOptimizer, ::testing::ValuesIn(registered_names()), test_name);
