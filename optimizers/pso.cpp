@@ -175,7 +175,7 @@ void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
   // The initial swarm is iteration 0; the budget counts the updates after it.
 
   double swarm_best = s.best_cost[argmin(s.best_cost)];
-  int stalled = 0;  // iterations since the swarm's best last improved
+  int stalled = 0;  // iterations since the swarm's best last improved, counted up to `restart`
   while (!run.done()) {
     const std::size_t global = argmin(s.best_cost);
     const bool respread = params_.restart > 0 && stalled >= params_.restart;
@@ -218,7 +218,7 @@ void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
       }
     if (evaluated < n) break;  // the evaluation budget ended inside this iteration
     const double now = s.best_cost[argmin(s.best_cost)];
-    stalled = now < swarm_best ? 0 : stalled + 1;
+    stalled = now < swarm_best ? 0 : std::min(stalled + 1, params_.restart);
     swarm_best = std::min(swarm_best, now);
     run.end_iteration();
   }

@@ -46,7 +46,7 @@ struct PsoParams {
   int ring = 0;               // 0 = global best; k > 0 = ring with k neighbours each side
   bool seeds = true;          // each seed with a vector is a particle
   double seed_v = 0.02;       // initial speeds of a seed particle within ±seed_v·(upper − lower)
-  double local = 1.0;         // share of the non-seed particles started around the best seed
+  double local = 0.8;         // share of the non-seed particles started around the best seed
   double radius = 0.05;       // largest scale of a local particle, fraction of each bound's width
   int restart = 2;            // iterations without improvement before re-spreading; 0 = never
 

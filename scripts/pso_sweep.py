@@ -52,7 +52,7 @@ SWEEP = [
     ("pso", {"seed_v": 0.2}),
     ("pso", {"local": 0}),
     ("pso", {"local": 0.5}),
-    ("pso", {"local": 0.8}),
+    ("pso", {"local": 1}),
     ("pso", {"radius": 0.01}),
     ("pso", {"radius": 0.2}),
     ("pso", {"restart": 0}),
