@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   cli::add_demo(app, action);
   cli::add_plot(app, action);
   cli::add_study(app, action);
+  cli::add_suite(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -77,6 +77,14 @@ FamilyOptions with(int uavs, double size) {
   return o;
 }
 
+// Circuits at one altitude band, so that shared lanes mean conflicts.
+FamilyOptions loops_defaults() {
+  FamilyOptions o = with(5, 10.0);
+  o.altitude_min = 1.2;
+  o.altitude_max = 1.8;
+  return o;
+}
+
 const std::vector<Family>& families() {
   static const std::vector<Family> table = {
       {"random",
@@ -101,6 +109,13 @@ const std::vector<Family>& families() {
        "3D antipodal swap: starts spread evenly on a sphere squashed to the workspace's height, each UAV flying "
        "through the centre to the opposite point, all meeting there: every pair conflicts, at every altitude",
        generators::build_sphere, with(12, 10.0), {"uavs", "size", "seed", "speed", "margin"}},
+      {"loops",
+       "closed circuits through shared corridors, like the paper's indoor experiment: rectangles on a lattice of "
+       "lanes `spacing` apart, 13 or 17 waypoints each, random direction, start, altitude and nominal speed; "
+       "presence in_flight; kept only when the nominal plan has a conflict",
+       generators::build_loops, loops_defaults(),
+       {"uavs", "size", "seed", "nominal_speed_min", "nominal_speed_max", "altitude_min", "altitude_max", "spacing",
+        "margin", "max_attempts"}},
   };
   return table;
 }

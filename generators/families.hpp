@@ -26,10 +26,12 @@
 //             the workspace's height, each UAV flying through the centre to
 //             the opposite point, all timed to meet there: every pair
 //             conflicts, at every altitude.
+//   loops     closed multi-waypoint circuits through shared corridors (the
+//             paper's indoor experiment); presence in_flight.
 //
 // Density. Without a size, `random` derives one from N that keeps the
 // density of conflicts constant (see derived_size()).
-// Only `random` uses the seed; the others are fixed by their options (the seed
+// Only `random` and `loops` use the seed; the others are fixed by their options (the seed
 // and index then only appear in the name).
 #pragma once
 
@@ -75,8 +77,8 @@ struct FamilyOptions {
   // ones slower) and the common altitude (m; not sphere's).
   double speed = 1.0;
   double altitude = 1.5;
-  // grid: distance between neighbouring lanes and between the UAVs of one
-  // lane's train (m).
+  // grid, loops: distance between neighbouring lanes and between the UAVs of one
+  // lane's train (grid) (m).
   double spacing = 2.5;
 
   // Clearance kept between the envelopes of starts and goals, and between

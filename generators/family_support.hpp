@@ -82,5 +82,6 @@ Scenario build_head_on(const FamilyOptions& options, int index);
 Scenario build_crossing(const FamilyOptions& options, int index);
 Scenario build_grid(const FamilyOptions& options, int index);
 Scenario build_sphere(const FamilyOptions& options, int index);
+Scenario build_loops(const FamilyOptions& options, int index);
 
 }  // namespace deconflict::generators

@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 #include "core/json_io.hpp"
 #include "generators/families.hpp"
+#include "generators/suite.hpp"
 #include "optimizers/registry.hpp"
 #include "study/csv.hpp"
 
@@ -164,16 +165,57 @@ void add_family(const Reader& r, const json& entry, const std::string& field, in
   study.problem_sets.push_back(std::move(ps));
 }
 
+// {"suite": NAME, "families": [...], "uavs": [...]}: the suite's instances of
+// those families and UAV counts (all when not given).
+void add_suite(const Reader& r, const json& entry, const std::string& field, int set, Study& study) {
+  r.only_keys(entry, field, {"suite", "families", "uavs"});
+  ProblemSet ps;
+  ps.suite = r.string(entry["suite"], field + ".suite");
+  ps.name = ps.suite;
+  SuiteSubset subset;
+  if (entry.contains("families")) {
+    const json& list = entry["families"];
+    const std::string f = field + ".families";
+    if (!list.is_array() || list.empty()) r.fail(f, "must be a non-empty list of family names");
+    for (std::size_t k = 0; k < list.size(); ++k)
+      subset.families.push_back(r.string(list[k], f + "[" + std::to_string(k) + "]"));
+  }
+  if (entry.contains("uavs"))
+    for (const double n : r.numbers(entry["uavs"], field + ".uavs")) {
+      if (n != std::floor(n) || n < 1 || n > 1e6)
+        r.fail(field + ".uavs", "UAV counts must be whole numbers from 1 to 10^6");
+      subset.uavs.push_back(static_cast<int>(n));
+    }
+  std::vector<SuiteInstance> instances;
+  try {
+    instances = suite_instances(ps.suite, subset);
+  } catch (const InputError& e) {
+    r.fail(field, e.what());
+  }
+  const std::size_t first = study.problems.size();
+  study.problems.resize(first + instances.size());
+  try {
+    tbb::parallel_for(std::size_t{0}, instances.size(), [&](std::size_t k) {
+      auto sc = std::make_shared<const Scenario>(suite_scenario(instances[k]));
+      study.problems[first + k] = StudyProblem{sc->name, set, instances[k].uavs, instances[k].index, sc};
+    });
+  } catch (const InputError& e) {
+    r.fail(field, e.what());
+  }
+  study.problem_sets.push_back(std::move(ps));
+}
+
 void read_problems(const Reader& r, const json& j, Study& study) {
   if (!j.is_array()) r.fail("problems", std::string("must be a list, got ") + j.type_name());
   if (j.empty()) r.fail("problems", "the list is empty");
   for (std::size_t k = 0; k < j.size(); ++k) {
     const std::string field = "problems[" + std::to_string(k) + "]";
     const json& entry = r.object(j[k], field);
-    const bool family = entry.contains("family"), folder = entry.contains("folder");
-    if (family == folder) r.fail(field, "give either \"family\" or \"folder\"");
+    const bool family = entry.contains("family"), folder = entry.contains("folder"), suite = entry.contains("suite");
+    if (int{family} + int{folder} + int{suite} != 1) r.fail(field, "give one of \"family\", \"folder\" or \"suite\"");
     if (family) add_family(r, entry, field, static_cast<int>(k), study);
-    else add_folder(r, entry, field, static_cast<int>(k), study);
+    else if (folder) add_folder(r, entry, field, static_cast<int>(k), study);
+    else add_suite(r, entry, field, static_cast<int>(k), study);
   }
   std::set<std::string> names;
   for (const StudyProblem& p : study.problems)
@@ -183,7 +225,27 @@ void read_problems(const Reader& r, const json& j, Study& study) {
 
 // --- optimizers -----------------------------------------------------------
 
-const std::set<std::string> kChoiceKeys = {"seeder", "encoding", "detector", "all_uavs"};
+const std::set<std::string> kChoiceKeys = {"seeder", "encoding", "detector", "all_uavs", "protocol"};
+
+Protocol protocol_of(const Reader& r, const std::string& field, const std::string& text) {
+  if (text == "anytime") return Protocol::anytime;
+  if (text == "search") return Protocol::search;
+  r.fail(field, "protocol '" + text + "' is neither \"anytime\" nor \"search\"");
+}
+
+// "anytime", "search" or a list of them, each once.
+std::vector<Protocol> read_protocols(const Reader& r, const json& j, const std::string& field) {
+  std::vector<Protocol> out;
+  if (!j.is_array()) return {protocol_of(r, field, r.string(j, field))};
+  if (j.empty()) r.fail(field, "the list is empty");
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    const std::string f = field + "[" + std::to_string(k) + "]";
+    const Protocol p = protocol_of(r, f, r.string(j[k], f));
+    if (std::find(out.begin(), out.end(), p) != out.end()) r.fail(f, "given twice");
+    out.push_back(p);
+  }
+  return out;
+}
 
 // One optimizer entry before its sweep is unrolled.
 struct Entry {
@@ -191,12 +253,14 @@ struct Entry {
   std::string label;  // the user's name for the entry, if any
   std::map<std::string, std::string> choices;          // seeder, encoding, detector, all_uavs
   std::map<std::string, std::vector<double>> params;   // key as written -> values (a list sweeps)
+  std::vector<Protocol> protocols;                     // empty: the study's
 };
 
 // "pso[encoding=speed-only,phi_g=0.5]": every setting given, choices first.
 // An entry with a label of its own shows only what its sweep varies.
-std::string label_of(const Entry& e, const std::map<std::string, double>& values) {
+std::string label_of(const Entry& e, const std::map<std::string, double>& values, Protocol protocol) {
   std::vector<std::string> items;
+  if (protocol == Protocol::search) items.push_back("protocol=search");
   if (e.label.empty())
     for (const char* key : {"seeder", "encoding", "detector", "all_uavs"})
       if (const auto it = e.choices.find(key); it != e.choices.end())
@@ -240,6 +304,10 @@ void add_setting(const Reader& r, const std::string& field, Entry& e, const std:
                  const std::string& text) {
   if (kChoiceKeys.count(key) != 0) {
     if (key == "all_uavs" && text != "0" && text != "1") r.fail(field, "all_uavs must be 0 or 1");
+    if (key == "protocol") {
+      e.protocols = {protocol_of(r, field, text)};
+      return;
+    }
     e.choices[key] = text;
     return;
   }
@@ -257,7 +325,7 @@ Entry read_entry(const Reader& r, const json& j, const std::string& field) {
     name = r.string(j, field);
   } else {
     r.object(j, field);
-    r.only_keys(j, field, {"name", "label", "params", "seeder", "encoding", "detector", "all_uavs"});
+    r.only_keys(j, field, {"name", "label", "params", "seeder", "encoding", "detector", "all_uavs", "protocol"});
     if (!j.contains("name")) r.fail(field + ".name", "missing (the optimizer, e.g. \"pso\")");
     name = r.string(j["name"], field + ".name");
     if (j.contains("params")) params = &r.object(j["params"], field + ".params");
@@ -283,6 +351,10 @@ Entry read_entry(const Reader& r, const json& j, const std::string& field) {
     if (j.contains("all_uavs")) {
       if (!j["all_uavs"].is_boolean()) r.fail(field + ".all_uavs", "must be true or false");
       e.choices["all_uavs"] = j["all_uavs"].get<bool>() ? "1" : "0";
+    }
+    if (j.contains("protocol")) {
+      if (!e.protocols.empty()) r.fail(field + ".protocol", "also given in the name");
+      e.protocols = read_protocols(r, j["protocol"], field + ".protocol");
     }
   }
   if (params != nullptr)
@@ -311,34 +383,48 @@ std::vector<std::map<std::string, double>> combinations(const std::map<std::stri
   return out;
 }
 
-void read_optimizers(const Reader& r, const json& j, Study& study) {
+// The configuration of one combination of an entry's swept values under one
+// protocol, checked.
+StudyConfig make_config(const Reader& r, const std::string& field, const Entry& e,
+                        const std::map<std::string, double>& values, Protocol protocol) {
+  StudyConfig c;
+  c.label = label_of(e, values, protocol);
+  c.protocol = protocol;
+  SolveOptions& o = c.options;
+  o.optimizer = e.optimizer;
+  if (protocol == Protocol::search) {
+    if (e.choices.count("seeder") != 0) r.fail(field, c.label + ": the search protocol runs without a seeder");
+    o.seeder = "identity";  // offers nothing for a nominal plan with a conflict
+  }
+  if (const auto it = e.choices.find("seeder"); it != e.choices.end()) o.seeder = it->second;
+  if (const auto it = e.choices.find("encoding"); it != e.choices.end()) o.encoding = it->second;
+  if (const auto it = e.choices.find("detector"); it != e.choices.end()) o.detector = it->second;
+  if (const auto it = e.choices.find("all_uavs"); it != e.choices.end()) o.all_uavs = it->second == "1";
+  for (const auto& [key, value] : values) {
+    const auto [component, name] = component_of(r, field + ".params." + key, e.optimizer, key);
+    o.params[component][name] = value;
+  }
+  try {
+    check_solve_options(o);
+  } catch (const InputError& err) {
+    r.fail(field, c.label + ": " + err.what());
+  }
+  return c;
+}
+
+void read_optimizers(const Reader& r, const json& j, const std::vector<Protocol>& protocols, Study& study) {
   if (!j.is_array()) r.fail("optimizers", std::string("must be a list, got ") + j.type_name());
   if (j.empty()) r.fail("optimizers", "the list is empty");
   std::set<std::string> labels;
   for (std::size_t k = 0; k < j.size(); ++k) {
     const std::string field = "optimizers[" + std::to_string(k) + "]";
     const Entry e = read_entry(r, j[k], field);
-    for (const auto& values : combinations(e.params)) {
-      StudyConfig c;
-      c.label = label_of(e, values);
-      SolveOptions& o = c.options;
-      o.optimizer = e.optimizer;
-      if (const auto it = e.choices.find("seeder"); it != e.choices.end()) o.seeder = it->second;
-      if (const auto it = e.choices.find("encoding"); it != e.choices.end()) o.encoding = it->second;
-      if (const auto it = e.choices.find("detector"); it != e.choices.end()) o.detector = it->second;
-      if (const auto it = e.choices.find("all_uavs"); it != e.choices.end()) o.all_uavs = it->second == "1";
-      for (const auto& [key, value] : values) {
-        const auto [component, name] = component_of(r, field + ".params." + key, e.optimizer, key);
-        o.params[component][name] = value;
+    for (const Protocol protocol : e.protocols.empty() ? protocols : e.protocols)
+      for (const auto& values : combinations(e.params)) {
+        StudyConfig c = make_config(r, field, e, values, protocol);
+        if (!labels.insert(c.label).second) r.fail(field, "configuration '" + c.label + "' appears twice");
+        study.configs.push_back(std::move(c));
       }
-      try {
-        check_solve_options(o);
-      } catch (const InputError& err) {
-        r.fail(field, c.label + ": " + err.what());
-      }
-      if (!labels.insert(c.label).second) r.fail(field, "configuration '" + c.label + "' appears twice");
-      study.configs.push_back(std::move(c));
-    }
   }
 }
 
@@ -400,6 +486,8 @@ Checkpoints read_checkpoints(const Reader& r, const json& j, const Budget& budge
 
 }  // namespace
 
+std::string protocol_name(Protocol protocol) { return protocol == Protocol::search ? "search" : "anytime"; }
+
 ConfigName parse_config_name(const std::string& text) {
   ConfigName c;
   const auto open = text.find('[');
@@ -432,7 +520,7 @@ Study study_from_json(const json& j, const std::string& source) {
   const Reader r(source);
   if (!j.is_object()) r.fail("(top level)", std::string("must be an object, got ") + j.type_name());
   r.only_keys(j, "", {"name", "description", "problems", "optimizers", "budget", "repetitions", "seed",
-                      "checkpoints", "solutions"});
+                      "checkpoints", "solutions", "protocol"});
   Study study;
   study.source = source;
   study.json = j;
@@ -449,7 +537,9 @@ Study study_from_json(const json& j, const std::string& source) {
     if (!j["solutions"].is_boolean()) r.fail("solutions", "must be true or false");
     study.save_solutions = j["solutions"].get<bool>();
   }
-  read_optimizers(r, j["optimizers"], study);
+  const std::vector<Protocol> protocols =
+      j.contains("protocol") ? read_protocols(r, j["protocol"], "protocol") : std::vector<Protocol>{Protocol::anytime};
+  read_optimizers(r, j["optimizers"], protocols, study);
   read_problems(r, j["problems"], study);
   return study;
 }

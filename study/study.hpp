@@ -20,11 +20,13 @@
 
 namespace deconflict {
 
-// One entry of "problems": a generated family or a folder of scenario files.
+// One entry of "problems": a generated family, a folder of scenario files or
+// a subset of a named suite (generators/suite.hpp).
 struct ProblemSet {
-  std::string name;    // the family's name, or the folder as written
-  std::string family;  // empty for a folder
-  std::string folder;  // the folder as found on disk; empty for a family
+  std::string name;    // the family's name, the folder as written, or the suite's name
+  std::string family;  // empty for a folder or a suite
+  std::string folder;  // the folder as found on disk; empty for a family or a suite
+  std::string suite;   // the suite's name; empty otherwise
   std::vector<int> uavs;                  // family: the UAV counts
   int count = 0;                          // family: scenarios per UAV count
   std::map<std::string, double> options;  // family: every option given (seed, size, ...)
@@ -34,15 +36,26 @@ struct StudyProblem {
   std::string name;  // the scenario's name; unique in the study
   int set = 0;       // index into Study::problem_sets
   int uavs = 0;
-  int instance = 0;  // index within its set and UAV count (a folder: within the folder)
+  int instance = 0;  // index within its set and UAV count (a folder: within the folder; a suite: within its cell)
   std::shared_ptr<const Scenario> scenario;
 };
+
+// How a configuration's runs start. `anytime`: the seeders' plans first,
+// then the optimizer (what `solve` does). `search`: no seed at all (the
+// seeder is `identity`, which offers nothing when the nominal plan has a
+// conflict), so the optimizer starts from its own initialisation and must
+// find feasibility by its search alone. The study field "protocol" (or an
+// optimizer entry's) is one of them or a list of both; a `search`
+// configuration's label says "protocol=search".
+enum class Protocol { anytime, search };
+std::string protocol_name(Protocol protocol);
 
 // One optimizer configuration: options with everything but the budget, the
 // seed and the observer set.
 struct StudyConfig {
   std::string label;  // canonical name, e.g. "pso[phi_g=0.5,phi_p=0.1]"; unique in the study
   SolveOptions options;
+  Protocol protocol = Protocol::anytime;
 };
 
 // Where fixed-budget tables read each run's best cost.
