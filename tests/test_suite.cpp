@@ -1,0 +1,121 @@
+// The benchmark suite: its instances are fixed (the same scenario bit for
+// bit on every run, pinned so that a change to a generator is noticed and
+// becomes a new suite version), graded by family and UAV count, and subsets
+// are checked. Also the loops family it brings.
+#include "core/error.hpp"
+#include "core/json_io.hpp"
+#include "core/solution.hpp"
+#include "detectors/exact.hpp"
+#include "generators/families.hpp"
+#include "generators/suite.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+namespace {
+
+using namespace deconflict;
+using ::testing::HasSubstr;
+
+std::vector<SuiteInstance> small_instances() { return suite_instances("deconflict-v1", SuiteSubset{{}, {5, 6, 10}}); }
+
+TEST(Suite, V1HasEveryFamilyAtEveryGradedCountThreeTimes) {
+  const std::vector<SuiteInstance> all = suite_instances("deconflict-v1");
+  std::map<std::pair<std::string, int>, int> cells;
+  std::set<std::string> names;
+  for (const SuiteInstance& i : all) {
+    ++cells[{i.family, i.uavs}];
+    EXPECT_TRUE(names.insert(i.name).second) << i.name;
+    EXPECT_EQ(i.name, i.family + "-" + std::to_string(i.uavs) + "u-i" + std::to_string(i.index));
+  }
+  EXPECT_EQ(all.size(), 120u);
+  for (const std::string f : {"random", "random-dense", "loops", "circle", "sphere", "crossing", "grid", "head-on"})
+    for (const int n : {f == std::string("head-on") ? 6 : 5, 10, 20, 40, 80}) EXPECT_EQ((cells[{f, n}]), 3) << f << n;
+}
+
+TEST(Suite, InstancesAreTheSameFilesTwiceAndConflict) {
+  for (const SuiteInstance& i : small_instances()) {
+    const Scenario a = suite_scenario(i), b = suite_scenario(i);
+    EXPECT_EQ(scenario_to_json(a).dump(), scenario_to_json(b).dump()) << i.name;
+    EXPECT_EQ(a.name, i.name);
+    EXPECT_EQ(a.size(), i.uavs);
+    EXPECT_TRUE(ExactDetector().any_conflict(a, nominal_plan(a))) << i.name;
+  }
+}
+
+// The sum of every small instance's route lengths, pinned: a change to any
+// generator that moves a waypoint of the suite fails here, and must come as
+// a new suite version (the best-known table belongs to these scenarios).
+TEST(Suite, V1InstancesArePinned) {
+  double sum = 0.0;
+  double weighted = 0.0;
+  int k = 0;
+  for (const SuiteInstance& i : small_instances()) {
+    const double bound = route_length_bound(suite_scenario(i));
+    sum += bound;
+    weighted += bound * ++k;
+  }
+  EXPECT_NEAR(sum, 4552.192010263445, 1e-6);
+  EXPECT_NEAR(weighted, 118557.39123840719, 1e-6);
+}
+
+TEST(Suite, CellsOfAStructuredFamilyDiffer) {
+  const auto cell = suite_instances("deconflict-v1", SuiteSubset{{"circle"}, {10}});
+  ASSERT_EQ(cell.size(), 3u);
+  EXPECT_NE(scenario_to_json(suite_scenario(cell[0])).dump(), scenario_to_json(suite_scenario(cell[1])).dump());
+  EXPECT_NE(route_length_bound(suite_scenario(cell[0])), route_length_bound(suite_scenario(cell[2])));
+}
+
+TEST(Suite, SubsetsAreCheckedAgainstTheSuite) {
+  const auto loops = suite_instances("deconflict-v1", SuiteSubset{{"loops", "grid"}, {20}});
+  ASSERT_EQ(loops.size(), 6u);
+  EXPECT_EQ(loops.front().name, "loops-20u-i0");
+  auto refusal = [](const std::string& suite, const SuiteSubset& s) {
+    try {
+      suite_instances(suite, s);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_THAT(refusal("deconflict-v0", {}), HasSubstr("unknown suite 'deconflict-v0' (known: deconflict-v1)"));
+  EXPECT_THAT(refusal("deconflict-v1", {{"spiral"}, {}}), HasSubstr("no family 'spiral'"));
+  EXPECT_THAT(refusal("deconflict-v1", {{"head-on"}, {5}}), HasSubstr("no instance with 5 UAVs"));
+}
+
+TEST(Suite, RouteLengthBoundIsTheSumOfRouteLengths) {
+  Scenario s = suite_scenario(suite_instances("deconflict-v1", SuiteSubset{{"head-on"}, {6}}).front());
+  double sum = 0.0;
+  for (const UavSpec& u : s.uavs) sum += (u.waypoints.back() - u.waypoints.front()).norm();
+  EXPECT_NEAR(route_length_bound(s), sum, 1e-9);
+}
+
+TEST(LoopsFamily, ClosedCircuitsOfThirteenOrSeventeenWaypointsOnSharedLanes) {
+  const FamilyOptions o = family_options("loops", {{"uavs", 10}, {"size", 15}, {"seed", 3}});
+  const Scenario s = generate_scenario("loops", o, 0);
+  EXPECT_EQ(s.presence, Presence::in_flight);
+  ASSERT_EQ(s.size(), 10);
+  for (const UavSpec& u : s.uavs) {
+    EXPECT_TRUE(u.waypoints.size() == 13 || u.waypoints.size() == 17) << u.id << " " << u.waypoints.size();
+    EXPECT_EQ(u.waypoints.front(), u.waypoints.back()) << u.id;
+    EXPECT_GE(u.nominal_speed(), o.nominal_speed_min - 1e-12);
+    EXPECT_LE(u.nominal_speed(), o.nominal_speed_max + 1e-12);
+    for (std::size_t k = 0; k + 1 < u.waypoints.size(); ++k) {  // along one lane: x or y kept
+      const Vec3 d = u.waypoints[k + 1] - u.waypoints[k];
+      EXPECT_TRUE(d.x() == 0.0 || d.y() == 0.0) << u.id << " leg " << k;
+      EXPECT_EQ(d.z(), 0.0);
+    }
+  }
+  EXPECT_TRUE(ExactDetector().any_conflict(s, nominal_plan(s)));
+  EXPECT_EQ(scenario_to_json(s).dump(), scenario_to_json(generate_scenario("loops", o, 0)).dump());
+  EXPECT_NE(scenario_to_json(s).dump(), scenario_to_json(generate_scenario("loops", o, 1)).dump());
+}
+
+TEST(LoopsFamily, RefusesASquareWithoutTwoLanes) {
+  EXPECT_THROW(generate_scenario("loops", family_options("loops", {{"size", 3}}), 0), InputError);
+}
+
+}  // namespace
