@@ -6,7 +6,7 @@
 //
 // Every family works in the square workspace [0,S]x[0,S]x[0,3] of side
 // S = size, gives each UAV a straight two-waypoint
-// route with start_time 0, speed bounds [0.3, 2] m/s and the options'
+// route (loops: a closed circuit) with start_time 0, speed bounds [0.3, 2] m/s and the options'
 // envelope, and places every start and goal so that the envelope lies inside
 // the workspace. Families:
 //   random    the paper's test set: starts and goals on different sides of the

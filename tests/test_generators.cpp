@@ -59,13 +59,19 @@ bool envelopes_touch(const Vec3& p, const Vec3& q, const Envelope& envelope, dou
 // at 0, bounds 0.3-2 m/s, the envelope inside the workspace at both ends.
 void expect_valid(const Scenario& s, double size) {
   ASSERT_GT(s.size(), 0);
-  EXPECT_EQ(s.presence, Presence::always);
+  const bool loops = s.name.rfind("loops", 0) == 0;  // closed circuits, present in flight only
+  EXPECT_EQ(s.presence, loops ? Presence::in_flight : Presence::always);
   EXPECT_EQ(s.workspace.min, Vec3(0, 0, 0));
   EXPECT_EQ(s.workspace.max, Vec3(size, size, 3));
   for (int i = 0; i < s.size(); ++i) {
     const UavSpec& u = s.uavs[static_cast<std::size_t>(i)];
     EXPECT_EQ(u.id, "UAV" + std::to_string(i));
-    ASSERT_EQ(u.waypoints.size(), 2u) << u.id;
+    if (loops) {
+      ASSERT_GE(u.waypoints.size(), 13u) << u.id;
+      EXPECT_EQ(u.waypoints.front(), u.waypoints.back()) << u.id;
+    } else {
+      ASSERT_EQ(u.waypoints.size(), 2u) << u.id;
+    }
     EXPECT_EQ(u.start_time, 0.0) << u.id;
     EXPECT_GT(u.eta, u.start_time) << u.id;
     EXPECT_EQ(u.speed_min, 0.3) << u.id;
@@ -351,7 +357,7 @@ TEST(Generators, CatalogListsFamiliesWithTheirParameters) {
       EXPECT_LE(p.default_value, p.max) << family.name << "." << p.name;
     }
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"random", "circle", "head-on", "crossing", "grid", "sphere"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"random", "circle", "head-on", "crossing", "grid", "sphere", "loops"}));
   const ComponentInfo random = family_catalog().front();
   EXPECT_EQ(random.params[0].default_value, 5);
   EXPECT_EQ(random.params[1].default_value, 10);
