@@ -12,7 +12,7 @@ function(deconflict_wire_study)
   target_link_libraries(deconflict PRIVATE deconflict_study)
   # `study report` runs scripts/study_report.py from the source tree.
   target_compile_definitions(deconflict PRIVATE DECONFLICT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  foreach(test test_study test_study_mpi)
+  foreach(test test_study test_study_suite test_study_mpi)
     if(TARGET ${test})
       target_link_libraries(${test} PRIVATE deconflict_study)
       # The test also checks the CLI's exit statuses.

@@ -1,0 +1,235 @@
+// Studies on the benchmark suite: a study's problems naming a suite subset,
+// the two protocols, and the best-known table's refresh, which takes a
+// run's cost only after re-checking its solution file exactly.
+#include "core/error.hpp"
+#include "core/json_io.hpp"
+#include "generators/suite.hpp"
+#include "study/best_known.hpp"
+#include "study/runner.hpp"
+#include "study/study.hpp"
+#include "tests/study_support.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace deconflict;
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+// Three 5-UAV circles and three random scenarios of the paper's set; pso
+// under both protocols; 150 evaluations: 12 short runs.
+json suite_study() {
+  return json::parse(R"({
+    "name": "suite-tiny",
+    "problems": [{"suite": "deconflict-v1", "families": ["circle", "random"], "uavs": [5]}],
+    "optimizers": [{"name": "pso", "params": {"swarm": 10}}],
+    "protocol": ["anytime", "search"],
+    "budget": {"evaluations": 150},
+    "solutions": true
+  })");
+}
+
+class StudySuiteTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("deconflict-suite-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Study study_of(const json& j) const { return study_from_json(j, (dir_ / "study.json").string()); }
+  std::string refusal(const json& j) const {
+    try {
+      study_of(j);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  }
+  std::string run(const Study& study) const {
+    StudyRunOptions o;
+    o.out = (dir_ / "out").string();
+    o.jobs = 2;
+    run_study(study, o);
+    return o.out;
+  }
+  fs::path dir_;
+};
+
+TEST_F(StudySuiteTest, ProblemsNameASuiteSubset) {
+  const Study s = study_of(suite_study());
+  ASSERT_EQ(s.problems.size(), 6u);
+  // In the suite's order, whatever the order of "families".
+  EXPECT_EQ(s.problems[0].name, "random-5u-i0");
+  EXPECT_EQ(s.problems[3].name, "circle-5u-i0");
+  EXPECT_EQ(s.problems[5].instance, 2);
+  EXPECT_EQ(s.problem_sets.at(0).suite, "deconflict-v1");
+  // The study's scenarios are the suite's own.
+  const auto cell = suite_instances("deconflict-v1", SuiteSubset{{"circle"}, {5}});
+  EXPECT_EQ(scenario_to_json(*s.problems[4].scenario).dump(), scenario_to_json(suite_scenario(cell[1])).dump());
+
+  json all = suite_study();
+  all["problems"][0].erase("families");
+  all["problems"][0].erase("uavs");
+  EXPECT_EQ(study_of(all).problems.size(), 120u);
+
+  json bad = suite_study();
+  bad["problems"][0]["families"] = {"spiral"};
+  EXPECT_THAT(refusal(bad), HasSubstr("problems[0]: suite deconflict-v1 has no family 'spiral'"));
+  bad = suite_study();
+  bad["problems"][0]["suite"] = "deconflict-v9";
+  EXPECT_THAT(refusal(bad), HasSubstr("unknown suite 'deconflict-v9'"));
+  bad = suite_study();
+  bad["problems"][0]["count"] = 2;
+  EXPECT_THAT(refusal(bad), HasSubstr("problems[0].count: unknown field"));
+  bad = suite_study();
+  bad["problems"][0]["family"] = "random";
+  EXPECT_THAT(refusal(bad), HasSubstr("give one of \"family\", \"folder\" or \"suite\""));
+}
+
+TEST_F(StudySuiteTest, TheSearchProtocolRunsWithoutASeed) {
+  const Study s = study_of(suite_study());
+  ASSERT_EQ(s.configs.size(), 2u);
+  EXPECT_EQ(s.configs[0].label, "pso[swarm=10]");
+  EXPECT_EQ(s.configs[0].protocol, Protocol::anytime);
+  EXPECT_EQ(s.configs[0].options.seeder, "auto");
+  EXPECT_EQ(s.configs[1].label, "pso[protocol=search,swarm=10]");
+  EXPECT_EQ(s.configs[1].protocol, Protocol::search);
+  EXPECT_EQ(s.configs[1].options.seeder, "identity");
+
+  // A label reads back as its configuration.
+  json named = suite_study();
+  named.erase("protocol");
+  named["optimizers"] = {"ga[protocol=search]", "ga"};
+  const Study n = study_of(named);
+  EXPECT_EQ(n.configs[0].protocol, Protocol::search);
+  EXPECT_EQ(n.configs[1].protocol, Protocol::anytime);
+
+  json bad = suite_study();
+  bad["protocol"] = "lazy";
+  EXPECT_THAT(refusal(bad), HasSubstr("protocol: protocol 'lazy' is neither"));
+  bad = suite_study();
+  bad["optimizers"][0]["seeder"] = "vertical";
+  EXPECT_THAT(refusal(bad), HasSubstr("the search protocol runs without a seeder"));
+
+  const std::string out = run(s);
+  const Table runs = test::table_of(fs::path(out) / "runs.csv");
+  const std::size_t config = runs.column("config"), origin = runs.column("seed_origin"),
+                    seeds = runs.column("seed_cost");
+  int search = 0;
+  for (const auto& row : runs.rows) {
+    const auto f = *csv::split(row);
+    if (f[config] == "pso[protocol=search,swarm=10]") {
+      ++search;
+      EXPECT_EQ(f[origin], "");
+      EXPECT_EQ(f[seeds], "");
+    } else {
+      EXPECT_NE(f[origin], "");
+    }
+  }
+  EXPECT_EQ(search, 6);
+}
+
+TEST_F(StudySuiteTest, RefreshTakesOnlyCheckedImprovements) {
+  const std::string out = run(study_of(suite_study()));
+  BestTable table = empty_best_table("deconflict-v1");
+  EXPECT_EQ(table.instances.size(), 120u);
+  EXPECT_FALSE(table.instances.at("circle-5u-i0").cost);
+  const RefreshSummary first = refresh_best(table, out);
+  EXPECT_EQ(first.considered, 6);
+  EXPECT_EQ(first.improved.size(), 6u);
+  const BestKnown& b = table.instances.at("random-5u-i1");
+  ASSERT_TRUE(b.cost);
+  EXPECT_GT(*b.cost, b.lower_bound);
+  EXPECT_EQ(b.study, "suite-tiny");
+  EXPECT_EQ(b.budget, json({{"evaluations", 150}}));
+  EXPECT_EQ(b.seed, 1);
+  EXPECT_TRUE(b.protocol == "anytime" || b.protocol == "search");
+
+  // Nothing to take twice; the table survives its JSON.
+  EXPECT_TRUE(refresh_best(table, out).improved.empty());
+  const BestTable back = best_table_from_json(best_table_to_json(table), "t");
+  EXPECT_EQ(best_table_to_json(back), best_table_to_json(table));
+}
+
+// A run whose solution file has a conflict is refused, and nothing is taken.
+TEST_F(StudySuiteTest, RefreshRefusesASolutionWithAConflict) {
+  const std::string out = run(study_of(suite_study()));
+  const Table runs = test::table_of(fs::path(out) / "runs.csv");
+  // The cheapest run of circle-5u-i0 (the one the refresh would take): its
+  // trajectories replaced by the nominal plan, where every pair conflicts.
+  const std::size_t problem = runs.column("problem"), cost = runs.column("cost");
+  long long cheapest = -1;
+  double lowest = 1e300;
+  for (std::size_t r = 0; r < runs.rows.size(); ++r) {
+    const auto f = *csv::split(runs.rows[r]);
+    if (f[problem] == "circle-5u-i0" && std::stod(f[cost]) < lowest) {
+      lowest = std::stod(f[cost]);
+      cheapest = runs.ids[r];
+    }
+  }
+  ASSERT_GE(cheapest, 0);
+  const fs::path path = fs::path(out) / "solutions" / (std::to_string(cheapest) + ".json");
+  json sol = read_json_file(path.string());
+  const Scenario sc = suite_scenario(suite_instances("deconflict-v1", SuiteSubset{{"circle"}, {5}}).front());
+  for (std::size_t i = 0; i < sc.uavs.size(); ++i) {
+    const UavSpec& u = sc.uavs[i];
+    const Vec3 a = u.waypoints.front(), z = u.waypoints.back();
+    sol["uavs"][i]["trajectory"] = {{u.start_time, a.x(), a.y(), a.z()}, {u.eta, z.x(), z.y(), z.z()}};
+  }
+  std::ofstream(path) << sol.dump();
+
+  BestTable table = empty_best_table("deconflict-v1");
+  const json before = best_table_to_json(table);
+  try {
+    refresh_best(table, out);
+    ADD_FAILURE() << "a solution with conflicts was taken";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("circle-5u-i0"));
+    EXPECT_THAT(e.what(), HasSubstr("conflict"));
+  }
+  EXPECT_EQ(best_table_to_json(table), before);
+}
+
+TEST_F(StudySuiteTest, RefreshRefusesACostRunsCsvDoesNotBackUp) {
+  json j = suite_study();
+  j["problems"][0]["families"] = {"random"};
+  const std::string out = run(study_of(j));
+  // Lower every cost in runs.csv by one: the solutions do not cost that.
+  Table runs = test::table_of(fs::path(out) / "runs.csv");
+  const std::size_t cost = runs.column("cost");
+  std::string edited = csv::join([&] {
+    std::vector<std::string> h;
+    for (const auto& name : runs.header) h.push_back(csv::field(name));
+    return h;
+  }()) + "\n";
+  for (const auto& row : runs.rows) {
+    auto f = *csv::split(row);
+    f[cost] = csv::number(std::stod(f[cost]) - 1.0);
+    std::vector<std::string> quoted;
+    for (const auto& x : f) quoted.push_back(csv::field(x));
+    edited += csv::join(quoted) + "\n";
+  }
+  std::ofstream(fs::path(out) / "runs.csv", std::ios::binary) << edited;
+  BestTable table = empty_best_table("deconflict-v1");
+  EXPECT_THROW(refresh_best(table, out), InputError);
+  EXPECT_FALSE(table.instances.at("random-5u-i0").cost);
+}
+
+TEST_F(StudySuiteTest, TableReaderRefusesInstancesOfNoSuite) {
+  json t = best_table_to_json(empty_best_table("deconflict-v1"));
+  t["instances"]["spiral-5u-i0"] = json::object();
+  EXPECT_THROW(best_table_from_json(t, "t.json"), InputError);
+}
+
+}  // namespace
