@@ -111,8 +111,8 @@ const std::vector<Family>& families() {
        generators::build_sphere, with(12, 10.0), {"uavs", "size", "seed", "speed", "margin"}},
       {"loops",
        "closed circuits through shared corridors, like the paper's indoor experiment: rectangles on a lattice of "
-       "lanes `spacing` apart, 13 or 17 waypoints each, random direction, start, altitude and nominal speed; "
-       "presence in_flight; kept only when the nominal plan has a conflict",
+       "lanes `spacing` apart, flown once from and back to a pad below the lanes, 15 or 19 waypoints each, "
+       "random direction, start, altitude and nominal speed; kept only when the nominal plan has a conflict",
        generators::build_loops, loops_defaults(),
        {"uavs", "size", "seed", "nominal_speed_min", "nominal_speed_max", "altitude_min", "altitude_max", "spacing",
         "margin", "max_attempts"}},

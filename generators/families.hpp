@@ -27,7 +27,7 @@
 //             the opposite point, all timed to meet there: every pair
 //             conflicts, at every altitude.
 //   loops     closed multi-waypoint circuits through shared corridors (the
-//             paper's indoor experiment); presence in_flight.
+//             paper's indoor experiment), from and back to a pad below.
 //
 // Density. Without a size, `random` derives one from N that keeps the
 // density of conflicts constant (see derived_size()).

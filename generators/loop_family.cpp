@@ -4,10 +4,13 @@
 // of parallel lanes `spacing` apart, west-east and south-north; each UAV's
 // circuit is a rectangle whose sides lie on lanes (one to three lane gaps
 // wide and deep), flown clockwise or counter-clockwise at one altitude,
-// every side cut into 3 or 4 legs: 13 or 17 waypoints, the last one the
-// first. Circuits overlap on shared lanes and cross at lane junctions, so
-// conflicts are head-on, overtaking and crossing at once. Presence is
-// in_flight: a UAV that has closed its circuit has landed.
+// every side cut into 3 or 4 legs. Each UAV takes off from its pad, a
+// point of its circuit at the lowest altitude its envelope allows, climbs
+// to its circuit, laps it once and comes down to the pad: 15 or 19
+// waypoints, the last one the first. A UAV on its pad is below the lanes'
+// traffic, so waiting there is always a way out (the paper's one-at-a-time
+// seed finds a plan). Circuits overlap on shared lanes and cross at lane
+// junctions: conflicts are head-on, overtaking and crossing at once.
 #include "generators/family_support.hpp"
 #include "generators/random_stream.hpp"
 
@@ -56,6 +59,7 @@ class LoopDraw {
  public:
   LoopDraw(const FamilyOptions& options, const Placement& square, RandomStream& rng)
       : options_(options),
+        pad_altitude_(square.lo.z()),
         xs_(lanes(square.lo.x(), square.hi.x(), options.spacing)),
         ys_(lanes(square.lo.y(), square.hi.y(), options.spacing)),
         rng_(rng),
@@ -66,8 +70,8 @@ class LoopDraw {
   }
 
  private:
-  // UAV i's circuit, starting at one of its waypoints clear of every other
-  // UAV's start (all leave at t = 0).
+  // UAV i's circuit, from and back to a pad under one of its waypoints,
+  // clear of every other UAV's pad.
   UavSpec uav(int i) {
     for (int attempt = 0; attempt < kPlacementTries; ++attempt) {
       const auto [x0, x1] = span(xs_);
@@ -79,10 +83,13 @@ class LoopDraw {
       const int first = rng_.below(static_cast<int>(points.size()));
       const double speed = rng_.uniform(options_.nominal_speed_min, options_.nominal_speed_max);
       std::rotate(points.begin(), points.begin() + first, points.end());
-      if (!clearance_.is_clear(points.front(), i)) continue;
-      clearance_.add(points.front(), i);
+      const Vec3 pad(points.front().x(), points.front().y(), pad_altitude_);
+      if (!clearance_.is_clear(pad, i)) continue;
+      clearance_.add(pad, i);
       points.push_back(points.front());
-      UavSpec u = straight_uav(i, points.front(), points.back(), 1.0, options_.envelope);
+      points.insert(points.begin(), pad);
+      points.push_back(pad);
+      UavSpec u = straight_uav(i, pad, pad, 1.0, options_.envelope);
       u.waypoints = points;
       u.eta = u.route_length() / speed;
       return u;
@@ -101,6 +108,7 @@ class LoopDraw {
   }
 
   const FamilyOptions& options_;
+  double pad_altitude_;
   std::vector<double> xs_;
   std::vector<double> ys_;
   RandomStream& rng_;
@@ -117,6 +125,11 @@ Scenario build_loops(const FamilyOptions& options, int index) {
   const Placement square = placement_for(family, options);
   check_altitude(family, square, options.altitude_min, "altitude_min");
   check_altitude(family, square, options.altitude_max, "altitude_max");
+  // A UAV on its pad must be clear of the traffic above it.
+  const Vec3 pad(0.0, 0.0, square.lo.z());
+  if (!envelopes_clear(pad, Vec3(0.0, 0.0, options.altitude_min), options.envelope, options.margin))
+    throw InputError("loops: altitude_min " + metres(options.altitude_min) +
+                     " leaves no room for the UAVs parked on their pads below the lanes; raise it");
   if (std::min(square.width(), square.depth()) < options.spacing)
     throw InputError("loops: a " + metres(options.size) + " square holds fewer than two lanes " +
                      metres(options.spacing) + " apart; use a larger size or a smaller spacing");
@@ -125,7 +138,6 @@ Scenario build_loops(const FamilyOptions& options, int index) {
   RandomStream rng = RandomStream::for_scenario(options.seed, index);
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
     Scenario scenario = empty_scenario(family, options, index);
-    scenario.presence = Presence::in_flight;
     LoopDraw(options, square, rng).add_uavs(scenario);
     if (detector.any_conflict(scenario, nominal_plan(scenario))) return scenario;
   }

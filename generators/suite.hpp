@@ -9,7 +9,7 @@
 // instead of 5: it needs pairs), three instances per (family, UAV count):
 //   random        the paper's side-to-side test set, its density (N/S = 0.5)
 //   random-dense  the same traffic four times as dense (S = N/2, at least 5 m)
-//   loops         closed 13- or 17-waypoint circuits through shared corridors
+//   loops         closed 15- or 19-waypoint circuits through shared corridors
 //   circle, sphere, crossing, grid, head-on   the structured families, each
 //                 instance at another common speed and workspace size
 // Random families draw instance k from their batch seed; the structured ones

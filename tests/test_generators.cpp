@@ -59,15 +59,15 @@ bool envelopes_touch(const Vec3& p, const Vec3& q, const Envelope& envelope, dou
 // at 0, bounds 0.3-2 m/s, the envelope inside the workspace at both ends.
 void expect_valid(const Scenario& s, double size) {
   ASSERT_GT(s.size(), 0);
-  const bool loops = s.name.rfind("loops", 0) == 0;  // closed circuits, present in flight only
-  EXPECT_EQ(s.presence, loops ? Presence::in_flight : Presence::always);
+  const bool loops = s.name.rfind("loops", 0) == 0;  // closed circuits
+  EXPECT_EQ(s.presence, Presence::always);
   EXPECT_EQ(s.workspace.min, Vec3(0, 0, 0));
   EXPECT_EQ(s.workspace.max, Vec3(size, size, 3));
   for (int i = 0; i < s.size(); ++i) {
     const UavSpec& u = s.uavs[static_cast<std::size_t>(i)];
     EXPECT_EQ(u.id, "UAV" + std::to_string(i));
     if (loops) {
-      ASSERT_GE(u.waypoints.size(), 13u) << u.id;
+      ASSERT_GE(u.waypoints.size(), 15u) << u.id;
       EXPECT_EQ(u.waypoints.front(), u.waypoints.back()) << u.id;
     } else {
       ASSERT_EQ(u.waypoints.size(), 2u) << u.id;

@@ -58,8 +58,8 @@ TEST(Suite, V1InstancesArePinned) {
     sum += bound;
     weighted += bound * ++k;
   }
-  EXPECT_NEAR(sum, 4552.192010263445, 1e-6);
-  EXPECT_NEAR(weighted, 118557.39123840719, 1e-6);
+  EXPECT_NEAR(sum, 4649.939141703639, 1e-6);
+  EXPECT_NEAR(weighted, 120122.27986139093, 1e-6);
 }
 
 TEST(Suite, CellsOfAStructuredFamilyDiffer) {
@@ -93,17 +93,20 @@ TEST(Suite, RouteLengthBoundIsTheSumOfRouteLengths) {
   EXPECT_NEAR(route_length_bound(s), sum, 1e-9);
 }
 
-TEST(LoopsFamily, ClosedCircuitsOfThirteenOrSeventeenWaypointsOnSharedLanes) {
+TEST(LoopsFamily, ClosedCircuitsOfFifteenOrNineteenWaypointsOnSharedLanesFromAPad) {
   const FamilyOptions o = family_options("loops", {{"uavs", 10}, {"size", 15}, {"seed", 3}});
   const Scenario s = generate_scenario("loops", o, 0);
-  EXPECT_EQ(s.presence, Presence::in_flight);
   ASSERT_EQ(s.size(), 10);
   for (const UavSpec& u : s.uavs) {
-    EXPECT_TRUE(u.waypoints.size() == 13 || u.waypoints.size() == 17) << u.id << " " << u.waypoints.size();
+    EXPECT_TRUE(u.waypoints.size() == 15 || u.waypoints.size() == 19) << u.id << " " << u.waypoints.size();
     EXPECT_EQ(u.waypoints.front(), u.waypoints.back()) << u.id;
+    EXPECT_NEAR(u.waypoints.front().z(), 0.4, 1e-12) << u.id;  // the pad: the envelope reaches 0.4 m down
+    EXPECT_GE(u.waypoints[1].z(), o.altitude_min) << u.id;
     EXPECT_GE(u.nominal_speed(), o.nominal_speed_min - 1e-12);
     EXPECT_LE(u.nominal_speed(), o.nominal_speed_max + 1e-12);
-    for (std::size_t k = 0; k + 1 < u.waypoints.size(); ++k) {  // along one lane: x or y kept
+    EXPECT_EQ(u.waypoints[1].x(), u.waypoints[0].x());  // straight up from the pad
+    EXPECT_EQ(u.waypoints[1].y(), u.waypoints[0].y());
+    for (std::size_t k = 1; k + 2 < u.waypoints.size(); ++k) {  // along one lane: x or y kept
       const Vec3 d = u.waypoints[k + 1] - u.waypoints[k];
       EXPECT_TRUE(d.x() == 0.0 || d.y() == 0.0) << u.id << " leg " << k;
       EXPECT_EQ(d.z(), 0.0);
