@@ -35,3 +35,9 @@ foreach(source ${test_sources})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The statistics of the study report (scripts/comparison.py: scipy, statsmodels)
+# on cases with known answers.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME comparison_statistics COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_comparison.py)
+endif()
