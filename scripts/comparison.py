@@ -25,6 +25,7 @@ a known answer (tests/test_comparison.py).
 """
 
 import math
+import warnings
 
 import numpy as np
 from scipy import stats
@@ -88,8 +89,9 @@ def median_ci(values, confidence=0.95, resamples=2000, seed=1):
     med = float(np.median(v))
     if v.size < 2 or np.all(v == v[0]):
         return med, med, med
-    r = stats.bootstrap((v,), np.median, confidence_level=confidence, n_resamples=resamples, method="percentile",
-                        random_state=np.random.default_rng(seed), vectorized=True)
+    with np.errstate(invalid="ignore"):  # inf - inf inside the resampling's statistics
+        r = stats.bootstrap((v,), np.median, confidence_level=confidence, n_resamples=resamples,
+                            method="percentile", random_state=np.random.default_rng(seed), vectorized=True)
     return med, float(r.confidence_interval.low), float(r.confidence_interval.high)
 
 
@@ -149,7 +151,9 @@ def pairwise(scores, labels, alpha=0.05):
             if np.all(d == 0):
                 p = 1.0
             else:
-                p = float(stats.wilcoxon(s[:, i], s[:, j], zero_method="wilcox").pvalue)
+                with warnings.catch_warnings():  # ties and zeros: scipy falls back to the normal approximation
+                    warnings.simplefilter("ignore", UserWarning)
+                    p = float(stats.wilcoxon(s[:, i], s[:, j], zero_method="wilcox").pvalue)
             pairs.append({"a": labels[i], "b": labels[j], "p": p, "effect": rank_biserial(s[:, i], s[:, j]),
                           "median_diff": float(np.median(d))})
     if pairs:
@@ -194,14 +198,14 @@ def draw_cd(ax, labels, ranks, groups, cd=None):
     scale bar."""
     k = len(labels)
     order = sorted(range(k), key=lambda i: ranks[i])
+    half = (k + 1) // 2
     ax.set_xlim(0.5, k + 0.5)
-    ax.set_ylim(-(k // 2 + 2) - 0.5, 1.6)
+    ax.set_ylim(-(half * 0.5 + 0.6), 1.7)
     ax.axis("off")
     ax.plot([1, k], [0, 0], color="black", lw=1)
     for t in range(1, k + 1):
         ax.plot([t, t], [0, 0.12], color="black", lw=1)
         ax.text(t, 0.25, str(t), ha="center", va="bottom", fontsize=9)
-    half = (k + 1) // 2
     for n, i in enumerate(order):
         left = n < half
         depth = -(n + 1) if left else -(k - n)

@@ -1,7 +1,15 @@
 #!/usr/bin/python3
 """Tables and figures of a `deconflict study run` folder.
 
-usage: study_report.py DIR [--targets 0.5,0.1,0.01] [--no-plots]
+usage: study_report.py DIR [--targets 0.5,0.1,0.01] [--best TABLE] [--no-plots]
+
+First, the comparison on precision against each problem's best-known cost
+(scripts/precision_report.py, scripts/comparison.py): per protocol, the
+final relative gap with bootstrap confidence intervals, ERT and ECDFs to
+log-spaced targets 1e-1 ... 1e-4, fixed-budget gaps, Friedman's test, mean
+ranks, Holm-corrected Wilcoxon tests with effect sizes, a critical-difference
+diagram, and per-family and per-UAV-count breakdowns. Then the tables below,
+normalised within the study.
 
 Reads DIR/runs.csv and DIR/traces.csv (SPEC §5), and when present
 DIR/study.json (for its name and checkpoints) and DIR/solutions/ (for the
@@ -170,7 +178,9 @@ class Run:
     """One row of runs.csv with its trace."""
     __slots__ = ("key", "run_id", "problem", "uavs", "optimizer", "config", "label", "seed", "cost", "feasible", "on_time",
                  "evaluations", "wall_s", "first_feasible_s", "cpu_s", "t_evals", "t_wall", "t_cost", "t_feasible", "t_iteration", "norm",
-                 "norm_final", "gap")
+                 "norm_final", "gap",
+                 # scripts/precision_report.py's
+                 "protocol", "family", "p_gap_trace", "p_final", "p_hits_e", "p_hits_t")
 
     @property
     def success(self):
@@ -613,7 +623,7 @@ def find_scenario(folder, problem, sol, cache):
 # --------------------------------------------------------------- report --
 
 class Report:
-    def __init__(self, np, folder, study, runs, orphans, torn, targets, plots):
+    def __init__(self, np, folder, study, runs, orphans, torn, targets, plots, best=None):
         self.np, self.folder, self.study, self.runs = np, folder, study, runs
         self.orphans, self.torn, self.targets, self.plots = orphans, torn, targets, plots
         self.labels, self.counts, self.groups = groups_of(runs)
@@ -622,11 +632,18 @@ class Report:
         self.checkpoints, self.time_checkpoints, self.iteration_checkpoints = checkpoints_of(study, self.budget)
         self.lines = []
         self.figures = []  # (name, matplotlib figure)
+        self.best_path = best
 
     def build(self):
         np = self.np
         self.bounds = normalise(np, self.runs)
         self.header()
+        import precision_report
+        lines, figures = precision_report.Precision(np, self.runs, self.study, self.checkpoints, self.best_path,
+                                                    self.plots).build()
+        self.lines += lines
+        self.figures += figures
+        self.lines += ["## Within the study", ""]
         self.summary()
         self.checkpoint_tables()
         self.ert_table()
@@ -1077,6 +1094,7 @@ def main(argv):
     ap = argparse.ArgumentParser(prog=PROGRAM, description=__doc__.splitlines()[0])
     ap.add_argument("dir")
     ap.add_argument("--targets", default="0.5,0.1,0.01", help="normalised-cost targets of the ERT table")
+    ap.add_argument("--best", help="best-known table (default: the study's suite's, bench/suite/SUITE-best.json)")
     ap.add_argument("--no-plots", action="store_true", help="tables only")
     ap.add_argument("--timing", action="store_true", help="print the time taken on stderr")
     a = ap.parse_args(argv)
@@ -1090,7 +1108,7 @@ def main(argv):
         orphans, torn_traces = read_traces(np, a.dir, runs)
         study = read_study_file(a.dir)
         torn = [name for name, t in (("runs.csv", torn_runs), ("traces.csv", torn_traces)) if t]
-        report = Report(np, a.dir, study, list(runs.values()), orphans, torn, targets, not a.no_plots)
+        report = Report(np, a.dir, study, list(runs.values()), orphans, torn, targets, not a.no_plots, a.best)
         text = report.build()
     except InputError as e:
         return plotlib.fail(PROGRAM, str(e))
