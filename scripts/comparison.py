@@ -82,7 +82,7 @@ def ecdf(runtimes, budgets):
     return np.searchsorted(flat, np.asarray(budgets, dtype=float), side="right") / flat.size
 
 
-def median_ci(values, confidence=0.95, resamples=2000, seed=1):
+def median_ci(values, confidence=0.95, resamples=1000, seed=1):
     """(median, low, high): the median and its bootstrap percentile interval.
     Infinite values (no feasible solution) sort above every finite one."""
     v = np.asarray(values, dtype=float)
