@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -230,6 +231,51 @@ TEST_F(StudySuiteTest, TableReaderRefusesInstancesOfNoSuite) {
   json t = best_table_to_json(empty_best_table("deconflict-v1"));
   t["instances"]["spiral-5u-i0"] = json::object();
   EXPECT_THROW(best_table_from_json(t, "t.json"), InputError);
+}
+
+}  // namespace
+
+namespace {
+
+// Entries of the repository's best-known table are reproducible: the
+// recorded configuration, budget and seed, run again on the suite's
+// instance, give the recorded cost. A sample: the two smallest instances
+// with an entry (the others take longer than a unit test should).
+TEST_F(StudySuiteTest, BestKnownEntriesAreReproducible) {
+  const std::string path = std::string(DECONFLICT_SOURCE_DIR) + "/bench/suite/deconflict-v1-best.json";
+  const BestTable table = best_table_from_json(read_json_file(path), path);
+  std::vector<std::pair<int, std::string>> entries;
+  for (const auto& [name, b] : table.instances)
+    if (b.cost) entries.emplace_back(b.uavs, name);
+  ASSERT_GE(entries.size(), 2u) << "the table has fewer than two entries";
+  std::sort(entries.begin(), entries.end());
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::string& name = entries[k].second;
+    const BestKnown& b = table.instances.at(name);
+    ASSERT_TRUE(b.budget.contains("evaluations") && !b.budget.contains("time")) << name << ": not reproducible";
+    const SuiteInstance instance = [&] {
+      for (const SuiteInstance& i : suite_instances("deconflict-v1"))
+        if (i.name == name) return i;
+      throw std::runtime_error("no instance " + name);
+    }();
+    json j = {{"name", "repro"},
+              {"problems", {{{"suite", "deconflict-v1"}, {"families", {instance.family}}, {"uavs", {instance.uavs}}}}},
+              {"optimizers", {b.config}},
+              {"budget", b.budget},
+              {"seed", b.seed}};
+    const Study s = study_of(j);
+    fs::remove_all(dir_ / "out");
+    const std::string out = run(s);
+    const Table runs = test::table_of(fs::path(out) / "runs.csv");
+    bool found = false;
+    for (const auto& row : runs.rows) {
+      const auto f = *csv::split(row);
+      if (f[runs.column("problem")] != name) continue;
+      found = true;
+      EXPECT_NEAR(std::stod(f[runs.column("cost")]), *b.cost, 1e-9 * *b.cost) << name << " " << b.config;
+    }
+    EXPECT_TRUE(found) << name;
+  }
 }
 
 }  // namespace
