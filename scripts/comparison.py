@@ -203,9 +203,11 @@ def draw_cd(ax, labels, ranks, groups, cd=None):
     ax.set_ylim(-(half * 0.5 + 0.6), 1.7)
     ax.axis("off")
     ax.plot([1, k], [0, 0], color="black", lw=1)
+    step = max(1, k // 10)  # tick labels that never run into each other
     for t in range(1, k + 1):
         ax.plot([t, t], [0, 0.12], color="black", lw=1)
-        ax.text(t, 0.25, str(t), ha="center", va="bottom", fontsize=9)
+        if (t - 1) % step == 0 or t == k:
+            ax.text(t, 0.25, str(t), ha="center", va="bottom", fontsize=9)
     for n, i in enumerate(order):
         left = n < half
         depth = -(n + 1) if left else -(k - n)
