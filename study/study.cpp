@@ -395,6 +395,7 @@ StudyConfig make_config(const Reader& r, const std::string& field, const Entry& 
   if (protocol == Protocol::search) {
     if (e.choices.count("seeder") != 0) r.fail(field, c.label + ": the search protocol runs without a seeder");
     o.seeder = "identity";  // offers nothing for a nominal plan with a conflict
+    o.decompose = "off";    // by parts, a part without a seed would not be searched at all
   }
   if (const auto it = e.choices.find("seeder"); it != e.choices.end()) o.seeder = it->second;
   if (const auto it = e.choices.find("encoding"); it != e.choices.end()) o.encoding = it->second;

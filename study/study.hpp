@@ -44,7 +44,8 @@ struct StudyProblem {
 // then the optimizer (what `solve` does). `search`: no seed at all (the
 // seeder is `identity`, which offers nothing when the nominal plan has a
 // conflict), so the optimizer starts from its own initialisation and must
-// find feasibility by its search alone. The study field "protocol" (or an
+// find feasibility by its search alone (monolithically: resolving by parts
+// needs a seed for each part). The study field "protocol" (or an
 // optimizer entry's) is one of them or a list of both; a `search`
 // configuration's label says "protocol=search".
 enum class Protocol { anytime, search };

@@ -109,6 +109,8 @@ TEST_F(StudySuiteTest, TheSearchProtocolRunsWithoutASeed) {
   EXPECT_EQ(s.configs[1].label, "pso[protocol=search,swarm=10]");
   EXPECT_EQ(s.configs[1].protocol, Protocol::search);
   EXPECT_EQ(s.configs[1].options.seeder, "identity");
+  EXPECT_EQ(s.configs[1].options.decompose, "off");
+  EXPECT_EQ(s.configs[0].options.decompose, "auto");
 
   // A label reads back as its configuration.
   json named = suite_study();
