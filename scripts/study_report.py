@@ -13,7 +13,10 @@ normalised within the study.
 
 Reads DIR/runs.csv and DIR/traces.csv (SPEC §5), and when present
 DIR/study.json (for its name and checkpoints) and DIR/solutions/ (for the
-speed changes of Fig. 6), and writes DIR/report.md with its PNG figures.
+speed changes of Fig. 6), and writes DIR/report.md with its PNG figures, and
+DIR/ioh-precision/: the runs for IOHanalyzer in relative precision (raw_y =
+the gap to the best known, wall_s an extra attribute, DIM the vector's
+dimension, one function per family).
 
 Per optimizer configuration and UAV count the report gives:
   * the success rate: runs whose final solution is feasible and on time;
@@ -180,7 +183,8 @@ class Run:
                  "evaluations", "wall_s", "first_feasible_s", "cpu_s", "t_evals", "t_wall", "t_cost", "t_feasible", "t_iteration", "norm",
                  "norm_final", "gap",
                  # scripts/precision_report.py's
-                 "protocol", "family", "p_gap_trace", "p_final", "p_hits_e", "p_hits_t")
+                 "protocol", "family", "p_gap_trace", "p_final", "p_hits_e", "p_hits_t", "p_raw",
+                 "p_raw_final")
 
     @property
     def success(self):
@@ -1090,6 +1094,35 @@ def sweep_panels(x, y, rest, configs):
     return [(fixed, panels[fixed]) for fixed in sorted(panels, key=lambda f: [sort_key(v) for _, v in f])]
 
 
+def stage_ioh(folder, runs):
+    """Writes the IOH export in relative precision (precision_report.py)
+    into a hidden folder beside DIR/ioh-precision, to be moved in by
+    commit_ioh()."""
+    import precision_report
+    import shutil
+    variables = {}
+    with open(os.path.join(folder, "runs.csv"), newline="") as f:
+        for row in csv.DictReader(f):
+            if row.get("run_id") and row.get("variables", "").strip():
+                variables[row["run_id"]] = int(float(row["variables"]))
+    staged = os.path.join(folder, ".ioh-precision.tmp")
+    shutil.rmtree(staged, ignore_errors=True)
+    for name, text in precision_report.ioh_export(runs, variables).items():
+        path = os.path.join(staged, name)
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        with open(path, "w") as out:
+            out.write(text)
+    return staged
+
+
+def commit_ioh(folder, staged):
+    import shutil
+    final = os.path.join(folder, "ioh-precision")
+    shutil.rmtree(final, ignore_errors=True)
+    if os.path.isdir(staged):
+        os.replace(staged, final)
+
+
 def main(argv):
     ap = argparse.ArgumentParser(prog=PROGRAM, description=__doc__.splitlines()[0])
     ap.add_argument("dir")
@@ -1117,7 +1150,9 @@ def main(argv):
         for name, fig in report.figures:
             out.save_figure(fig, name)
         out.write_text("report.md", text)
+        ioh = stage_ioh(a.dir, report.runs)
         out.commit()
+        commit_ioh(a.dir, ioh)
     except OSError as e:
         return plotlib.fail(PROGRAM, f"{a.dir}: cannot write: {e.strerror}")
     finally:
