@@ -54,10 +54,10 @@ def hits(evaluations, gap_trace, feasible, target_list):
     g = np.where(np.asarray(feasible, dtype=bool), np.asarray(gap_trace, dtype=float), INF)
     g = np.minimum.accumulate(g) if g.size else g
     out = np.full(len(target_list), INF)
-    for k, tau in enumerate(target_list):
-        i = int(np.searchsorted(-g, -tau, side="left")) if g.size else 0
-        if i < g.size:
-            out[k] = evaluations[i]
+    if g.size:
+        i = np.searchsorted(-g, -np.asarray(target_list, dtype=float), side="left")  # -g ascends
+        reached = i < g.size
+        out[reached] = evaluations[i[reached]]
     return out
 
 

@@ -262,7 +262,9 @@ class Precision:
                         "ERT 1e-4", "targets reached", "ECDF area"], rows)
 
         # Fixed budgets.
-        cps = self.checkpoints or [max(r.evaluations for r in runs)]
+        # The final gap is in the table above: checkpoints at the budget's end would repeat it.
+        longest = max(r.evaluations for r in runs)
+        cps = [c for c in self.checkpoints if c < longest] or [longest]
         if len(cps) > 5:
             idx = np.unique(np.linspace(0, len(cps) - 1, 5).round().astype(int))
             cps = [cps[i] for i in idx]
