@@ -31,6 +31,7 @@ import numpy as np
 from scipy import stats
 
 INF = math.inf
+ROUNDING = 1e-12  # relative gaps below this are rounding, not worse plans
 
 
 def targets(count=7):
@@ -42,7 +43,9 @@ def gaps(costs, best):
     """Relative gaps of costs (an array) to best; infinite where a cost is."""
     costs = np.asarray(costs, dtype=float)
     scale = abs(best) if best != 0 else 1.0
-    return np.maximum(costs - best, 0.0) / scale
+    g = np.maximum(costs - best, 0.0) / scale
+    # The same plan read back from a file may cost a few ulps more: that is the best known.
+    return np.where(g < ROUNDING, 0.0, g)
 
 
 def hits(evaluations, gap_trace, feasible, target_list):

@@ -193,7 +193,7 @@ class Precision:
         """The incumbent's gap after `budget` evaluations (inf before the
         first feasible one)."""
         k = int(self.np.searchsorted(self.np.asarray(r.t_evals, dtype=float), budget, side="right"))
-        if k == 0:
+        if k == 0 or r.p_gap_trace.size == 0:  # nothing yet, or no best known (no feasible run at all)
             return math.inf
         return float(self.np.min(r.p_gap_trace[:k]))
 
@@ -277,7 +277,7 @@ class Precision:
             rows.append(row)
         lines += ["Relative gap after a fixed number of evaluations (median [95 % bootstrap CI]; inf: the median "
                   "run has no feasible solution yet):", ""]
-        lines += table(["configuration"] + [f"{cp:.0f} evaluations" for cp in cps], rows)
+        lines += table(["configuration"] + [f"{cp:.0f} evaluation{'s' if cp != 1 else ''}" for cp in cps], rows)
 
         # Rank tests over problems.
         problems = sorted({r.problem for r in runs})

@@ -28,6 +28,7 @@ class Targets(unittest.TestCase):
 
     def test_gap_is_relative_to_the_best_known(self):
         np.testing.assert_allclose(c.gaps([110.0, 100.0, 100.01], 100.0), [0.1, 0.0, 1e-4])
+        self.assertEqual(c.gaps([100.0 * (1 + 3e-16)], 100.0)[0], 0.0)  # rounding, not a worse plan
 
 
 class Runtimes(unittest.TestCase):
