@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -244,17 +245,18 @@ namespace {
 // Entries of the repository's best-known table are reproducible: the
 // recorded configuration, budget and seed, run again on the suite's
 // instance, give the recorded cost. A sample: the two smallest instances
-// with an entry (the others take longer than a unit test should).
+// with an entry, those without a Ceres polish first (the others take longer
+// than a unit test should).
 TEST_F(StudySuiteTest, BestKnownEntriesAreReproducible) {
   const std::string path = std::string(DECONFLICT_SOURCE_DIR) + "/bench/suite/deconflict-v1-best.json";
   const BestTable table = best_table_from_json(read_json_file(path), path);
-  std::vector<std::pair<int, std::string>> entries;
+  std::vector<std::tuple<int, bool, std::string>> entries;
   for (const auto& [name, b] : table.instances)
-    if (b.cost) entries.emplace_back(b.uavs, name);
+    if (b.cost) entries.emplace_back(b.uavs, b.config.find("ceres") != std::string::npos, name);
   ASSERT_GE(entries.size(), 2u) << "the table has fewer than two entries";
   std::sort(entries.begin(), entries.end());
   for (std::size_t k = 0; k < 2; ++k) {
-    const std::string& name = entries[k].second;
+    const std::string& name = std::get<2>(entries[k]);
     const BestKnown& b = table.instances.at(name);
     ASSERT_TRUE(b.budget.contains("evaluations") && !b.budget.contains("time")) << name << ": not reproducible";
     const SuiteInstance instance = [&] {
