@@ -12,9 +12,14 @@ import math
 import os
 import re
 
-import comparison as cmp
 from plotlib import InputError
 import plotlib
+
+try:
+    import comparison as cmp
+    import statsmodels.stats.multitest  # noqa: F401  (comparison.pairwise's Holm correction)
+except ImportError as e:
+    raise InputError(f"the report needs scipy and statsmodels (Debian: python3-scipy python3-statsmodels): {e}")
 
 NAME = re.compile(r"^(?P<family>.+)-(?P<uavs>\d+)u-i\d+$")
 MAX_PAIRS = 45  # pairwise tests listed in full up to this many
