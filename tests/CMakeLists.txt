@@ -51,3 +51,9 @@ if(Python3_Interpreter_FOUND)
                    ${CMAKE_CURRENT_BINARY_DIR}/fuzz --cases 300 --seconds 50 --seed 7 --process-slack ${fuzz_slack})
   set_tests_properties(fuzz_readers PROPERTIES TIMEOUT 400)
 endif()
+
+# The statistics of the study report (scripts/comparison.py: scipy, statsmodels)
+# on cases with known answers.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME comparison_statistics COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_comparison.py)
+endif()
