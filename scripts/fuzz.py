@@ -18,6 +18,8 @@ input must keep:
   nominal plan;
 - every solution `solve` writes is accepted by `evaluate`, which agrees on
   its feasibility;
+- a study with a time budget (of at most 2 s a run) ends within 120 s; one
+  without may rightly run long (2^31 evaluations) and is only counted;
 - `solve --time T` ends within T + 0.5 s by its own clock (the solution's
   `wall_s`), and the whole process within T + 0.5 s + --process-slack.
 
@@ -307,11 +309,26 @@ def check_evaluated(args, scenario_path, sol, scenario, claimed_feasible=None):
     return "accepted"
 
 
+def time_bounded(path):
+    """Whether the study's budget has a time limit: without one, a study of
+    2^31 evaluations or of 3,000 UAVs may rightly run for hours."""
+    try:
+        budget = json.loads(Path(path).read_text()).get("budget", {})
+        return isinstance(budget, dict) and isinstance(budget.get("time"), (int, float)) and budget["time"] <= 2
+    except (ValueError, AttributeError, UnicodeDecodeError):
+        return True  # not JSON: it must be refused at once
+
+
 def check_study_case(args, path, work):
     out = work / "study-out"
     if out.exists():
         shutil.rmtree(out)
-    p, _ = run([args.cli, "study", "run", path, "--out", out, "--jobs", "1", "--quiet"], 120)
+    try:
+        p, _ = run([args.cli, "study", "run", path, "--out", out, "--jobs", "1", "--quiet"], 120)
+    except Failure:
+        if time_bounded(path):
+            raise
+        return "long"
     check_status(p, "study run")
     if p.returncode == 2 and out.exists() and any(out.iterdir()):
         raise Failure(f"study run exited 2 but wrote {sorted(f.name for f in out.iterdir())}")
@@ -356,7 +373,7 @@ def make_bases(args, work):
 
 
 def fuzz_reader(args, reader, bases, rng, work, failures):
-    counts = {"accepted": 0, "refused": 0, "failed": 0}
+    counts = {"accepted": 0, "refused": 0, "long": 0, "failed": 0}
     start = time.monotonic()
     for case in range(args.cases):
         if args.seconds and time.monotonic() - start > args.seconds:
@@ -405,8 +422,9 @@ def main(argv):
     for reader in args.readers:
         counts = fuzz_reader(args, reader, bases, rng, work, failures)
         broken += counts["failed"]
-        print(f"{reader:9s} {counts['accepted'] + counts['refused'] + counts['failed']:6d} cases: "
-              f"{counts['accepted']} accepted, {counts['refused']} refused, {counts['failed']} broke a property "
+        total = sum(counts[k] for k in ("accepted", "refused", "long", "failed"))
+        print(f"{reader:9s} {total:6d} cases: {counts['accepted']} accepted, {counts['refused']} refused, "
+              f"{counts['long']} ran over 120 s without a time budget, {counts['failed']} broke a property "
               f"({counts['seconds']} s)", flush=True)
     print(f"fuzz: {broken} case(s) broke a property" + (f"; kept in {failures}" if broken else ""), flush=True)
     return 1 if broken else 0
