@@ -51,7 +51,7 @@ Budget make_budget(std::optional<double> time_s, std::optional<long long> evalua
 void add_solve_options(CLI::App& cmd, SolveOptions& s) {
   cmd.add_option("--optimizer", s.optimizer, "optimizer (see `deconflict list`; none = the seed as it is)")
       ->capture_default_str();
-  cmd.add_option("--seeder", s.seeder, "seeder: auto, identity, one-at-a-time, two-velocity, vertical, roundabout")
+  cmd.add_option("--seeder", s.seeder, "seeder: auto, identity, one-at-a-time, two-velocity, vertical, roundabout, priority")
       ->capture_default_str();
   cmd.add_option("--encoding", s.encoding, "encoding: waypoint-speed (the paper) or speed-only")->capture_default_str();
   cmd.add_option("--detector", s.detector, "detector used while optimising: exact or sampled")->capture_default_str();

@@ -7,7 +7,10 @@
 
 #include "cli_support.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -77,6 +80,27 @@ TEST_F(Cli, OutputThroughASymlinkReachesItsTargetAndFifosAreRefused) {
   EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
 }
 
+// Starts `deconflict solve` on star-4 with a long budget, sends `signal`
+// after `delay_ms` and returns how the process ended (waitpid's status).
+int solve_and_signal(const fs::path& sol, int signal, int delay_ms) {
+  const std::string scenario = std::string(DECONFLICT_SOURCE_DIR) + "/examples/scenarios/star-4.json";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execl(DECONFLICT_CLI, DECONFLICT_CLI, "solve", scenario.c_str(), "--time", "60", "--quiet", "--out",
+            sol.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+  ::kill(pid, signal);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
 // SIGTERM (what `timeout` and schedulers send) and SIGHUP stop a long run
 // and the best plan so far is written, as Ctrl-C does.
 TEST_F(Cli, SigtermAndSighupStopARunAndTheBestPlanIsWritten) {
@@ -85,23 +109,18 @@ TEST_F(Cli, SigtermAndSighupStopARunAndTheBestPlanIsWritten) {
     std::string name = std::to_string(signal);
     name += ".sol.json";
     const fs::path sol = dir_ / name;
-    const std::string cmd = std::string("'") + DECONFLICT_CLI + "' solve '" + example("star-4.json") +
-                            "' --time 60 --quiet --out '" + sol.string() + "' </dev/null >/dev/null 2>&1 & echo $!";
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    int pid = 0;
-    ASSERT_EQ(std::fscanf(pipe, "%d", &pid), 1);
-    ::pclose(pipe);
-    // Time to start and install its handlers, even on a loaded machine.
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    ASSERT_EQ(::kill(pid, signal), 0);
-    // The file appears once the run has stopped; a run that ignored the
-    // signal would go on for a minute.
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (!fs::exists(sol) && std::chrono::steady_clock::now() < until)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // A signal that comes before the handlers are installed (a slow start
+    // on a loaded machine, or under the sanitizers) kills the process as it
+    // should; try again later then. A run that ignored the signal would go
+    // on for a minute and fail the test's own timeout.
+    int status = 0;
+    for (const int delay_ms : {1000, 3000, 8000}) {
+      status = solve_and_signal(sol, signal, delay_ms);
+      if (!WIFSIGNALED(status)) break;
+    }
+    ASSERT_TRUE(WIFEXITED(status)) << "signal " << signal;
+    EXPECT_EQ(WEXITSTATUS(status), 0);
     ASSERT_TRUE(fs::exists(sol)) << "signal " << signal;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const Result check = run("evaluate '" + example("star-4.json") + "' '" + sol.string() + "' --json");
     ASSERT_EQ(check.status, 0) << check.err;
     EXPECT_TRUE(nlohmann::json::parse(check.out)["feasible"].get<bool>());

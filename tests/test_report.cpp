@@ -196,7 +196,7 @@ TEST_F(Scripts, ReportLinksEveryFigureItWrites) {
   const std::string md = slurp(dir_ / "report.md");
   for (const char* name : {"fig5-cost-vs-evaluations.png", "fig5-cost-vs-time.png", "fig4-time-vs-evaluations.png",
                            "fig7-normalised-cost.png", "ecdf-runtimes.png", "heatmap-pso-phi_g-phi_p.png",
-                           "fig6-speeds-pso_phi_g=0.5_phi_p=0.1.png"}) {
+                           "fig6-speeds-pso_phi_g=0.5_phi_p=0.1.png", "ecdf-precision-anytime.png"}) {
     EXPECT_THAT(md, HasSubstr(std::string("](") + name + ")"));
     EXPECT_TRUE(is_png(dir_ / name)) << name;
   }
@@ -204,7 +204,7 @@ TEST_F(Scripts, ReportLinksEveryFigureItWrites) {
   int links = 0;
   for (std::sregex_iterator it(md.begin(), md.end(), link), end; it != end; ++it, ++links)
     EXPECT_TRUE(is_png(dir_ / (*it)[1].str())) << (*it)[1].str();
-  EXPECT_EQ(links, 7);
+  EXPECT_EQ(links, 8);
   EXPECT_THAT(md, HasSubstr("| pso[phi_g=0.5,phi_p=0.1] | 2 | UAV 1 | 1 | 1.000 | 1.118 |"));
   EXPECT_THAT(md, HasSubstr("| pso[phi_g=0.5,phi_p=0.1] | 2 | UAV 2 | 1 | 1.000 | 0.000 |"));
   for (const auto& e : fs::directory_iterator(dir_))
