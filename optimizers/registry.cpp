@@ -2,7 +2,6 @@
 
 #include "core/error.hpp"
 
-#include <algorithm>
 #include "optimizers/ceres_polish.hpp"
 #include "optimizers/chain.hpp"
 #include "optimizers/ga.hpp"
@@ -12,6 +11,11 @@
 #include "optimizers/pagmo_adapter.hpp"
 #include "optimizers/pso.hpp"
 #include "optimizers/random_search.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <mutex>
+#include <shared_mutex>
 
 namespace deconflict {
 
@@ -27,19 +31,71 @@ const std::map<std::string, double>& params_for(const ComponentParams& params, c
   return it == params.end() ? kNone : it->second;
 }
 
+std::vector<OptimizerEntry> built_in_entries() {
+  std::vector<OptimizerEntry> own = {none_entry()};
+  for (OptimizerEntry& e : pso_entries()) own.push_back(std::move(e));
+  own.push_back(ceres_entry());
+  own.push_back(ga_entry());
+  own.push_back(random_search_entry());
+  own.push_back(lns_entry());
+  return with_pagmo_entries(with_nlopt_entries(std::move(own)));
+}
+
+// The registry proper: built-in entries first, then run-time ones.
+struct Registry {
+  std::shared_mutex mutex;
+  std::vector<OptimizerEntry> entries = built_in_entries();
+  std::size_t built_in = entries.size();
+};
+
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+void check_entry(const OptimizerEntry& entry) {
+  const std::string& name = entry.info.name;
+  if (name.empty()) throw InputError("register_optimizer: the name is empty");
+  if (name == "seed" || name == kChain.name)
+    throw InputError("register_optimizer: '" + name + "' is reserved (chains use it)");
+  const bool plain = std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '.' || c == '-';
+  });
+  if (!plain)
+    throw InputError("register_optimizer: name '" + name + "' may hold only letters, digits and _ : . - ('+' joins chains)");
+  if (!entry.make) throw InputError("register_optimizer: '" + name + "' has no factory");
+  for (const ParamSpec& p : entry.info.params) {
+    if (!(p.min <= p.default_value && p.default_value <= p.max))
+      throw InputError("register_optimizer: '" + name + "' parameter '" + p.name + "': default outside [min, max]");
+  }
+}
+
 }  // namespace
 
-const std::vector<OptimizerEntry>& optimizer_registry() {
-  static const std::vector<OptimizerEntry> entries = [] {
-    std::vector<OptimizerEntry> own = {none_entry()};
-    for (OptimizerEntry& e : pso_entries()) own.push_back(std::move(e));
-    own.push_back(ceres_entry());
-    own.push_back(ga_entry());
-    own.push_back(random_search_entry());
-    own.push_back(lns_entry());
-    return with_pagmo_entries(with_nlopt_entries(std::move(own)));
-  }();
-  return entries;
+std::vector<OptimizerEntry> optimizer_registry() {
+  Registry& r = registry();
+  const std::shared_lock lock(r.mutex);
+  return r.entries;
+}
+
+void register_optimizer(OptimizerEntry entry) {
+  check_entry(entry);
+  Registry& r = registry();
+  const std::unique_lock lock(r.mutex);
+  for (const OptimizerEntry& e : r.entries)
+    if (e.info.name == entry.info.name)
+      throw InputError("register_optimizer: an optimizer called '" + entry.info.name + "' is already registered");
+  r.entries.push_back(std::move(entry));
+}
+
+bool unregister_optimizer(const std::string& name) {
+  Registry& r = registry();
+  const std::unique_lock lock(r.mutex);
+  const auto first = r.entries.begin() + static_cast<std::ptrdiff_t>(r.built_in);
+  const auto it = std::find_if(first, r.entries.end(), [&name](const OptimizerEntry& e) { return e.info.name == name; });
+  if (it == r.entries.end()) return false;
+  r.entries.erase(it);
+  return true;
 }
 
 std::vector<ComponentInfo> optimizer_catalog() {
@@ -77,15 +133,16 @@ std::vector<std::string> optimizer_stages(const std::string& name) {
 
 std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const ComponentParams& params, std::uint64_t seed) {
   const std::vector<std::string> stages = optimizer_stages(name);
+  const std::vector<OptimizerEntry> entries = optimizer_registry();
+  std::vector<ComponentInfo> registered;
+  for (const OptimizerEntry& e : entries) registered.push_back(e.info);
   std::vector<std::unique_ptr<Optimizer>> built;
   std::uint64_t state = seed;
   for (const std::string& stage : stages) {
-    std::vector<ComponentInfo> registered;
-    for (const OptimizerEntry& e : optimizer_registry()) registered.push_back(e.info);
     const ParamValues values = params_of(registered, "optimizer", stage, params_for(params, stage));
     // A single optimizer keeps the user's seed; chain stages get streams of it.
     const std::uint64_t stage_seed = stages.size() == 1 ? seed : splitmix64(state);
-    for (const OptimizerEntry& e : optimizer_registry())
+    for (const OptimizerEntry& e : entries)
       if (e.info.name == stage) built.push_back(e.make(values, stage_seed));
   }
   if (built.size() == 1) return std::move(built.front());

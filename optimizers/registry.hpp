@@ -1,7 +1,9 @@
 // The optimizer registry: name -> factory with typed parameter descriptions.
-// The CLI, the study runner and `deconflict list` all read it. Adding an
-// optimizer is one file and one line in registry.cpp (see
-// docs/ADDING_AN_OPTIMIZER.md). Names joined by '+' are chains
+// The CLI, the study runner and `deconflict list` all read it. The built-in
+// optimizers are one file and one line in registry.cpp each; a program, a
+// plugin or the Python module adds its own at run time with
+// register_optimizer(), and they are then seen everywhere the built-in ones
+// are (see docs/ADDING_AN_OPTIMIZER.md). Names joined by '+' are chains
 // (optimizers/chain.hpp): "pso+ceres", "ga+ceres", "seed+ceres".
 #pragma once
 
@@ -25,8 +27,20 @@ struct OptimizerEntry {
 // Parameters by component name: {"pso": {"swarm": 40}, "chain": {"share": 0.7}}.
 using ComponentParams = std::map<std::string, std::map<std::string, double>>;
 
-// Every registered optimizer, in the order `list` shows them.
-const std::vector<OptimizerEntry>& optimizer_registry();
+// Every registered optimizer, in the order `list` shows them: the built-in
+// ones, then those registered at run time in their order. A copy, so that a
+// registration on another thread cannot change it under the caller.
+std::vector<OptimizerEntry> optimizer_registry();
+
+// Adds an optimizer for the rest of the process. Thread-safe. InputError when
+// the name is empty, holds '+' or a character outside [A-Za-z0-9_:.-], is
+// "seed" or "chain", or is already registered, when `make` is empty, or when
+// a parameter's default lies outside its range.
+void register_optimizer(OptimizerEntry entry);
+
+// Removes an optimizer registered at run time; false when there is none of
+// that name (built-in optimizers cannot be removed).
+bool unregister_optimizer(const std::string& name);
 // The registry's entries plus the "chain" pseudo-component and its share.
 std::vector<ComponentInfo> optimizer_catalog();
 

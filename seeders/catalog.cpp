@@ -8,6 +8,13 @@
 #include "seeders/two_velocity.hpp"
 #include "seeders/vertical.hpp"
 
+#include "core/error.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <mutex>
+#include <shared_mutex>
+
 namespace deconflict {
 
 namespace {
@@ -109,9 +116,70 @@ RoundaboutOptions roundabout_options(const ParamValues& v) {
   return o;
 }
 
+struct RuntimeSeeders {
+  std::shared_mutex mutex;
+  std::vector<SeederEntry> entries;
+};
+
+RuntimeSeeders& runtime_seeders() {
+  static RuntimeSeeders r;
+  return r;
+}
+
+std::vector<SeederEntry> runtime_entries() {
+  RuntimeSeeders& r = runtime_seeders();
+  const std::shared_lock lock(r.mutex);
+  return r.entries;
+}
+
+std::vector<ComponentInfo> built_in_catalog();
+
+void check_entry(const SeederEntry& entry) {
+  const std::string& name = entry.info.name;
+  if (name.empty()) throw InputError("register_seeder: the name is empty");
+  const bool plain = std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '.' || c == '-';
+  });
+  if (!plain) throw InputError("register_seeder: name '" + name + "' may hold only letters, digits and _ : . -");
+  if (!entry.make) throw InputError("register_seeder: '" + name + "' has no factory");
+  for (const ParamSpec& p : entry.info.params)
+    if (!(p.min <= p.default_value && p.default_value <= p.max))
+      throw InputError("register_seeder: '" + name + "' parameter '" + p.name + "': default outside [min, max]");
+  for (const ComponentInfo& info : built_in_catalog())
+    if (info.name == name) throw InputError("register_seeder: '" + name + "' is a built-in seeder");
+}
+
 }  // namespace
 
+void register_seeder(SeederEntry entry) {
+  check_entry(entry);
+  RuntimeSeeders& r = runtime_seeders();
+  const std::unique_lock lock(r.mutex);
+  for (const SeederEntry& e : r.entries)
+    if (e.info.name == entry.info.name)
+      throw InputError("register_seeder: a seeder called '" + entry.info.name + "' is already registered");
+  r.entries.push_back(std::move(entry));
+}
+
+bool unregister_seeder(const std::string& name) {
+  RuntimeSeeders& r = runtime_seeders();
+  const std::unique_lock lock(r.mutex);
+  const auto it =
+      std::find_if(r.entries.begin(), r.entries.end(), [&name](const SeederEntry& e) { return e.info.name == name; });
+  if (it == r.entries.end()) return false;
+  r.entries.erase(it);
+  return true;
+}
+
 std::vector<ComponentInfo> seeder_catalog() {
+  std::vector<ComponentInfo> catalog = built_in_catalog();
+  for (const SeederEntry& e : runtime_entries()) catalog.push_back(e.info);
+  return catalog;
+}
+
+namespace {
+
+std::vector<ComponentInfo> built_in_catalog() {
   std::vector<ParamSpec> all;
   for (const auto& group :
        {two_velocity_params(), vertical_params(), roundabout_params(), one_at_a_time_params(), priority_params()})
@@ -145,11 +213,17 @@ std::vector<ComponentInfo> seeder_catalog() {
   };
 }
 
+}  // namespace
+
 std::unique_ptr<Seeder> make_seeder(const std::string& name, const ParamValues& params,
                                     std::optional<std::chrono::steady_clock::time_point> deadline) {
-  const std::vector<ComponentInfo> catalog = seeder_catalog();
+  const std::vector<SeederEntry> runtime = runtime_entries();
+  std::vector<ComponentInfo> catalog = built_in_catalog();
+  for (const SeederEntry& e : runtime) catalog.push_back(e.info);
   // Checked against this seeder's own specs, whatever params were built against.
   const ParamValues v = checked_params(component_of(catalog, "seeder", name), "seeder", params.values());
+  for (const SeederEntry& e : runtime)
+    if (e.info.name == name) return e.make(v, deadline);
   if (name == "identity") return std::make_unique<IdentitySeeder>();
   if (name == "one-at-a-time") return std::make_unique<OneAtATimeSeeder>(one_at_a_time_options(v));
   if (name == "two-velocity") return std::make_unique<TwoVelocitySeeder>(two_velocity_options(v));
