@@ -383,6 +383,7 @@ struct PartRun {
   std::vector<int> obstacles;
   std::string note;
   double end_s = 0.0;
+  bool skipped = false;  // not run: the time budget was spent before its turn
 };
 
 class Decomposition {
@@ -416,7 +417,7 @@ class Decomposition {
     const int components = static_cast<int>(parts_.size());
     for (int repair = 0; repair <= kMaxUnionRepairs; ++repair) {
       seed_all();
-      if (stop_.load() || !repair_union()) break;
+      if (stopped() || !repair_union()) break;
     }
     const double seed_s = elapsed();
     record_global(true);
@@ -530,14 +531,23 @@ class Decomposition {
 
   // ---- running parts ----
 
-  PartRun seed_part(const Part& part, const std::vector<int>& obstacles) const {
+  // Seeds the part among its obstacles. With an evaluation budget it
+  // evaluates at most `quota` seeds, and past it only until one fits (the
+  // first plan of a part, like a monolithic run's first seed, is always
+  // taken); past the time budget it does not run.
+  PartRun seed_part(const Part& part, const std::vector<int>& obstacles, std::optional<long long> quota) const {
     PartRun out;
     out.members = part.members;
     out.obstacles = obstacles;
+    if (out_of_time()) {
+      out.skipped = true;
+      return out;
+    }
     const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_);
     const Problem problem = make_part_problem(sub, o_);
     const std::vector<Seed> seeds = find_seeds(*sub.scenario, *sub.detector, o_, t0_, out.note);
     const auto consider = [&](const std::string& origin, const Solution& seed) {
+      if (quota && out.evaluations >= *quota && out.plan) return true;
       const OwnPlan own = sub.own(seed);
       const Evaluation e = problem.evaluate(sub.with(own));
       ++out.evaluations;
@@ -772,16 +782,17 @@ class Decomposition {
     components_.push_back(std::move(entry));
   }
 
-  // Phase 1: every part gets a plan that fits, in rounds of waves. Like a
-  // monolithic run's seeding it ignores the time budget (a plan for every
-  // part is the anytime guarantee); only the user's stop ends it early.
+  // Phase 1: every part gets a plan that fits, in rounds of waves, within
+  // the budget: past the time budget the parts still waiting keep their
+  // nominal plans (the whole plan is then not feasible and says how many
+  // parts were seeded), and a stop ends it early too.
   void seed_all() {
     for (int round = 0; round < kMaxSeedRounds; ++round) {
       const std::vector<int> todo = pending();
       if (todo.empty()) return;
       ++rounds_;
       for (std::size_t w = 0; w < todo.size(); w += kPartsPerWave) {
-        if (stop_.load()) return;
+        if (stopped()) return;
         std::vector<int> wave;
         for (std::size_t k = w; k < std::min(todo.size(), w + kPartsPerWave); ++k) {
           const Part& part = parts_[static_cast<std::size_t>(todo[k])];
@@ -790,7 +801,7 @@ class Decomposition {
         if (wave.empty()) continue;
         const std::vector<PartRun> runs =
             run_wave(wave, [&](std::size_t, const Part& part, const std::vector<int>& obstacles) {
-              return seed_part(part, obstacles);
+              return seed_part(part, obstacles, seed_quota(part));
             });
         for (std::size_t k = 0; k < wave.size(); ++k) apply_seed(wave[k], runs[k]);
         tell_observer();
@@ -798,7 +809,16 @@ class Decomposition {
     }
   }
 
+  // A part's share of the evaluations left, by its UAVs; none without an
+  // evaluation budget.
+  std::optional<long long> seed_quota(const Part& part) const {
+    if (!o_.budget.evaluations) return std::nullopt;
+    const double left = static_cast<double>(std::max(0LL, *o_.budget.evaluations - evaluations_));
+    return static_cast<long long>(left * static_cast<double>(part.members.size()) / static_cast<double>(sc_.size()));
+  }
+
   void apply_seed(int p, const PartRun& r) {
+    if (r.skipped) return;
     evaluations_ += r.evaluations;
     Part& part = parts_[static_cast<std::size_t>(p)];
     // Merged, or merged into, by a part handled earlier in this wave: the
@@ -912,7 +932,17 @@ class Decomposition {
               const double share = static_cast<double>(part.members.size()) / weight;
               Budget b;
               b.iterations = o_.budget.iterations;
-              if (evaluations_left) b.evaluations = std::max(1LL, static_cast<long long>(*evaluations_left * share));
+              // A part whose share is under one evaluation does not run:
+              // its Run would take a first one all the same.
+              if (evaluations_left) {
+                b.evaluations = static_cast<long long>(*evaluations_left * share);
+                if (*b.evaluations < 1) {
+                  PartRun none;
+                  none.members = part.members;
+                  none.skipped = true;
+                  return none;
+                }
+              }
               if (wave_end)
                 b.time_s = std::max(0.0, seconds(Clock::now(), *wave_end)) * threads *
                            static_cast<double>(part.members.size()) / wave_weight;
@@ -1046,6 +1076,7 @@ class Decomposition {
 
   // Returns the part to optimise again (its plan did not fit), or -1.
   int apply_optimized(int p, const PartRun& r) {
+    if (r.skipped) return -1;
     evaluations_ += r.evaluations;
     iterations_ += r.iterations;
     Part& part = parts_[static_cast<std::size_t>(p)];
@@ -1121,12 +1152,14 @@ class Decomposition {
     int parts = 0;
     int largest = 0;
     int failed = 0;
+    int unseeded = 0;  // left waiting when the budget ended the seeding
     for (const Part& part : parts_) {
       if (!part.alive) continue;
       ++parts;
       largest = std::max(largest, static_cast<int>(part.members.size()));
       summary.variables += static_cast<int>(part.members.size());
       failed += part.failed ? 1 : 0;
+      unseeded += !part.failed && !part.accepted ? 1 : 0;
     }
     summary.uavs = sc_.size();
     summary.components = parts;
@@ -1139,6 +1172,11 @@ class Decomposition {
                         " splits (largest " + std::to_string(largest) + " UAVs), " + std::to_string(rounds_) +
                         " seeding rounds" +
                         (failed > 0 ? ", " + std::to_string(failed) + " parts without a plan" : "");
+    if (unseeded > 0) {
+      summary.seed_note += ", ";
+      summary.seed_note += std::to_string(unseeded);
+      summary.seed_note += " parts not seeded before the budget ended (a longer --time gives them plans)";
+    }
     if (!trace_.empty()) summary.seed_cost = trace_.front().cost;
     summary.seed_s = seed_s;
     summary.evaluations = evaluations_;

@@ -36,12 +36,17 @@
 // over its parked goal, say: only they can clear it), and so on, while the
 // whole plan or the parts change, for at most eight passes.
 //
-// Budgets: seeding always runs (every part gets its seeds, as a monolithic
-// run always gets its first seed). The optimizers then share what is left:
+// Budgets cap the seeding too. Each part's first plan is always taken (as a
+// monolithic run's first seed is), so an evaluation budget under the number
+// of parts is exceeded by those; beyond that a part seeds within its share of
+// the evaluations. Past the time budget the parts still waiting are not
+// seeded: they keep their nominal plans, the whole plan is then not
+// feasible, and the seeder note counts them. The optimizers share what is left:
 // evaluations in proportion to each part's UAVs, the same iteration count for
 // every part, wall time in proportion to each part's UAVs within its wave's
-// share, spread over the threads; a pass that may be followed by another
-// takes nine tenths of what is left. Every part's random seed comes from the
+// share, spread over the threads (a part whose evaluation share is under one
+// does not run); a pass that may be followed by another takes nine tenths of
+// what is left. Every part's random seed comes from the
 // user's seed, its smallest UAV index and the pass, and waves, merges and
 // acceptance follow a fixed order, so with an evaluation or iteration budget
 // the result is the same bit for bit whatever the number of threads.

@@ -444,3 +444,43 @@ TEST(Decompose, DenseSideToSideTrafficIsConflictFreeFromItsSeeds) {
 
 }  // namespace
 }  // namespace deconflict
+
+namespace deconflict {
+namespace {
+
+// The budget caps the seeding too: a swarm whose parts take far longer to
+// seed than the budget ends soon after it, saying which parts it left.
+TEST(Decompose, TheTimeBudgetEndsTheSeedingOfManyParts) {
+  const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 1000}, {"seed", 1}}), 0);
+  SolveOptions o;
+  o.decompose = "on";
+  o.optimizer = "none";
+  o.budget.time_s = 0.02;
+  const SolveResult r = solve(sc, o);
+  EXPECT_NE(r.summary.seed_note.find("parts not seeded before the budget ended"), std::string::npos)
+      << r.summary.seed_note;
+  EXPECT_FALSE(r.record.feasible);
+  // Seeding all of them takes about 1 s on one core; the bound is generous
+  // for a loaded machine.
+  EXPECT_LT(r.summary.total_s, 0.02 + 0.8);
+}
+
+// An evaluation budget holds across the parts: each gets its share, and a
+// part whose share is under one evaluation waits instead of taking one. (A
+// budget under the number of parts cannot hold: each part's first plan is
+// always taken, as a monolithic run's first seed is.)
+TEST(Decompose, AnEvaluationBudgetHoldsAcrossParts) {
+  for (const long long budget : {15LL, 30LL, 300LL}) {
+    const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 40}, {"size", 40.0}}), 1);
+    SolveOptions o;
+    o.decompose = "on";
+    o.budget.evaluations = budget;
+    const SolveResult r = solve(sc, o);
+    EXPECT_TRUE(r.record.feasible);
+    EXPECT_LE(r.summary.evaluations, budget);
+    EXPECT_GE(r.summary.evaluations, budget * 6 / 10);
+  }
+}
+
+}  // namespace
+}  // namespace deconflict
