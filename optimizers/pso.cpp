@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <span>
 
 namespace deconflict {
 
@@ -107,16 +108,16 @@ std::size_t argmin(const std::vector<double>& values) {
   return static_cast<std::size_t>(std::min_element(values.begin(), values.end()) - values.begin());
 }
 
-// Places particles `first`..n−1 of the swarm: the first `local` of them
+// Places particles first..last−1 of the swarm: those before `local_end`
 // around `centre` (when there is one), each at its own scale, the others
 // uniform in the bounds. The draws for a uniform particle (position, then
 // speed, for each component) are those of the paper's initialisation, so
 // the paper's configuration repeats its results exactly.
-void place(Swarm& s, std::size_t first, std::size_t local, const std::vector<double>* centre, const Bounds& b,
-           const PsoParams& p, std::mt19937_64& rng) {
+void place(Swarm& s, std::size_t first, std::size_t last, std::size_t local_end, const std::vector<double>* centre,
+           const Bounds& b, const PsoParams& p, std::mt19937_64& rng) {
   const std::size_t dim = b.size();
-  for (std::size_t i = first; i < s.x.size(); ++i) {
-    if (centre && i - first < local) {
+  for (std::size_t i = first; i < last; ++i) {
+    if (centre && i < local_end) {
       const double r = p.radius * std::pow(0.01, uniform01(rng));
       for (std::size_t d = 0; d < dim; ++d) {
         const double width = b.upper[d] - b.lower[d];
@@ -133,6 +134,11 @@ void place(Swarm& s, std::size_t first, std::size_t local, const std::vector<dou
   }
 }
 
+// Particles built, placed or moved between two looks at the clock: a swarm
+// of 10^5 must not outlast a time budget or a stop. Where the clock cuts
+// changes no result of an evaluation or iteration budget.
+constexpr std::size_t kChunk = 256;
+
 }  // namespace
 
 void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
@@ -148,13 +154,12 @@ void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
   };
 
   Swarm s;
-  s.x.assign(n, std::vector<double>(dim));
-  s.v.assign(n, std::vector<double>(dim));
   std::size_t special = 0;
   if (params_.seeds)
     for (const Seed& seed : seeds)
       if (seed.x && special < n) {
-        s.x[special] = *seed.x;
+        s.x.push_back(*seed.x);
+        s.v.emplace_back(dim);
         for (std::size_t d = 0; d < dim; ++d)
           s.v[special][d] = params_.seed_v * (b.upper[d] - b.lower[d]) * (2.0 * uniform01(rng) - 1.0);
         ++special;
@@ -165,14 +170,22 @@ void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
   if (run.has_best() && run.best().x) centre = run.best().x;
   for (const Seed& seed : seeds)
     if (!centre && seed.x) centre = seed.x;
-  place(s, special, local_count(n - special), centre ? &*centre : nullptr, b, params_, rng);
-
+  // The initial swarm, iteration 0 (the budget counts the updates after it),
+  // built and evaluated chunk by chunk.
+  const std::size_t local_end = special + local_count(n - special);
   std::vector<Evaluation> evals;
-  run.evaluate_batch(s.x, evals);
+  for (std::size_t begin = 0; begin < n; begin += kChunk) {
+    if (begin > 0 && run.done()) return;
+    const std::size_t end = std::min(n, begin + kChunk);
+    s.x.resize(end, std::vector<double>(dim));
+    s.v.resize(end, std::vector<double>(dim));
+    place(s, std::max(begin, special), end, local_end, centre ? &*centre : nullptr, b, params_, rng);
+    const std::size_t evaluated =
+        run.evaluate_batch(std::span<const std::vector<double>>(s.x).subspan(begin, end - begin), evals);
+    if (evaluated < end - begin) return;  // the budget ended inside the first swarm
+    for (std::size_t k = 0; k < evaluated; ++k) s.best_cost.push_back(evals[k].cost);
+  }
   s.best_x = s.x;
-  s.best_cost.resize(n);
-  for (std::size_t i = 0; i < n; ++i) s.best_cost[i] = evals[i].cost;
-  // The initial swarm is iteration 0; the budget counts the updates after it.
 
   double swarm_best = s.best_cost[argmin(s.best_cost)];
   int stalled = 0;  // iterations since the swarm's best last improved, counted up to `restart`
@@ -186,10 +199,11 @@ void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
       std::swap(s.best_x[0], s.best_x[global]);
       std::swap(s.best_cost[0], s.best_cost[global]);
       const std::vector<double> best = s.best_x[0];
-      place(s, 1, local_count(n - 1), &best, b, params_, rng);
+      place(s, 1, n, 1 + local_count(n - 1), &best, b, params_, rng);
       stalled = 0;
     } else {
       for (std::size_t i = 0; i < n; ++i) {
+        if (i > 0 && i % kChunk == 0 && run.done()) return;
         const std::vector<double>& g = s.best_x[guide_of(s, i, params_.ring, global)];
         for (std::size_t d = 0; d < dim; ++d) {
           const double width = b.upper[d] - b.lower[d];

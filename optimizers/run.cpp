@@ -20,7 +20,9 @@ long long Run::evaluations_left() const {
 }
 
 bool Run::done() const {
-  if (stop_requested_) return true;
+  // The observer's own stop (a signal) is read here, not only at the end of
+  // an iteration: an iteration of a huge swarm may last seconds.
+  if (stop_requested_ || (observer_ != nullptr && observer_->stop_requested())) return true;
   if (budget_.evaluations && evaluations_ >= *budget_.evaluations) return true;
   if (budget_.iterations && iterations_ >= *budget_.iterations) return true;
   if (budget_.target_cost && has_best() && best_.evaluation.cost <= *budget_.target_cost) return true;

@@ -127,5 +127,22 @@ TEST(Chain, RecordsWhatEachStageUsed) {
   EXPECT_GE(run.evaluations(), 5000 - 40);
 }
 
+// A stop (a signal, through the observer) ends even the first iteration of
+// a huge swarm within a chunk of particles, not after all of them.
+struct StopAtOnce : Observer {
+  bool stop_requested() const override { return true; }
+};
+
+TEST(Pso, AStopEndsAHugeSwarmWithinAChunk) {
+  const Scenario sc = random_scenario(5, 1);
+  SolveOptions o = options("pso", 1'000'000, 1);
+  o.params["pso"]["swarm"] = 100000;
+  StopAtOnce stop;
+  o.observer = &stop;
+  const SolveResult r = solve(sc, o);
+  EXPECT_TRUE(r.record.feasible);  // the seed
+  EXPECT_LE(r.summary.evaluations, 2 * 256);
+}
+
 }  // namespace
 }  // namespace deconflict
