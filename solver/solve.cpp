@@ -2,6 +2,7 @@
 
 #include "core/cost.hpp"
 #include "core/error.hpp"
+#include "detectors/bounded.hpp"
 #include "detectors/catalog.hpp"
 #include "detectors/exact.hpp"
 #include "optimizers/registry.hpp"
@@ -10,6 +11,7 @@
 #include "solver/decompose.hpp"
 
 #include <chrono>
+#include <functional>
 #include <memory>
 
 namespace deconflict {
@@ -79,10 +81,15 @@ std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const
   std::vector<Seed> seeds;
   const bool dense = sc.size() >= kPriorityFirstUavs;
   bool have_on_time = false;
+  // Every seeder's detector calls end at the budget: a seeder's work then
+  // stops within one call.
+  std::function<bool()> stop;
+  if (o.observer != nullptr) stop = [&o] { return o.observer->stop_requested(); };
+  const BoundedDetector bounded(detector, deadline, stop);
   for (const std::string& name : names) {
-    // Past the time budget, a seed in hand is enough.
-    if (automatic && !seeds.empty() && deadline && std::chrono::steady_clock::now() >= *deadline) {
-      note += "; " + name + ": not run (time budget spent)";
+    // Past the time budget no further seeder starts, seed in hand or not.
+    if (deadline && std::chrono::steady_clock::now() >= *deadline && name != names.front()) {
+      note += (note.empty() ? "" : "; ") + name + ": not run (time budget spent)";
       continue;
     }
     const bool optional = dense ? name == "two-velocity" || name == "one-at-a-time" : name == "priority";
@@ -99,7 +106,12 @@ std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const
     const std::map<std::string, double> given = params_for(o, o.seeder);
     const auto seeder = make_seeder(
         name, params_of(seeder_catalog(), "seeder", name, automatic ? known_params(name, given) : given), deadline);
-    SeedResult r = seeder->seed(sc, detector);
+    SeedResult r;
+    try {
+      r = seeder->seed(sc, bounded);
+    } catch (const BudgetSpent&) {
+      r.note = name + ": stopped at the time budget or by a stop";
+    }
     note += (note.empty() ? "" : "; ") + (r.solution ? name + ": ok" : r.note);
     if (r.solution) {
       have_on_time = have_on_time || on_time(sc, *r.solution);

@@ -10,7 +10,10 @@
 #include "core/json_io.hpp"
 #include "core/limits.hpp"
 #include "core/solution.hpp"
+#include "detectors/bounded.hpp"
 #include "detectors/exact.hpp"
+#include "generators/families.hpp"
+#include "solver/solve.hpp"
 #include "study/runner.hpp"
 #include "study/study.hpp"
 
@@ -215,6 +218,49 @@ TEST(StudyLimits, SizesAreCheckedBeforeAnythingIsMade) {
   EXPECT_THAT(refusal_of(head + R"("problems": [{"family": "random", "uavs": 3, "count": 101}],
                                   "repetitions": 100000})"),
               HasSubstr("at most 10000000 in one study"));
+}
+
+// Seeders are bounded through their detector: past the deadline, or once a
+// stop is asked for, every call throws instead of running.
+TEST(Budgets, ABoundedDetectorRefusesToRunPastItsDeadlineOrAStop) {
+  const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 5}}), 0);
+  const Solution plan = nominal_plan(sc);
+  const ExactDetector exact;
+  const auto now = std::chrono::steady_clock::now();
+  EXPECT_EQ(BoundedDetector(exact, std::nullopt).report(sc, plan).size(), exact.report(sc, plan).size());
+  EXPECT_EQ(BoundedDetector(exact, now + std::chrono::hours(1)).severity(sc, plan), exact.severity(sc, plan));
+  EXPECT_THROW(BoundedDetector(exact, now).any_conflict(sc, plan), BudgetSpent);
+  EXPECT_THROW(BoundedDetector(exact, std::nullopt, [] { return true; }).report_for(sc, plan, 0), BudgetSpent);
+}
+
+struct StopAtOnce : Observer {
+  bool stop_requested() const override { return true; }
+};
+
+// A stop asked for before the seeding ends the first seeder at its first
+// detector call and starts no other: nothing is left running.
+TEST(Budgets, AStopEndsTheSeedingAtTheFirstDetectorCall) {
+  const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 5}}), 3);
+  SolveOptions o;
+  o.budget.time_s = 10.0;
+  StopAtOnce stop;
+  o.observer = &stop;
+  std::string note;
+  const std::vector<Seed> seeds = find_seeds(sc, ExactDetector(), o, std::chrono::steady_clock::now(), note);
+  EXPECT_TRUE(seeds.empty());
+  EXPECT_THAT(note, HasSubstr("identity: stopped at the time budget or by a stop"));
+}
+
+// Past the time budget no further seeder starts, whether or not a seed is in
+// hand (the first one always runs, bounded by its detector).
+TEST(Budgets, PastTheTimeBudgetNoFurtherSeederStarts) {
+  const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 5}}), 3);
+  SolveOptions o;
+  o.budget.time_s = 1e-9;
+  std::string note;
+  find_seeds(sc, ExactDetector(), o, std::chrono::steady_clock::now() - std::chrono::seconds(1), note);
+  EXPECT_THAT(note, HasSubstr("one-at-a-time: not run (time budget spent)"));
+  EXPECT_THAT(note, HasSubstr("vertical: not run (time budget spent)"));
 }
 
 }  // namespace
