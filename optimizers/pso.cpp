@@ -175,7 +175,7 @@ void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
   const std::size_t local_end = special + local_count(n - special);
   std::vector<Evaluation> evals;
   for (std::size_t begin = 0; begin < n; begin += kChunk) {
-    if (begin > 0 && run.done()) return;
+    if (begin > 0 && run.out_of_time_or_stopped()) return;
     const std::size_t end = std::min(n, begin + kChunk);
     s.x.resize(end, std::vector<double>(dim));
     s.v.resize(end, std::vector<double>(dim));
@@ -203,7 +203,7 @@ void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
       stalled = 0;
     } else {
       for (std::size_t i = 0; i < n; ++i) {
-        if (i > 0 && i % kChunk == 0 && run.done()) return;
+        if (i > 0 && i % kChunk == 0 && run.out_of_time_or_stopped()) return;
         const std::vector<double>& g = s.best_x[guide_of(s, i, params_.ring, global)];
         for (std::size_t d = 0; d < dim; ++d) {
           const double width = b.upper[d] - b.lower[d];

@@ -1,6 +1,7 @@
 #include "optimizers/run.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 namespace deconflict {
 
@@ -20,14 +21,18 @@ long long Run::evaluations_left() const {
 }
 
 bool Run::done() const {
-  // The observer's own stop (a signal) is read here, not only at the end of
-  // an iteration: an iteration of a huge swarm may last seconds.
-  if (stop_requested_ || (observer_ != nullptr && observer_->stop_requested())) return true;
   if (budget_.evaluations && evaluations_ >= *budget_.evaluations) return true;
   if (budget_.iterations && iterations_ >= *budget_.iterations) return true;
   if (budget_.target_cost && has_best() && best_.evaluation.cost <= *budget_.target_cost) return true;
   if (stage_.until_evaluations && evaluations_ >= *stage_.until_evaluations) return true;
   if (stage_.until_iterations && iterations_ >= *stage_.until_iterations) return true;
+  return out_of_time_or_stopped();
+}
+
+bool Run::out_of_time_or_stopped() const {
+  // The observer's own stop (a signal) is read here, not only at the end of
+  // an iteration: an iteration of a huge swarm may last seconds.
+  if (stop_requested_ || (observer_ != nullptr && observer_->stop_requested())) return true;
   if (budget_.time_s || stage_.until_s) {
     const double now = elapsed();
     if (budget_.time_s && now >= *budget_.time_s) return true;
@@ -73,13 +78,17 @@ std::optional<Evaluation> Run::evaluate(std::span<const double> x) {
 std::size_t Run::evaluate_batch(std::span<const std::vector<double>> xs, std::vector<Evaluation>& out) {
   out.assign(xs.size(), Evaluation{});
   const auto n = static_cast<std::size_t>(std::min<long long>(static_cast<long long>(xs.size()), evaluations_left()));
-  // In chunks, so that a huge batch (a swarm of 10^5) cannot outlast a time
-  // budget or a stop; chunking changes no result, only where a clock may cut.
-  constexpr std::size_t kChunk = 256;
+  // In chunks, so that a huge batch (a swarm of 10^5) or slow evaluations
+  // (thousands of waypoints) cannot outlast a time budget or a stop: a chunk
+  // doubles while it takes under a millisecond and halves when it takes
+  // longer. Chunking changes no result, only where a clock may cut.
+  constexpr std::size_t kMaxChunk = 256;
+  constexpr double kChunkSeconds = 1e-3;
   std::size_t done_so_far = 0;
   while (done_so_far < n) {
-    if (done_so_far > 0 && done()) break;
-    const std::size_t size = std::min(kChunk, n - done_so_far);
+    if (done_so_far > 0 && out_of_time_or_stopped()) break;
+    const std::size_t size = std::min(chunk_, n - done_so_far);
+    const auto chunk_start = std::chrono::steady_clock::now();
     problem_.evaluate_batch(xs.subspan(done_so_far, size), std::span<Evaluation>(out).subspan(done_so_far, size),
                             parallel_);
     // Serial bookkeeping in index order: the same incumbent and trace as a serial run.
@@ -88,6 +97,8 @@ std::size_t Run::evaluate_batch(std::span<const std::vector<double>> xs, std::ve
       consider(out[k], xs[k]);
     }
     done_so_far += size;
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk_start).count();
+    chunk_ = took < kChunkSeconds ? std::min(kMaxChunk, 2 * chunk_) : std::max<std::size_t>(1, chunk_ / 2);
   }
   return done_so_far;
 }

@@ -96,6 +96,11 @@ class Run {
   void end_iteration();
   // True once any budget is spent, the target reached or the observer said stop.
   bool done() const;
+  // The part of done() that may cut a batch short: the clock (the time
+  // budget, a stage's time share) or a stop. Counts and the target are
+  // checked between batches only, so that where a batch is cut never
+  // depends on how it was chunked.
+  bool out_of_time_or_stopped() const;
 
   const Incumbent& best() const { return best_; }
   bool has_best() const { return best_.evaluation.cost < std::numeric_limits<double>::infinity(); }
@@ -128,6 +133,7 @@ class Run {
   long long evaluations_ = 0;
   long long iterations_ = 0;
   bool stop_requested_ = false;
+  std::size_t chunk_ = 1;  // evaluate_batch's chunk, adapted to the evaluations' cost
   StageLimit stage_;
   std::vector<StageUse> stages_;
   Incumbent best_;

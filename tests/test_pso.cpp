@@ -128,16 +128,19 @@ TEST(Chain, RecordsWhatEachStageUsed) {
 }
 
 // A stop (a signal, through the observer) ends even the first iteration of
-// a huge swarm within a chunk of particles, not after all of them.
-struct StopAtOnce : Observer {
-  bool stop_requested() const override { return true; }
+// a huge swarm within a chunk of particles, not after all of them. Asked for
+// once the seed is in, so that the seeding is not stopped too.
+struct StopAfterTheSeed : Observer {
+  bool seeded = false;
+  void on_improvement(const TraceEntry&) override { seeded = true; }
+  bool stop_requested() const override { return seeded; }
 };
 
 TEST(Pso, AStopEndsAHugeSwarmWithinAChunk) {
   const Scenario sc = random_scenario(5, 1);
   SolveOptions o = options("pso", 1'000'000, 1);
   o.params["pso"]["swarm"] = 100000;
-  StopAtOnce stop;
+  StopAfterTheSeed stop;
   o.observer = &stop;
   const SolveResult r = solve(sc, o);
   EXPECT_TRUE(r.record.feasible);  // the seed
