@@ -122,6 +122,7 @@ class NearIndex {
       slice_ = (h.end - h.begin) / slices_;
     }
     keys_.resize(n);
+    hover_keys_.resize(n);
     for (std::size_t i = 0; i < n; ++i) insert(static_cast<int>(i), plan.trajectories[i]);
   }
 
@@ -129,6 +130,10 @@ class NearIndex {
     for (const std::uint64_t key : keys_[static_cast<std::size_t>(uav)]) {
       std::vector<int>& cell = cells_[key];
       cell.erase(std::remove(cell.begin(), cell.end(), uav), cell.end());
+    }
+    for (const std::uint64_t key : hover_keys_[static_cast<std::size_t>(uav)]) {
+      std::vector<Hover>& cell = hovers_[key];
+      cell.erase(std::remove_if(cell.begin(), cell.end(), [uav](const Hover& h) { return h.uav == uav; }), cell.end());
     }
     insert(uav, trajectory);
   }
@@ -138,15 +143,30 @@ class NearIndex {
   // same slice or up to `slop` slices either side.
   void near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
             std::vector<int>& out) const {
-    for_each_cell(trajectory, envelope, margin, [&](int k, int ix, int iy) {
-      for (int s = std::max(0, k - slop); s <= std::min(slices_ - 1, k + slop); ++s) {
+    for_each_cell(trajectory, envelope, margin, [&](int k0, int k1, int ix, int iy) {
+      const int from = std::max(0, k0 - slop);
+      const int to = std::min(slices_ - 1, k1 + slop);
+      for (int s = from; s <= to; ++s) {
         const auto it = cells_.find(key(s, ix, iy));
         if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
       }
+      const auto it = hovers_.find(key(0, ix, iy));
+      if (it == hovers_.end()) return;
+      for (const Hover& h : it->second)
+        if (h.k0 <= to && from <= h.k1) out.push_back(h.uav);
     });
   }
 
  private:
+  // A UAV parked at a point over slices k0..k1 (the hovers of
+  // Presence::always): one entry per cell instead of one per slice, since a
+  // hover may span every slice of the horizon.
+  struct Hover {
+    int uav;
+    int k0;
+    int k1;
+  };
+
   static int cells_along(double extent, double cell) {
     const double n = std::ceil(extent / cell);
     if (!(n >= 1.0)) return 1;
@@ -173,24 +193,25 @@ class NearIndex {
     return a.p + u * (b.p - a.p);
   }
 
-  // Calls f(slice, lo, hi) with the box of the reference point's positions
-  // during (part of) each slice, the hovers of Presence::always included.
+  // Calls f(k0, k1, lo, hi) with the box of the reference point's positions
+  // during slices k0..k1: one call per slice of flight, one per hover of
+  // Presence::always over all the slices it spans.
   template <class F>
   void for_each_piece(const Trajectory4D& traj, F&& f) const {
     const std::vector<Point4D>& pts = traj.points();
     if (pts.empty()) return;
     if (scenario_->presence == Presence::always) {
-      for (int k = 0; k <= slice_of(pts.front().t); ++k) f(k, pts.front().p, pts.front().p);
-      for (int k = slice_of(pts.back().t); k < slices_; ++k) f(k, pts.back().p, pts.back().p);
+      f(0, slice_of(pts.front().t), pts.front().p, pts.front().p);
+      f(slice_of(pts.back().t), slices_ - 1, pts.back().p, pts.back().p);
     }
-    if (pts.size() == 1) f(slice_of(pts.front().t), pts.front().p, pts.front().p);
+    if (pts.size() == 1) f(slice_of(pts.front().t), slice_of(pts.front().t), pts.front().p, pts.front().p);
     for (std::size_t j = 0; j + 1 < pts.size(); ++j) {
       const Point4D& a = pts[j];
       const Point4D& b = pts[j + 1];
       for (int k = slice_of(a.t); k <= slice_of(b.t); ++k) {
         const Vec3 p = between(a, b, std::max(a.t, slice_begin(k)));
         const Vec3 q = between(a, b, std::min(b.t, slice_end(k)));
-        f(k, p.cwiseMin(q), p.cwiseMax(q));
+        f(k, k, p.cwiseMin(q), p.cwiseMax(q));
       }
     }
   }
@@ -199,24 +220,38 @@ class NearIndex {
   void for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f) const {
     const Box& box = envelope.bounds();
     const double slack = 1e-6 + margin;
-    for_each_piece(traj, [&](int k, const Vec3& lo, const Vec3& hi) {
+    for_each_piece(traj, [&](int k0, int k1, const Vec3& lo, const Vec3& hi) {
       const int ix0 = clamp_index((lo.x() + box.lo().x() - slack - x0_) / cell_, nx_);
       const int ix1 = clamp_index((hi.x() + box.hi().x() + slack - x0_) / cell_, nx_);
       const int iy0 = clamp_index((lo.y() + box.lo().y() - slack - y0_) / cell_, ny_);
       const int iy1 = clamp_index((hi.y() + box.hi().y() + slack - y0_) / cell_, ny_);
       for (int iy = iy0; iy <= iy1; ++iy)
-        for (int ix = ix0; ix <= ix1; ++ix) f(k, ix, iy);
+        for (int ix = ix0; ix <= ix1; ++ix) f(k0, k1, ix, iy);
     });
   }
 
   void insert(int uav, const Trajectory4D& trajectory) {
     std::vector<std::uint64_t>& keys = keys_[static_cast<std::size_t>(uav)];
+    std::vector<std::uint64_t>& hover_keys = hover_keys_[static_cast<std::size_t>(uav)];
     keys.clear();
+    hover_keys.clear();
+    std::vector<std::pair<std::uint64_t, Hover>> hovers;
     for_each_cell(trajectory, scenario_->uavs[static_cast<std::size_t>(uav)].envelope, 0.0,
-                  [&](int k, int ix, int iy) { keys.push_back(key(k, ix, iy)); });
+                  [&](int k0, int k1, int ix, int iy) {
+                    if (k0 == k1)
+                      keys.push_back(key(k0, ix, iy));
+                    else
+                      hovers.emplace_back(key(0, ix, iy), Hover{uav, k0, k1});
+                  });
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     for (const std::uint64_t k : keys) cells_[k].push_back(uav);
+    for (const auto& [k, h] : hovers) {
+      hovers_[k].push_back(h);
+      hover_keys.push_back(k);
+    }
+    std::sort(hover_keys.begin(), hover_keys.end());
+    hover_keys.erase(std::unique(hover_keys.begin(), hover_keys.end()), hover_keys.end());
   }
 
   const Scenario* scenario_;
@@ -228,8 +263,10 @@ class NearIndex {
   double h0_ = 0.0;
   double slice_ = 1.0;
   int slices_ = 1;
-  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
-  std::vector<std::vector<std::uint64_t>> keys_;  // per UAV, the cells it is in
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;   // by (slice, cell): UAVs flying there
+  std::unordered_map<std::uint64_t, std::vector<Hover>> hovers_;  // by cell (slice 0): UAVs parked there
+  std::vector<std::vector<std::uint64_t>> keys_;        // per UAV, the (slice, cell) keys it is in
+  std::vector<std::vector<std::uint64_t>> hover_keys_;  // per UAV, the cells it is parked in
 };
 
 // One part as a problem of its own: its UAVs first (the variables), then
