@@ -6,3 +6,34 @@ file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${C
      ${CMAKE_CURRENT_SOURCE_DIR}/catalog.cpp)
 add_executable(deconflict ${app_sources})
 target_link_libraries(deconflict PRIVATE deconflict_cli deconflict_generators deconflict_warnings)
+
+# `deconflict view` writes one self-contained HTML page: its template, script
+# and style (apps/view/), three.js (Debian's libjs-three) and dygraphs
+# (libjs-dygraphs) are embedded into a generated source at build time.
+# Without those packages the command says so and exits 2.
+set(three_dir /usr/share/javascript/three)
+set(dygraphs_dir /usr/share/javascript/dygraphs)
+set(view_names page viewer_js viewer_css licences three orbit_controls dygraphs_js dygraphs_css)
+set(view_files ${CMAKE_CURRENT_SOURCE_DIR}/view/page.html ${CMAKE_CURRENT_SOURCE_DIR}/view/viewer.js
+    ${CMAKE_CURRENT_SOURCE_DIR}/view/viewer.css ${CMAKE_CURRENT_SOURCE_DIR}/view/LICENSES.txt)
+set(view_libraries ${three_dir}/three.min.js ${three_dir}/examples/js/controls/OrbitControls.js
+    ${dygraphs_dir}/dygraph.min.js ${dygraphs_dir}/dygraph.min.css)
+foreach(library ${view_libraries})
+  if(EXISTS ${library})
+    list(APPEND view_files ${library})
+  else()
+    list(APPEND view_files NONE)
+    message(STATUS "deconflict: view off (no ${library}: apt-get install libjs-three libjs-dygraphs)")
+  endif()
+endforeach()
+set(view_depends ${view_files})
+list(REMOVE_ITEM view_depends NONE)
+string(REPLACE ";" "\\;" view_names_arg "${view_names}")
+string(REPLACE ";" "\\;" view_files_arg "${view_files}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/view_assets.cpp "-DNAMES=${view_names_arg}"
+          "-DFILES=${view_files_arg}" -P ${CMAKE_CURRENT_SOURCE_DIR}/view/embed.cmake
+  DEPENDS ${view_depends} ${CMAKE_CURRENT_SOURCE_DIR}/view/embed.cmake
+  COMMENT "Embedding the view page and three.js")
+target_sources(deconflict PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cpp)

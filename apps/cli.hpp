@@ -32,6 +32,7 @@ void add_demo(CLI::App& app, Action& action);
 void add_plot(CLI::App& app, Action& action);
 void add_study(CLI::App& app, Action& action);
 void add_suite(CLI::App& app, Action& action);
+void add_view(CLI::App& app, Action& action);
 
 // scripts/NAME beside an installed executable (PREFIX/bin, PREFIX/share),
 // in the source tree above a build folder (SOURCE/build-x/apps), or in the

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   cli::add_plot(app, action);
   cli::add_study(app, action);
   cli::add_suite(app, action);
+  cli::add_view(app, action);
   // CLI11 would answer a misspelt command with "A subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {
     const std::string word = argv[1];

@@ -9,6 +9,7 @@ set(test_links_detectors deconflict_detectors)
 set(test_links_generators deconflict_generators)
 set(test_links_seeders deconflict_generators deconflict_seeders)
 set(test_links_problems deconflict_problems)
+set(test_links_separation deconflict_generators)
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # test_study_mpi starts `mpirun -n 2`: only in a build with MPI, and not under
 # the sanitizers: there LeakSanitizer fails even a bare MPI_Init + MPI_Finalize
@@ -56,4 +57,14 @@ endif()
 # on cases with known answers.
 if(EXISTS /usr/bin/python3)
   add_test(NAME comparison_statistics COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_comparison.py)
+endif()
+
+# The page of `deconflict view` in headless Chromium: no script error, the
+# animation advances, a screenshot matches tests/data/view/reference.png.
+# Skipped (exit 77) where /usr/bin/chromium is not installed.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME view_browser
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_view_browser.py $<TARGET_FILE:deconflict>
+                   ${CMAKE_CURRENT_BINARY_DIR}/view)
+  set_tests_properties(view_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 endif()
