@@ -4,10 +4,10 @@
 // conflicts, margins over time, speeds, altitudes and costs. Positions are
 // interpolated here between trajectory points, for drawing only.
 //
-// Drawing stays cheap for 1,000 UAVs: all boxes of a plan are one instanced
-// mesh (and one instanced set of edges) whose per-box offsets and colours are
-// rewritten each frame, all paths of a plan one line set (decimated), so a
-// frame is a handful of draw calls whatever the number of UAVs.
+// Drawing stays cheap for 1,000 UAVs: all boxes of a plan are one mesh (and
+// one set of edges) whose vertices and colours are rewritten each frame, all
+// paths of a plan one line set (decimated), so a frame is a handful of draw
+// calls whatever the number of UAVs.
 //
 // window.viewer is the page's interface for tests and benchmarks: time(),
 // seek(t), play(), pause(), frameSignature() (a hash of the drawn pixels) and
@@ -112,15 +112,17 @@
   let dirty = true;
   controls.addEventListener("change", function () { dirty = true; });
 
+  // Boxes are drawn from plain (not instanced) geometry whose vertices are
+  // moved on the CPU: ANGLE on SwiftShader, what headless Chromium has, draws
+  // instanced meshes about three times slower than the same vertices merged.
   const boxVertex = [
-    "attribute vec3 offset;", "attribute vec3 halfSize;", "attribute vec4 tint;",
-    "uniform float shade;", "uniform float fade;", "varying vec3 vColour;",
+    "attribute vec4 tint;", "uniform float shade;", "uniform float fade;", "varying vec3 vColour;",
     "void main() {",
     "  if (tint.w < 0.5) { gl_Position = vec4(2.0, 2.0, 2.0, 1.0); vColour = vec3(0.0); return; }",
     "  vec3 n = normalize(normalMatrix * normal);",
     "  float light = shade > 0.5 ? 0.55 + 0.45 * abs(dot(n, normalize(vec3(0.3, 0.5, 1.0)))) : 0.45;",
     "  vColour = mix(tint.rgb * light, vec3(1.0), fade);",
-    "  gl_Position = projectionMatrix * modelViewMatrix * vec4(offset + position * halfSize * 2.0, 1.0);",
+    "  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);",
     "}"].join("\n");
   const boxFragment = [
     "uniform float opacity;", "varying vec3 vColour;",
@@ -135,46 +137,67 @@
     });
   }
 
-  // All boxes of one plan: instanced faces and edges sharing their per-box
-  // attributes.
-  function PlanBoxes(plan) {
-    let count = 0;
-    uavs.forEach(function (u) { count += u.boxes.length; });
+  // Copies of one unit-box geometry (faces or edges), one per envelope box
+  // of every UAV: `local` holds each vertex relative to its UAV, and
+  // place() adds the UAV's position.
+  function BoxSet(base, boxes) {
+    const corner = base.attributes.position.array;
+    const per = base.attributes.position.count;
+    const count = boxes.length;
+    this.per = per;
     this.count = count;
-    this.owner = new Int32Array(count);
-    this.centre = new Float32Array(3 * count);
-    this.offset = new THREE.InstancedBufferAttribute(new Float32Array(3 * count), 3);
-    this.half = new THREE.InstancedBufferAttribute(new Float32Array(3 * count), 3);
-    this.tint = new THREE.InstancedBufferAttribute(new Float32Array(4 * count), 4);
-    this.offset.setUsage ? this.offset.setUsage(THREE.DynamicDrawUsage) : (this.offset.dynamic = true);
-    this.tint.setUsage ? this.tint.setUsage(THREE.DynamicDrawUsage) : (this.tint.dynamic = true);
-    let k = 0;
-    const self = this;
-    uavs.forEach(function (u, i) {
-      u.boxes.forEach(function (b) {
-        self.owner[k] = i;
-        self.centre.set([b[0], b[1], b[2]], 3 * k);
-        self.half.array.set([b[3], b[4], b[5]], 3 * k);
-        ++k;
-      });
-    });
-    function instanced(base) {
-      const g = new THREE.InstancedBufferGeometry();
-      g.index = base.index;
-      g.attributes.position = base.attributes.position;
-      if (base.attributes.normal) g.attributes.normal = base.attributes.normal;
-      g.attributes.offset = self.offset;
-      g.attributes.halfSize = self.half;
-      g.attributes.tint = self.tint;
-      g.maxInstancedCount = count;
-      g.instanceCount = count;
-      return g;
+    this.local = new Float32Array(3 * per * count);
+    for (let k = 0; k < count; ++k) {
+      const b = boxes[k];
+      for (let v = 0; v < per; ++v)
+        for (let a = 0; a < 3; ++a) this.local[3 * (k * per + v) + a] = b[a] + 2 * b[3 + a] * corner[3 * v + a];
     }
+    const g = new THREE.BufferGeometry();
+    this.position = new THREE.BufferAttribute(new Float32Array(this.local), 3);
+    this.tint = new THREE.BufferAttribute(new Float32Array(4 * per * count), 4);
+    this.position.setUsage(THREE.DynamicDrawUsage);
+    this.tint.setUsage(THREE.DynamicDrawUsage);
+    g.setAttribute("position", this.position);
+    g.setAttribute("tint", this.tint);
+    if (base.attributes.normal) {
+      const normals = new Float32Array(3 * per * count);
+      for (let k = 0; k < count; ++k) normals.set(base.attributes.normal.array, 3 * per * k);
+      g.setAttribute("normal", new THREE.BufferAttribute(normals, 3));
+    }
+    if (base.index) {
+      const ix = base.index.array, m = ix.length;
+      const index = new Uint32Array(m * count);
+      for (let k = 0; k < count; ++k) for (let j = 0; j < m; ++j) index[k * m + j] = ix[j] + k * per;
+      g.setIndex(new THREE.BufferAttribute(index, 1));
+    }
+    this.geometry = g;
+  }
+  // Box k at its UAV's position p, coloured c (visible when shown).
+  BoxSet.prototype.place = function (k, p, c, shown) {
+    const per = this.per, local = this.local, out = this.position.array, tint = this.tint.array;
+    for (let v = k * per, end = v + per; v < end; ++v) {
+      out[3 * v] = local[3 * v] + p[0];
+      out[3 * v + 1] = local[3 * v + 1] + p[1];
+      out[3 * v + 2] = local[3 * v + 2] + p[2];
+      tint[4 * v] = c[0]; tint[4 * v + 1] = c[1]; tint[4 * v + 2] = c[2]; tint[4 * v + 3] = shown;
+    }
+  };
+  BoxSet.prototype.changed = function () {
+    this.position.needsUpdate = true;
+    this.tint.needsUpdate = true;
+  };
+
+  // All envelope boxes of one plan, as faces and as edges.
+  function PlanBoxes(plan) {
+    const owners = [], boxes = [];
+    uavs.forEach(function (u, i) { u.boxes.forEach(function (b) { owners.push(i); boxes.push(b); }); });
+    this.owner = Int32Array.from(owners);
+    this.count = boxes.length;
     const cube = new THREE.BoxBufferGeometry(1, 1, 1);
-    this.facesGeometry = instanced(cube);
-    this.edgesGeometry = instanced(new THREE.EdgesGeometry(cube));
-    this.faces = new THREE.Mesh(this.facesGeometry, boxMaterial(true, false));
-    this.edges = new THREE.LineSegments(this.edgesGeometry, boxMaterial(false, false));
+    this.facesSet = new BoxSet(cube, boxes);
+    this.edgesSet = new BoxSet(new THREE.EdgesGeometry(cube), boxes);
+    this.faces = new THREE.Mesh(this.facesSet.geometry, boxMaterial(true, false));
+    this.edges = new THREE.LineSegments(this.edgesSet.geometry, boxMaterial(false, false));
     this.faces.frustumCulled = false;
     this.edges.frustumCulled = false;
     this.plan = plan;
@@ -186,28 +209,26 @@
 
   const where = [0, 0, 0];
   const inConflict = new Uint8Array(n);
+  const DARK = [0.15, 0.15, 0.15];
   PlanBoxes.prototype.update = function (time, selected) {
     const plan = this.plan;
     inConflict.fill(0);
     plan.conflicts.forEach(function (c) {
       if (time > c[2] && time < c[3]) { inConflict[c[0]] = 1; inConflict[c[1]] = 1; }
     });
-    const off = this.offset.array, tint = this.tint.array, cen = this.centre;
+    const own = [0, 0, 0];
     let last = -1, present = false;
     for (let k = 0; k < this.count; ++k) {
       const i = this.owner[k];
       if (i !== last) { present = plan.tracks[i].at(time, where); last = i; }
-      off[3 * k] = where[0] + cen[3 * k];
-      off[3 * k + 1] = where[1] + cen[3 * k + 1];
-      off[3 * k + 2] = where[2] + cen[3 * k + 2];
       const c = colours[i];
-      if (inConflict[i]) { tint[4 * k] = RED[0]; tint[4 * k + 1] = RED[1]; tint[4 * k + 2] = RED[2]; }
-      else if (selected[i]) { tint[4 * k] = 0.15; tint[4 * k + 1] = 0.15; tint[4 * k + 2] = 0.15; }
-      else { tint[4 * k] = c.r; tint[4 * k + 1] = c.g; tint[4 * k + 2] = c.b; }
-      tint[4 * k + 3] = present ? 1 : 0;
+      own[0] = c.r; own[1] = c.g; own[2] = c.b;
+      const tint = inConflict[i] ? RED : selected[i] ? DARK : own;
+      this.facesSet.place(k, where, tint, present ? 1 : 0);
+      if (this.edges.visible) this.edgesSet.place(k, where, tint, present ? 1 : 0);
     }
-    this.offset.needsUpdate = true;
-    this.tint.needsUpdate = true;
+    this.facesSet.changed();
+    if (this.edges.visible) this.edgesSet.changed();
   };
 
   // Line segments through the points, coloured per UAV; at most `budget`
@@ -313,6 +334,16 @@
 
   const showGhosts = document.getElementById("ghosts");
   const showPaths = document.getElementById("paths");
+  // Edges make a few boxes readable; hundreds of UAVs are dots at first
+  // sight, and their edges would double the vertices of every frame.
+  const showEdges = document.getElementById("edges");
+  showEdges.checked = n <= 300;
+  function edgesShown() {
+    plans.forEach(function (plan) { plan.boxes.edges.visible = showEdges.checked; });
+    dirty = true;
+  }
+  edgesShown();
+  showEdges.addEventListener("change", edgesShown);
 
   function render() {
     const size = renderer.getSize(new THREE.Vector2());
@@ -389,19 +420,31 @@
     requestAnimationFrame(frame);
   }
 
+  // While playing, the slider, the clock and the plots' cursors move 4 times
+  // a second, not every frame: the browser repaints the bounding box of all
+  // that changed, and the 3D view with the panels beside it is nearly the
+  // whole page, which in software costs more than drawing the frame.
+  let lastReadout = -Infinity;
   function drawAt(t) {
     plans.forEach(function (plan) { plan.boxes.update(t, selected); });
     render();
-    slider.value = String(Math.round(1000 * (t - t0) / (t1 - t0)));
-    clock.textContent = fmt(t, 2) + " s";
-    cursors.forEach(function (c) { c(t); });
+    timelineCursor.style.transform = "translateX(" + ((t - t0) / (t1 - t0) * timelineWidth).toFixed(1) + "px)";
+    const now = performance.now();
+    if (!playing || now - lastReadout > 250) {
+      slider.value = String(Math.round(1000 * (t - t0) / (t1 - t0)));
+      clock.textContent = fmt(t, 2) + " s";
+      cursors.forEach(function (c) { c(t); });
+      lastReadout = now;
+    }
   }
 
   // ------------------------------------------------------------ timeline --
 
   const timeline = document.getElementById("timeline");
+  let timelineWidth = 1;
   function drawTimeline() {
     const w = timeline.clientWidth, h = timeline.clientHeight;
+    timelineWidth = w;
     timeline.width = w;
     timeline.height = h;
     const ctx = timeline.getContext("2d");
@@ -423,13 +466,7 @@
   const timelineCursor = document.createElement("div");
   timelineCursor.className = "cursor";
   timelineCursor.style.bottom = "0";
-  timeline.parentNode.style.position = "relative";
-  timeline.parentNode.appendChild(timelineCursor);
-  cursors.push(function (t) {
-    timelineCursor.style.left = (timeline.offsetLeft + (t - t0) / (t1 - t0) * timeline.clientWidth) + "px";
-    timelineCursor.style.top = timeline.offsetTop + "px";
-    timelineCursor.style.height = timeline.offsetHeight + "px";
-  });
+  document.getElementById("timeline-box").appendChild(timelineCursor);
   timeline.addEventListener("click", function (e) {
     const r = timeline.getBoundingClientRect();
     seek(t0 + (e.clientX - r.left) / r.width * (t1 - t0));
@@ -464,7 +501,7 @@
     const line = document.createElement("div");
     line.className = "cursor";
     element.appendChild(line);
-    cursors.push(function (t) { line.style.left = g.toDomXCoord(t) + "px"; });
+    cursors.push(function (t) { line.style.transform = "translateX(" + g.toDomXCoord(t).toFixed(1) + "px)"; });
     return g;
   }
 
