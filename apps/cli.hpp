@@ -3,10 +3,13 @@
 // main() maps InputError to one line on stderr and exit status 2 (SPEC §4).
 #pragma once
 
+#include "core/conflict.hpp"
 #include "core/scenario.hpp"
 #include "core/solution.hpp"
+#include "detectors/separation.hpp"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <functional>
@@ -38,6 +41,16 @@ void add_view(CLI::App& app, Action& action);
 // in the source tree above a build folder (SOURCE/build-x/apps), or in the
 // source tree the build came from (apps/cmd_plot.cpp).
 std::optional<std::filesystem::path> find_script(const std::string& name);
+
+// Separation margins of a plan for pictures (apps/cmd_view.cpp): `samples`
+// instants plus the conflicts' ends and middles, the `pairs` closest pairs,
+// margins above `reach` not examined; default_reach() is twice the largest
+// envelope. margins_json() gives them as the page and plot_solution.py read
+// them: times, worst, worst_a, worst_b, pairs [{a, b, least, margin}].
+MarginSeries plan_margins(const Scenario& sc, const Solution& plan, const std::vector<Conflict>& conflicts,
+                          int samples, int pairs, double reach);
+double default_reach(const Scenario& sc);
+nlohmann::json margins_json(const MarginSeries& m);
 
 // A number formatted for people: fixed with `digits` decimals.
 std::string fixed(double value, int digits = 3);

@@ -2,16 +2,20 @@
 // paper's Figs. 9-13). The drawing is scripts/plot_solution.py (matplotlib);
 // this command reads both files first with the library's own readers, so a
 // bad scenario or solution is refused with the same one line as everywhere
-// else, before Python starts.
+// else, before Python starts, and hands the script the separation margins
+// over time worked out by the library (detectors/separation.hpp) in a
+// temporary file.
 #include "apps/cli.hpp"
 #include "core/error.hpp"
 #include "core/json_io.hpp"
+#include "detectors/exact.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -52,17 +56,48 @@ int run_and_wait(std::vector<std::string> args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : kExitBadInput;
 }
 
+// The closest pairs the separation picture shows, and its time resolution.
+constexpr int kPlotPairs = 10;
+constexpr int kPlotSamples = 2000;
+
+// A file in the temporary folder, removed when this goes out of scope.
+class TemporaryFile {
+ public:
+  explicit TemporaryFile(const std::string& content) {
+    std::string name = (fs::temp_directory_path() / "deconflict-margins-XXXXXX").string();
+    const int fd = ::mkstemp(name.data());
+    if (fd < 0) throw InputError("cannot create a temporary file in " + fs::temp_directory_path().string());
+    ::close(fd);
+    path_ = name;
+    write_file_atomically(path_, content);
+  }
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+  ~TemporaryFile() {
+    std::error_code ec;
+    fs::remove(path_, ec);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 int run_plot(const PlotOptions& o) {
-  // Only validation: the script reads the files again itself.
+  // The script reads the two files again itself; the margins come from here.
   const Scenario scenario = read_scenario(o.scenario);
-  read_solution(o.solution, scenario);
+  const Solution solution = read_solution(o.solution, scenario);
   if (::access(kPython, X_OK) != 0)
     throw InputError(std::string("plot needs ") + kPython + " (Python 3 with matplotlib); not found");
   const auto script = find_script(kScript);
   if (!script)
     throw InputError(std::string("plot needs scripts/") + kScript +
                      " (looked beside the executable and in the source tree); not found");
-  return run_and_wait({kPython, script->string(), o.scenario, o.solution, "--out", o.out});
+  const double reach = default_reach(scenario);
+  const MarginSeries margins = plan_margins(scenario, solution, ExactDetector().report(scenario, solution),
+                                            kPlotSamples, kPlotPairs, reach);
+  const TemporaryFile data(nlohmann::json{{"reach", reach}, {"margins", margins_json(margins)}}.dump());
+  return run_and_wait({kPython, script->string(), o.scenario, o.solution, "--out", o.out, "--margins", data.path()});
 }
 
 }  // namespace
@@ -89,7 +124,7 @@ std::optional<std::filesystem::path> find_script(const std::string& name) {
 void add_plot(CLI::App& app, Action& action) {
   auto o = std::make_shared<PlotOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "plot", "pictures of a solution: top and 3D views, altitude and speed, separation of each pair");
+      "plot", "pictures of a solution: top and 3D views, altitude and speed, separation margins against time");
   cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md)")->required();
   cmd->add_option("SOL", o->solution, "solution file (docs/FORMATS.md)")->required();
   cmd->add_option("--out", o->out,

@@ -66,11 +66,21 @@ json uav_json(const UavSpec& u) {
           {"speed_max", u.speed_max}, {"nominal_speed", u.nominal_speed()}, {"boxes", boxes}, {"route", route}};
 }
 
+}  // namespace
+
 // Margins worth plotting: within twice the largest envelope of each other.
 double default_reach(const Scenario& sc) {
   double largest = 0.0;
   for (const UavSpec& u : sc.uavs) largest = std::max(largest, 2.0 * u.envelope.bounds().half_size.maxCoeff());
   return std::max(2.0 * largest, 1e-3);
+}
+
+MarginSeries plan_margins(const Scenario& sc, const Solution& plan, const std::vector<Conflict>& conflicts,
+                          int samples, int pairs, double reach) {
+  std::vector<std::pair<double, double>> spans;
+  for (const Conflict& c : conflicts) spans.emplace_back(c.t_begin, c.t_end);
+  const auto times = margin_sample_times(plan, static_cast<std::size_t>(samples), spans);
+  return margin_series(sc, plan, times, reach, static_cast<std::size_t>(pairs));
 }
 
 json margins_json(const MarginSeries& m) {
@@ -90,16 +100,15 @@ json margins_json(const MarginSeries& m) {
   return {{"times", times}, {"worst", worst}, {"worst_a", wa}, {"worst_b", wb}, {"pairs", pairs}};
 }
 
+namespace {
+
 json plan_json(const Scenario& sc, const Solution& plan, const std::string& label, const ViewOptions& o,
                double reach) {
   const std::vector<Conflict> conflicts = ExactDetector().report(sc, plan);
   const CostBreakdown cost = evaluate_cost(sc, plan, conflict_severity(conflicts));
   json cj = json::array();
-  std::vector<std::pair<double, double>> spans;
-  for (const Conflict& c : conflicts) {
+  for (const Conflict& c : conflicts)
     cj.push_back({c.a, c.b, rounded(c.t_begin), rounded(c.t_end), rounded(c.penetration, 1e5)});
-    spans.emplace_back(c.t_begin, c.t_end);
-  }
   json trajectories = json::array(), length = json::array(), speed = json::array(), late = json::array();
   for (int i = 0; i < sc.size(); ++i) {
     const Trajectory4D& t = plan.trajectories[i];
@@ -108,8 +117,7 @@ json plan_json(const Scenario& sc, const Solution& plan, const std::string& labe
     speed.push_back(rounded(sc.cost.k * speed_change_squared(sc.uavs[i], t)));
     late.push_back(rounded(t.end_time() - sc.uavs[i].eta));
   }
-  const auto times = margin_sample_times(plan, static_cast<std::size_t>(o.samples), spans);
-  const MarginSeries margins = margin_series(sc, plan, times, reach, static_cast<std::size_t>(o.pairs));
+  const MarginSeries margins = plan_margins(sc, plan, conflicts, o.samples, o.pairs, reach);
   return {{"label", label},
           {"feasible", cost.collision == 0.0},
           {"on_time", on_time(sc, plan)},

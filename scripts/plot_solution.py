@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Pictures of one solution of a deconfliction scenario (the paper's Figs. 9-13).
 
-usage: plot_solution.py SCENARIO SOLUTION [--out DIR]
+usage: plot_solution.py SCENARIO SOLUTION [--out DIR] [--margins FILE]
 
 Writes into DIR (default: the current folder):
   top.png             top view (x, y) of every trajectory in the workspace, the
@@ -10,16 +10,19 @@ Writes into DIR (default: the current folder):
   3d.png              the same in 3D;
   altitude-speed.png  altitude and speed against time, with the speed bounds
                       and each UAV's nominal speed;
-  separation.png      for each pair, horizontal and vertical separation against
-                      time with the minimum separations as dashed lines, and
+  separation.png      (with --margins) the least separation margin over all
+                      pairs against time, then that of the closest pairs, with
                       the solution's conflict intervals shaded.
 
-Separations are measured between the UAVs' reference points: horizontal is
-max(|dx|, |dy|) and vertical |dz|, because the envelopes are axis-aligned
-boxes, which overlap exactly when every axis does. The minimum separations are
-the sums of the two envelopes' bounding-box half sizes (horizontal: the larger
-of x and y), so two UAVs whose bounding boxes overlap are below both lines at
-once; for the paper's quadrotor that gives 1.0 m and 0.45 m.
+Legends sit outside the axes; above 12 UAVs the UAVs are told apart by a
+colour bar (scenario order) instead of a legend entry each.
+
+The margins file is what `deconflict plot` hands over, worked out by the
+library (detectors/separation.hpp): a pair's margin is the least, over its
+box pairs, of max over axes (|d| - H), negative exactly while the two
+envelopes overlap (a conflict). {"reach": R, "margins": {"times", "worst",
+"worst_a", "worst_b", "pairs": [{"a", "b", "least", "margin"}]}}; margins
+above R were not examined.
 
 Bad input: one line on stderr, exit status 2, no file written.
 """
@@ -34,7 +37,7 @@ from plotlib import InputError, number  # noqa: E402
 
 PROGRAM = "plot_solution.py"
 MAX_PAIR_ROWS = 10  # more pairs than this: only the closest ones are drawn
-SAMPLES = 2000
+MAX_LEGEND_UAVS = 12  # more UAVs than this: a colour bar instead of legend entries
 
 
 class Uav:
@@ -137,39 +140,75 @@ def load(scenario_path, solution_path):
     return uavs, workspace, presence, conflicts, str(scenario.get("name", os.path.basename(scenario_path)))
 
 
-def positions(np, uav, times, presence):
-    """Positions at the given times (n x 3); NaN outside the trajectory when
-    the scenario says UAVs are present only in flight."""
-    t = np.array([p[0] for p in uav.points])
-    xyz = np.array([p[1:] for p in uav.points])
-    out = np.stack([np.interp(times, t, xyz[:, k]) for k in range(3)], axis=1)
-    if presence == "in_flight":
-        out[(times < t[0]) | (times > t[-1])] = np.nan
-    return out
+def viridis(n):
+    import matplotlib
+    cmap = matplotlib.colormaps["viridis"]
+    return [cmap(i / (n - 1)) for i in range(n)]
+
+
+def many(uavs):
+    return len(uavs) > MAX_LEGEND_UAVS
+
+
+def line_width(uavs):
+    """Thinner lines as UAVs get more, so that 100 of them stay apart."""
+    return 1.8 if not many(uavs) else max(0.6, 1.8 * (MAX_LEGEND_UAVS / len(uavs)) ** 0.5)
+
+
+def uav_key(plt, fig, axes, uavs, colours, extra_handles=(), extra_labels=()):
+    """The key to the UAVs' colours beside the axes: a legend entry per UAV
+    (and the extra ones), or above MAX_LEGEND_UAVS a colour bar of the
+    scenario order beside a legend of the extra entries only."""
+    if not many(uavs):
+        from matplotlib.lines import Line2D
+        handles = [Line2D([], [], color=c, linewidth=1.8) for c in colours] + list(extra_handles)
+        labels = [u.id for u in uavs] + list(extra_labels)
+        fig.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(0.80, 0.97), frameon=False)
+        fig.subplots_adjust(right=0.78)
+        return
+    import matplotlib
+    mappable = matplotlib.cm.ScalarMappable(norm=matplotlib.colors.Normalize(0, len(uavs) - 1),
+                                            cmap=matplotlib.colormaps["viridis"])
+    bar = fig.colorbar(mappable, ax=axes, fraction=0.035, pad=0.02)
+    bar.set_label(f"UAV, in scenario order ({uavs[0].id} … {uavs[-1].id})", fontsize=8)
+    if extra_handles:
+        fig.legend(list(extra_handles), list(extra_labels), fontsize=8, loc="lower center", ncol=len(extra_labels),
+                   bbox_to_anchor=(0.45, 0.0), frameon=False)
+
+
+def marker_handles():
+    from matplotlib.lines import Line2D
+    handles = [Line2D([], [], marker="o", color="0.3", linestyle="none", markersize=6),
+               Line2D([], [], marker="D", markerfacecolor="white", markeredgecolor="0.3", linestyle="none",
+                      markersize=5),
+               Line2D([], [], color="0.3", linestyle="--", alpha=0.5)]
+    return handles, ["route waypoint", "added waypoint", "route"]
 
 
 def draw_top(plt, uavs, workspace, colours, name):
-    fig, ax = plt.subplots(figsize=(8.5, 6.5))
+    fig, ax = plt.subplots(figsize=(9.5, 6.5))
     lo, hi = workspace
+    width = line_width(uavs)
     ax.add_patch(plt.Rectangle(lo[:2], hi[0] - lo[0], hi[1] - lo[1], fill=False, edgecolor="0.6", linewidth=1))
     for uav, c in zip(uavs, colours):
         ax.plot([p[0] for p in uav.route], [p[1] for p in uav.route], "--", color=c, alpha=0.35, linewidth=1)
         xs, ys = [p[1] for p in uav.points], [p[2] for p in uav.points]
-        ax.plot(xs, ys, "-", color=c, linewidth=1.8, label=uav.id)
-        draw_markers(ax, uav, c, lambda p: (p[1], p[2]))
-        ax.annotate(uav.id, (xs[0], ys[0]), textcoords="offset points", xytext=(5, 5), color=c, fontsize=9)
+        ax.plot(xs, ys, "-", color=c, linewidth=width)
+        if not many(uavs):
+            draw_markers(ax, uav, c, lambda p: (p[1], p[2]))
+            ax.annotate(uav.id, (xs[0], ys[0]), textcoords="offset points", xytext=(5, 5), color=c, fontsize=9)
         if len(xs) >= 2:
             ax.annotate("", xy=(xs[-1], ys[-1]), xytext=(xs[-2], ys[-2]),
-                        arrowprops=dict(arrowstyle="->", color=c, lw=1.5))
+                        arrowprops=dict(arrowstyle="->", color=c, lw=min(1.5, width)))
     ax.set_aspect("equal")
     ax.set_xlim(lo[0] - 0.3, hi[0] + 0.3)
     ax.set_ylim(lo[1] - 0.3, hi[1] + 0.3)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(f"{name}: top view")
-    add_marker_legend(plt, ax, outside=True)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
+    handles, labels = marker_handles()
+    uav_key(plt, fig, ax, uavs, colours, *(marker_handles() if not many(uavs) else ([handles[2]], [labels[2]])))
     return fig
 
 
@@ -183,29 +222,18 @@ def draw_markers(ax, uav, colour, xy):
                 linestyle="none")
 
 
-def add_marker_legend(plt, ax, outside=False):
-    from matplotlib.lines import Line2D
-    handles, labels = ax.get_legend_handles_labels()
-    handles += [Line2D([], [], marker="o", color="0.3", linestyle="none", markersize=6),
-                Line2D([], [], marker="D", markerfacecolor="white", markeredgecolor="0.3", linestyle="none",
-                       markersize=5),
-                Line2D([], [], color="0.3", linestyle="--", alpha=0.5)]
-    labels += ["route waypoint", "added waypoint", "route"]
-    if outside:
-        ax.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
-    else:
-        ax.legend(handles, labels, fontsize=8, loc="best", framealpha=0.85)
-
-
 def draw_3d(plt, uavs, workspace, colours, name):
-    fig = plt.figure(figsize=(8, 6.5))
+    fig = plt.figure(figsize=(9.5, 6.5))
     ax = fig.add_subplot(projection="3d")
     lo, hi = workspace
+    width = line_width(uavs)
     for uav, c in zip(uavs, colours):
         ax.plot([p[0] for p in uav.route], [p[1] for p in uav.route], [p[2] for p in uav.route], "--",
                 color=c, alpha=0.35, linewidth=1)
         ax.plot([p[1] for p in uav.points], [p[2] for p in uav.points], [p[3] for p in uav.points], "-",
-                color=c, linewidth=1.8, label=uav.id)
+                color=c, linewidth=width)
+        if many(uavs):
+            continue
         route = [p for p, f in zip(uav.points, uav.route_flags) if f]
         added = [p for p, f in zip(uav.points, uav.route_flags) if not f]
         if route:
@@ -225,83 +253,100 @@ def draw_3d(plt, uavs, workspace, colours, name):
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
     ax.set_title(f"{name}: trajectories")
-    add_marker_legend(plt, ax)
-    fig.tight_layout()
+    handles, labels = marker_handles()
+    uav_key(plt, fig, ax, uavs, colours, *(marker_handles() if not many(uavs) else ([handles[2]], [labels[2]])))
     return fig
 
 
 def draw_altitude_speed(plt, uavs, colours, name):
-    fig, (az, av) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    """Altitude, speed, and speed minus the nominal speed: flown speeds that
+    keep to the nominal one would hide it (and each other); their difference
+    sits on 0, so every change of speed stands out."""
+    fig, (az, av, ad) = plt.subplots(3, 1, figsize=(10, 8.5), sharex=True)
+    width = line_width(uavs)
     for uav, c in zip(uavs, colours):
         ts, zs = [p[0] for p in uav.points], [p[3] for p in uav.points]
-        az.plot(ts, zs, "-", color=c, linewidth=1.6, label=uav.id)
-        draw_markers(az, uav, c, lambda p: (p[0], p[3]))
+        az.plot(ts, zs, "-", color=c, linewidth=width)
+        if not many(uavs):
+            draw_markers(az, uav, c, lambda p: (p[0], p[3]))
         segs = uav.segment_speeds()
         st = [s[0] for s in segs] + [segs[-1][1]]
         sv = [s[2] for s in segs] + [segs[-1][2]]
-        av.step(st, sv, where="post", color=c, linewidth=1.6, label=uav.id)
-        av.plot([uav.start_time, uav.eta], [uav.nominal_speed] * 2, ":", color=c, linewidth=1)
+        av.plot([uav.start_time, uav.eta], [uav.nominal_speed] * 2, ":", color="0.45", linewidth=1.0, zorder=1)
+        av.step(st, sv, where="post", color=c, linewidth=width, alpha=0.85, zorder=2)
+        ad.step(st, [v - uav.nominal_speed for v in sv], where="post", color=c, linewidth=width, alpha=0.85)
     bounds = {(u.speed_min, u.speed_max) for u in uavs}
     for lo, hi in bounds:
         for v in (lo, hi):
             av.axhline(v, color="k", linestyle="--", linewidth=0.8)
+    ad.axhline(0, color="k", linewidth=0.8)
     az.set_ylabel("altitude z (m)")
     az.set_title(f"{name}: altitude and speed against time")
-    az.grid(alpha=0.3)
-    add_marker_legend(plt, az)
-    av.set_xlabel("time (s)")
     av.set_ylabel("speed (m/s)")
-    av.grid(alpha=0.3)
+    ad.set_ylabel("speed − nominal\n(m/s)")
+    ad.set_xlabel("time (s)")
+    for ax in (az, av, ad):
+        ax.grid(alpha=0.3)
     from matplotlib.lines import Line2D
-    av.legend([Line2D([], [], color="0.3", linestyle=":"), Line2D([], [], color="k", linestyle="--")],
-              ["nominal speed", "speed bounds"], fontsize=8, loc="best")
-    fig.tight_layout()
+    extra = [Line2D([], [], color="0.45", linestyle=":"), Line2D([], [], color="k", linestyle="--")]
+    uav_key(plt, fig, [az, av, ad], uavs, colours, extra, ["nominal speed", "speed bounds"])
     return fig
 
 
-def draw_separation(plt, np, uavs, presence, conflicts, name):
-    t0 = min(u.points[0][0] for u in uavs)
-    t1 = max(u.points[-1][0] for u in uavs)
-    breaks = [p[0] for u in uavs for p in u.points]
-    times = np.unique(np.concatenate([np.linspace(t0, t1, SAMPLES), np.array(breaks)]))
-    pos = [positions(np, u, times, presence) for u in uavs]
-    pairs = []
-    for a in range(len(uavs)):
-        for b in range(a + 1, len(uavs)):
-            d = np.abs(pos[a] - pos[b])
-            horizontal = np.maximum(d[:, 0], d[:, 1])
-            vertical = d[:, 2]
-            s_h = uavs[a].horizontal_half + uavs[b].horizontal_half
-            s_v = uavs[a].half[2] + uavs[b].half[2]
-            with np.errstate(invalid="ignore"):
-                closeness = np.nanmin(np.maximum(horizontal / s_h, vertical / s_v)) if s_h > 0 and s_v > 0 else 0
-            pairs.append((closeness, a, b, horizontal, vertical, s_h, s_v))
-    shown = sorted(pairs, key=lambda p: p[0])[:MAX_PAIR_ROWS]
-    shown.sort(key=lambda p: (p[1], p[2]))
-    rows = len(shown)
-    fig, axes = plt.subplots(rows, 2, figsize=(11, 1.9 * rows + 1.0), sharex=True, squeeze=False)
-    for row, (_, a, b, horizontal, vertical, s_h, s_v) in enumerate(shown):
-        label = f"{uavs[a].id}-{uavs[b].id}"
-        for col, (values, minimum, what) in enumerate(((horizontal, s_h, "horizontal"), (vertical, s_v, "vertical"))):
-            ax = axes[row][col]
-            ax.plot(times, values, color="tab:blue", linewidth=1.3)
-            ax.axhline(minimum, color="tab:green", linestyle="--", linewidth=1.2)
-            for ca, cb, tb, te in conflicts:
-                if (ca, cb) == (a, b):
-                    ax.axvspan(tb, te, color="tab:red", alpha=0.2, linewidth=0)
-            top = np.nanmax(values) if np.any(np.isfinite(values)) else minimum
-            ax.set_ylim(0, max(top, minimum) * 1.08 + 1e-9)
-            ax.set_ylabel(f"{label}\n{what} (m)", fontsize=8)
-            ax.grid(alpha=0.3)
-    axes[0][0].set_title("horizontal separation max(|dx|, |dy|)", fontsize=10)
-    axes[0][1].set_title("vertical separation |dz|", fontsize=10)
-    for ax in axes[-1]:
-        ax.set_xlabel("time (s)")
-    note = "" if len(pairs) == rows else f" ({rows} closest of {len(pairs)} pairs)"
-    fig.suptitle(f"{name}: separation of each pair{note}\n"
-                 "dashed: minimum separation of the envelopes' bounding boxes (a multi-box envelope may pass "
-                 "below both at once without conflict); red: the solution's conflicts", fontsize=9)
-    # Room above the panels for the two-line title.
+def read_margins(path, count):
+    """The margins file of `deconflict plot` (see the module's docstring)."""
+    data = plotlib.read_json(path)
+    try:
+        reach = number(data["reach"], f"{path}: reach")
+        m = data["margins"]
+        times = [number(t, f"{path}: times") for t in m["times"]]
+        worst = [number(v, f"{path}: worst") for v in m["worst"]]
+        pairs = []
+        for p in m["pairs"]:
+            a, b = int(p["a"]), int(p["b"])
+            if not (0 <= a < b < count):
+                raise InputError(f"{path}: pairs: UAV index out of range")
+            values = [math.nan if v is None else number(v, f"{path}: margin") for v in p["margin"]]
+            if len(values) != len(times):
+                raise InputError(f"{path}: pairs: {len(values)} margins for {len(times)} instants")
+            pairs.append((a, b, number(p["least"], f"{path}: least"), values))
+    except (KeyError, TypeError, ValueError) as e:
+        raise InputError(f"{path}: missing or wrongly typed field {e}")
+    if len(worst) != len(times):
+        raise InputError(f"{path}: {len(worst)} worst margins for {len(times)} instants")
+    return reach, times, worst, pairs
+
+
+def draw_separation(plt, uavs, conflicts, margins, name):
+    reach, times, worst, pairs = margins
+    shown = sorted(pairs, key=lambda p: p[2])[:MAX_PAIR_ROWS]
+    rows = 1 + len(shown)
+    fig, axes = plt.subplots(rows, 1, figsize=(10, 1.7 * rows + 1.2), sharex=True, squeeze=False)
+    axes = [row[0] for row in axes]
+
+    def panel(ax, values, spans, label):
+        ax.plot(times, values, color="tab:blue", linewidth=1.3)
+        ax.axhline(0, color="tab:red", linewidth=1.0)
+        for tb, te in spans:
+            ax.axvspan(tb, te, color="tab:red", alpha=0.2, linewidth=0)
+        # Up to the reach: farther is not close, and would squash what is.
+        finite = [v for v in values if math.isfinite(v)]
+        top = min(max(finite + [0.1]), reach)
+        bottom = min(finite + [0.0])
+        ax.set_ylim(bottom - 0.08 * (top - bottom), top + 0.08 * (top - bottom))
+        ax.set_ylabel(label, fontsize=8)
+        ax.grid(alpha=0.3)
+
+    panel(axes[0], worst, [(c[2], c[3]) for c in conflicts], "least over\nall pairs (m)")
+    axes[0].set_title(f"least margin over all pairs (margins above {reach:g} m not examined)", fontsize=9)
+    for ax, (a, b, _, values) in zip(axes[1:], shown):
+        panel(ax, values, [(c[2], c[3]) for c in conflicts if (c[0], c[1]) == (a, b)],
+              f"{uavs[a].id}-{uavs[b].id}\n(m)")
+    axes[-1].set_xlabel("time (s)")
+    note = f"the {len(shown)} pairs that come closest" if shown else f"no pair comes within {reach:g} m"
+    fig.suptitle(f"{name}: separation margin against time; {note}\n"
+                 "margin: how far the envelopes are from overlapping on their most separated axis, "
+                 "negative while they overlap (red: the solution's conflicts)", fontsize=9)
     fig.tight_layout(rect=(0, 0, 1, 1 - 0.55 / fig.get_figheight()))
     return fig
 
@@ -311,9 +356,11 @@ def main(argv):
     ap.add_argument("scenario")
     ap.add_argument("solution")
     ap.add_argument("--out", default=".")
+    ap.add_argument("--margins", help="separation margins over time, as `deconflict plot` writes them")
     a = ap.parse_args(argv)
     try:
         uavs, workspace, presence, conflicts, name = load(a.scenario, a.solution)
+        margins = read_margins(a.margins, len(uavs)) if a.margins else None
         try:
             os.makedirs(a.out, exist_ok=True)
         except OSError as e:
@@ -321,15 +368,15 @@ def main(argv):
     except InputError as e:
         return plotlib.fail(PROGRAM, str(e))
     plt = plotlib.pyplot()
-    import numpy as np
-    colours = plotlib.colours(len(uavs))
+    # Above MAX_LEGEND_UAVS the colour bar is the key: the colours follow it.
+    colours = plotlib.colours(len(uavs)) if not many(uavs) else viridis(len(uavs))
     out = plotlib.StagedOutput(a.out)
     try:
         out.save_figure(draw_top(plt, uavs, workspace, colours, name), "top.png")
         out.save_figure(draw_3d(plt, uavs, workspace, colours, name), "3d.png")
         out.save_figure(draw_altitude_speed(plt, uavs, colours, name), "altitude-speed.png")
-        if len(uavs) >= 2:
-            out.save_figure(draw_separation(plt, np, uavs, presence, conflicts, name), "separation.png")
+        if margins and len(uavs) >= 2:
+            out.save_figure(draw_separation(plt, uavs, conflicts, margins, name), "separation.png")
         written = [final for _, final in out.staged]
         out.commit()
     except OSError as e:

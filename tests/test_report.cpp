@@ -268,11 +268,17 @@ const char* kSolution = R"({"scenario": "cross", "uavs": [
   {"id": "QR1", "trajectory": [[0, 5, 1, 1.5], [5, 5, 5, 2.5], [10, 5, 9, 1.5]]}],
   "conflicts": [{"a": "QR0", "b": "QR1", "t_begin": 4.5, "t_end": 5.5}]})";
 
+// Margins as `deconflict plot` hands them to the script.
+const char* kMargins = R"({"reach": 2, "margins": {"times": [0, 5, 10], "worst": [2, -0.1, 2],
+  "worst_a": [-1, 0, -1], "worst_b": [-1, 1, -1], "pairs": [{"a": 0, "b": 1, "least": -0.1, "margin": [4, -0.1, 4]}]}})";
+
 TEST_F(Scripts, PlotSolutionWritesEveryView) {
   spit(dir_ / "cross.json", kScenario);
   spit(dir_ / "sol.json", kSolution);
+  spit(dir_ / "margins.json", kMargins);
   const Result r = script("plot_solution.py", quoted(dir_ / "cross.json") + " " + quoted(dir_ / "sol.json") +
-                                                  " --out " + quoted(dir_ / "plots"));
+                                                  " --out " + quoted(dir_ / "plots") + " --margins " +
+                                                  quoted(dir_ / "margins.json"));
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* name : {"top.png", "3d.png", "altitude-speed.png", "separation.png"})
     EXPECT_TRUE(is_png(dir_ / "plots" / name)) << name;
@@ -298,6 +304,15 @@ TEST_F(Scripts, PlotSolutionRefusesBadInputAndWritesNothing) {
                       "times going back"),
               HasSubstr("UAV QR1: trajectory: times not strictly increasing"));
   EXPECT_THAT(refused("{\"uavs\": [", "malformed"), HasSubstr("malformed JSON"));
+  // Margins of a pair that is not in the scenario.
+  spit(dir_ / "sol.json", kSolution);
+  spit(dir_ / "margins.json", std::regex_replace(kMargins, std::regex("\"b\": 1,"), "\"b\": 7,"));
+  const Result r = script("plot_solution.py", quoted(dir_ / "cross.json") + " " + quoted(dir_ / "sol.json") +
+                                                  " --out " + quoted(dir_ / "plots") + " --margins " +
+                                                  quoted(dir_ / "margins.json"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("UAV index out of range"));
+  EXPECT_FALSE(fs::exists(dir_ / "plots"));
 }
 
 }  // namespace
