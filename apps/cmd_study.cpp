@@ -288,7 +288,7 @@ int merge_command(const std::vector<std::string>& inputs, const std::string& out
   return kExitOk;
 }
 
-int report_command(const std::string& dir) {
+int report_command(const std::string& dir, bool html) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": no such study folder");
   if (::access(kPython, X_OK) != 0)
     throw InputError(std::string("study report needs ") + kPython + " (Python 3 with matplotlib); not found");
@@ -297,7 +297,10 @@ int report_command(const std::string& dir) {
     throw InputError("study report needs scripts/study_report.py (looked beside the executable and in " +
                      std::string(DECONFLICT_SOURCE_DIR) + "/scripts); not found");
   std::string python = kPython, path = script->string(), folder = dir;
-  std::vector<char*> argv = {python.data(), path.data(), folder.data(), nullptr};
+  std::string html_flag = "--html";
+  std::vector<char*> argv = {python.data(), path.data(), folder.data()};
+  if (html) argv.push_back(html_flag.data());
+  argv.push_back(nullptr);
   pid_t pid = 0;
   if (posix_spawn(&pid, kPython, nullptr, nullptr, argv.data(), environ) != 0)
     throw InputError(std::string("cannot start ") + kPython);
@@ -331,9 +334,11 @@ void add_study(CLI::App& app, Action& action) {
   merge->callback([inputs, out, &action] { action = [inputs, out] { return merge_command(*inputs, *out); }; });
 
   auto dir = std::make_shared<std::string>();
+  auto html = std::make_shared<bool>(false);
   CLI::App* report = study->add_subcommand("report", "write DIR/report.md and its plots (scripts/study_report.py)");
   report->add_option("DIR", *dir, "study folder")->required();
-  report->callback([dir, &action] { action = [dir] { return report_command(*dir); }; });
+  report->add_flag("--html", *html, "also DIR/report.html: the report as one page with interactive plots");
+  report->callback([dir, html, &action] { action = [dir, html] { return report_command(*dir, *html); }; });
 }
 
 }  // namespace deconflict::cli

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tables and figures of a `deconflict study run` folder.
 
-usage: study_report.py DIR [--targets 0.5,0.1,0.01] [--best TABLE] [--no-plots]
+usage: study_report.py DIR [--targets 0.5,0.1,0.01] [--best TABLE] [--no-plots] [--html]
 
 First, the comparison on precision against each problem's best-known cost
 (scripts/precision_report.py, scripts/comparison.py): per protocol, the
@@ -13,7 +13,9 @@ normalised within the study.
 
 Reads DIR/runs.csv and DIR/traces.csv (SPEC §5), and when present
 DIR/study.json (for its name and checkpoints) and DIR/solutions/ (for the
-speed changes of Fig. 6), and writes DIR/report.md with its PNG figures, and
+speed changes of Fig. 6), and writes DIR/report.md with its PNG figures (with
+--html also DIR/report.html, the same as one page with interactive plots:
+scripts/report_html.py), and
 DIR/ioh-precision/: the runs for IOHanalyzer in relative precision (raw_y =
 the gap to the best known, wall_s an extra attribute, DIM the vector's
 dimension, one function per family).
@@ -73,6 +75,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plotlib  # noqa: E402
+import report_html  # noqa: E402
 from plotlib import InputError  # noqa: E402
 
 PROGRAM = "study_report.py"
@@ -636,6 +639,8 @@ class Report:
         self.checkpoints, self.time_checkpoints, self.iteration_checkpoints = checkpoints_of(study, self.budget)
         self.lines = []
         self.figures = []  # (name, matplotlib figure)
+        self.curves = {}  # figure name -> its curves, for the HTML page (scripts/report_html.py)
+        self.pending = None  # the curves of the figure being drawn
         self.best_path = best
 
     def build(self):
@@ -855,6 +860,11 @@ class Report:
 
     def add(self, name, fig, caption):
         self.figures.append((name, fig))
+        if self.pending is not None:
+            panels = self.pending.pop("by_count")
+            self.pending["panels"] = [{"title": f"{n} UAVs", "series": panels[n]} for n in self.counts if n in panels]
+            self.curves[name] = self.pending
+            self.pending = None
         self.lines += [f"![{caption}]({name})", "", f"*{caption}.*", ""]
 
     def legend_width(self):
@@ -873,8 +883,22 @@ class Report:
             ax.set_visible(False)
         return fig, dict(zip(self.counts, flat))
 
+    def start_curves(self, xlabel, ylabel, xlog, ylog=False, step=False):
+        """Records the curves of the figure about to be drawn, for --html."""
+        self.pending = {"title": "", "xlabel": xlabel, "ylabel": ylabel, "xlog": xlog, "ylog": ylog, "step": step,
+                        "by_count": {}}
+
+    def record(self, uavs, label, xs, y, lo=None, hi=None):
+        def values(v):
+            return [float(f"{x:.6g}") if math.isfinite(x) else None for x in (float(e) for e in v)]
+        self.pending["by_count"].setdefault(uavs, []).append(
+            {"label": label, "x": values(xs), "y": values(y), "lo": values(lo) if lo is not None else None,
+             "hi": values(hi) if hi is not None else None})
+
     def finish(self, fig, axes, title, handles_from=None):
         fig.suptitle(title)
+        if self.pending is not None:
+            self.pending["title"] = title
         ax = handles_from or next(iter(axes.values()))
         handles, labels = [], []
         for a in axes.values():
@@ -932,10 +956,12 @@ class Report:
             xs = np.geomspace(max(first, 1e-7), self.max_wall, GRID)
         else:
             xs = self.eval_grid()
+        self.start_curves("wall time (s)" if by_time else "evaluations", "best cost", xlog=True)
         medians = {}
         for g in self.curve_groups:
             m = np.array([best_cost_at(np, r, xs, by_time=by_time) for r in g.runs])
             medians.setdefault(g.uavs, []).append(self.band(axes[g.uavs], xs, m, self.colour[g.label], g.label))
+            self.record(g.uavs, g.label, xs, medians[g.uavs][-1][1], medians[g.uavs][-1][0], medians[g.uavs][-1][2])
         for n, ax in axes.items():
             self.fit_to_medians(ax, medians.get(n, []))
             ax.set_xscale("log")
@@ -949,11 +975,13 @@ class Report:
         np = self.np
         fig, axes = self.panels()
         xs = self.eval_grid()
+        self.start_curves("evaluations", "wall time (s)", xlog=False)
         for g in self.curve_groups:
             m = np.array([wall_at(np, r, xs) for r in g.runs])
             enough = np.sum(np.isfinite(m), axis=0) >= max(1, len(g.runs) // 2)
             m = np.where(np.isfinite(m), m, SENTINEL)
-            self.band(axes[g.uavs], xs[enough], m[:, enough], self.colour[g.label], g.label)
+            lo, med, hi = self.band(axes[g.uavs], xs[enough], m[:, enough], self.colour[g.label], g.label)
+            self.record(g.uavs, g.label, xs[enough], med, lo, hi)
         for n, ax in axes.items():
             ax.set_xlabel("evaluations")
             ax.set_ylabel("wall time (s)")
@@ -969,9 +997,12 @@ class Report:
             xs = np.unique(np.round(np.linspace(0, last, min(GRID, int(last) + 1))))
         else:
             xs = self.eval_grid()
+        self.start_curves("iteration" if by_iteration else "evaluations", "median normalised cost",
+                          xlog=not by_iteration)
         for g in self.curve_groups:
             m = np.array([norm_at(np, r, xs, by_iteration) for r in g.runs])
             med = np.median(m, axis=0)
+            self.record(g.uavs, g.label, xs, med)
             c = self.colour[g.label]
             ax = axes[g.uavs]
             ax.plot(xs, med, color=c, linewidth=1.6, label=g.label)
@@ -998,9 +1029,11 @@ class Report:
         np = self.np
         fig, axes = self.panels()
         xs = self.eval_grid()
+        self.start_curves("evaluations", "fraction of (run, target) pairs", xlog=True, step=True)
         for g in self.curve_groups:
             hits = np.array([first_hit(np, r, t)[0] for r in g.runs for t in ECDF_TARGETS])
             frac = np.searchsorted(np.sort(hits), xs, side="right") / hits.size
+            self.record(g.uavs, g.label, xs, frac)
             axes[g.uavs].step(xs, frac, where="post", color=self.colour[g.label], linewidth=1.6,
                               label=g.label)
         for n, ax in axes.items():
@@ -1130,6 +1163,8 @@ def main(argv):
     ap.add_argument("--best", help="best-known table (default: the study's suite's, bench/suite/SUITE-best.json)")
     ap.add_argument("--no-plots", action="store_true", help="tables only")
     ap.add_argument("--timing", action="store_true", help="print the time taken on stderr")
+    ap.add_argument("--html", action="store_true",
+                    help="also write DIR/report.html: the report as one page with interactive plots")
     a = ap.parse_args(argv)
     started = time.monotonic()
     try:
@@ -1141,6 +1176,10 @@ def main(argv):
         orphans, torn_traces = read_traces(np, a.dir, runs)
         study = read_study_file(a.dir)
         torn = [name for name, t in (("runs.csv", torn_runs), ("traces.csv", torn_traces)) if t]
+        if a.html and a.no_plots:
+            raise InputError("--html draws the figures: it cannot go with --no-plots")
+        if a.html and not os.path.isfile(os.path.join(report_html.DYGRAPHS, "dygraph.min.js")):
+            raise InputError(f"--html needs {report_html.DYGRAPHS}/dygraph.min.js (apt-get install libjs-dygraphs)")
         report = Report(np, a.dir, study, list(runs.values()), orphans, torn, targets, not a.no_plots, a.best)
         text = report.build()
     except InputError as e:
@@ -1150,6 +1189,14 @@ def main(argv):
         for name, fig in report.figures:
             out.save_figure(fig, name)
         out.write_text("report.md", text)
+        if a.html:
+            images = {}
+            for tmp, final in out.staged:
+                if final.endswith(".png"):
+                    with open(tmp, "rb") as f:
+                        images[os.path.basename(final)] = f.read()
+            title = report.study.get("name", os.path.basename(os.path.abspath(a.dir)))
+            out.write_text("report.html", report_html.page(f"Study report: {title}", text, images, report.curves))
         ioh = stage_ioh(a.dir, report.runs)
         out.commit()
         commit_ioh(a.dir, ioh)
@@ -1158,6 +1205,8 @@ def main(argv):
     finally:
         out.discard()
     print(os.path.join(a.dir, "report.md"))
+    if a.html:
+        print(os.path.join(a.dir, "report.html"))
     if a.timing:
         print(f"{PROGRAM}: {len(runs)} runs in {time.monotonic() - started:.2f} s", file=sys.stderr)
     return 0

@@ -68,3 +68,9 @@ if(EXISTS /usr/bin/python3)
                    ${CMAKE_CURRENT_BINARY_DIR}/view)
   set_tests_properties(view_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 endif()
+if(EXISTS /usr/bin/python3)
+  add_test(NAME report_browser
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_browser.py $<TARGET_FILE:deconflict>
+                   ${CMAKE_CURRENT_BINARY_DIR}/report-html)
+  set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()
