@@ -9,10 +9,12 @@ cd "$(dirname "$0")/.."
 
 # libopenmpi-dev and openmpi-bin are optional for the build (`mpirun -n P
 # deconflict study run`, docs/CLUSTER.md; -DDECONFLICT_MPI=OFF builds without).
+# libjs-three and libjs-dygraphs are embedded into `deconflict view` pages at
+# build time; chromium runs the browser tests of those pages.
 packages=(cmake g++ make libeigen3-dev libnlopt-cxx-dev libceres-dev libtbb-dev libbenchmark-dev
           libgtest-dev googletest nlohmann-json3-dev libcli11-dev libpagmo-dev python3 python3-matplotlib
           python3-numpy python3-scipy python3-pandas python3-statsmodels
-          libopenmpi-dev openmpi-bin)
+          libopenmpi-dev openmpi-bin libjs-three libjs-dygraphs chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -55,6 +55,7 @@ def main(argv):
             for page in (large, small):
                 b.open("file://" + os.path.abspath(page))
                 marks = b.wait_for("window.viewer && window.viewer.marks.played && window.viewer.marks", 60)
+                b.wait_for("viewer.marks.plots", 60)
                 b.evaluate("viewer.measureFps(1)")
                 r = b.evaluate(f"viewer.measureFps({a.seconds})", timeout=a.seconds + 60)
                 print(f"{os.path.basename(page)}: {r['fps']:.1f} frames/s over {r['seconds']:.1f} s, the page's own "

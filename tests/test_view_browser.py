@@ -61,6 +61,7 @@ def main(argv):
         b.warm_up()
         b.open("file://" + os.path.abspath(page))
         marks = b.wait_for("window.viewer && window.viewer.marks.played && window.viewer.marks")
+        b.wait_for("viewer.marks.plots")
         print(f"opened and played {marks['played'] / 1000:.2f} s after navigation (the page's own marks, ms: "
               f"{', '.join(f'{k} {v:.0f}' for k, v in marks.items())})")
         check(b.evaluate("viewer.plans") == 2 and b.evaluate("viewer.uavs") == 5, "the page holds 2 plans of 5 UAVs")

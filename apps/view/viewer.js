@@ -112,92 +112,78 @@
   let dirty = true;
   controls.addEventListener("change", function () { dirty = true; });
 
-  // Boxes are drawn from plain (not instanced) geometry whose vertices are
+  // Boxes are drawn from plain (not instanced) geometry whose corners are
   // moved on the CPU: ANGLE on SwiftShader, what headless Chromium has, draws
   // instanced meshes about three times slower than the same vertices merged.
+  // Eight corners a box, shared by its faces and its edges, keep what is sent
+  // each frame small; faces are shaded flat from screen-space derivatives.
   const boxVertex = [
-    "attribute vec4 tint;", "uniform float shade;", "uniform float fade;", "varying vec3 vColour;",
+    "attribute vec4 tint;", "uniform float fade;", "varying vec3 vColour;", "varying vec3 vView;",
+    "varying float vShown;",
     "void main() {",
-    "  if (tint.w < 0.5) { gl_Position = vec4(2.0, 2.0, 2.0, 1.0); vColour = vec3(0.0); return; }",
-    "  vec3 n = normalize(normalMatrix * normal);",
-    "  float light = shade > 0.5 ? 0.55 + 0.45 * abs(dot(n, normalize(vec3(0.3, 0.5, 1.0)))) : 0.45;",
-    "  vColour = mix(tint.rgb * light, vec3(1.0), fade);",
-    "  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);",
+    "  vColour = mix(tint.rgb, vec3(1.0), fade);",
+    "  vShown = tint.w;",
+    "  vec4 view = modelViewMatrix * vec4(position, 1.0);",
+    "  vView = view.xyz;",
+    "  gl_Position = tint.w < 0.5 ? vec4(2.0, 2.0, 2.0, 1.0) : projectionMatrix * view;",
     "}"].join("\n");
   const boxFragment = [
-    "uniform float opacity;", "varying vec3 vColour;",
-    "void main() { gl_FragColor = vec4(vColour, opacity); }"].join("\n");
+    "uniform float opacity;", "uniform float shade;", "varying vec3 vColour;", "varying vec3 vView;",
+    "varying float vShown;",
+    "void main() {",
+    "  if (vShown < 0.5) discard;",
+    "  float light = 0.45;",
+    "  if (shade > 0.5) {",
+    "    vec3 n = normalize(cross(dFdx(vView), dFdy(vView)));",
+    "    light = 0.55 + 0.45 * abs(dot(n, normalize(vec3(0.3, 0.5, 1.0))));",
+    "  }",
+    "  gl_FragColor = vec4(vColour * light, opacity);",
+    "}"].join("\n");
 
   function boxMaterial(faces, overlaid) {
     return new THREE.ShaderMaterial({
       uniforms: { shade: { value: faces ? 1 : 0 }, fade: { value: overlaid ? 0.45 : 0 },
                   opacity: { value: overlaid ? 0.55 : 1 } },
-      vertexShader: boxVertex, fragmentShader: boxFragment,
+      vertexShader: boxVertex, fragmentShader: boxFragment, extensions: { derivatives: true },
       transparent: overlaid, depthWrite: !overlaid,
     });
   }
 
-  // Copies of one unit-box geometry (faces or edges), one per envelope box
-  // of every UAV: `local` holds each vertex relative to its UAV, and
-  // place() adds the UAV's position.
-  function BoxSet(base, boxes) {
-    const corner = base.attributes.position.array;
-    const per = base.attributes.position.count;
-    const count = boxes.length;
-    this.per = per;
-    this.count = count;
-    this.local = new Float32Array(3 * per * count);
-    for (let k = 0; k < count; ++k) {
-      const b = boxes[k];
-      for (let v = 0; v < per; ++v)
-        for (let a = 0; a < 3; ++a) this.local[3 * (k * per + v) + a] = b[a] + 2 * b[3 + a] * corner[3 * v + a];
-    }
-    const g = new THREE.BufferGeometry();
-    this.position = new THREE.BufferAttribute(new Float32Array(this.local), 3);
-    this.tint = new THREE.BufferAttribute(new Float32Array(4 * per * count), 4);
-    this.position.setUsage(THREE.DynamicDrawUsage);
-    this.tint.setUsage(THREE.DynamicDrawUsage);
-    g.setAttribute("position", this.position);
-    g.setAttribute("tint", this.tint);
-    if (base.attributes.normal) {
-      const normals = new Float32Array(3 * per * count);
-      for (let k = 0; k < count; ++k) normals.set(base.attributes.normal.array, 3 * per * k);
-      g.setAttribute("normal", new THREE.BufferAttribute(normals, 3));
-    }
-    if (base.index) {
-      const ix = base.index.array, m = ix.length;
-      const index = new Uint32Array(m * count);
-      for (let k = 0; k < count; ++k) for (let j = 0; j < m; ++j) index[k * m + j] = ix[j] + k * per;
-      g.setIndex(new THREE.BufferAttribute(index, 1));
-    }
-    this.geometry = g;
-  }
-  // Box k at its UAV's position p, coloured c (visible when shown).
-  BoxSet.prototype.place = function (k, p, c, shown) {
-    const per = this.per, local = this.local, out = this.position.array, tint = this.tint.array;
-    for (let v = k * per, end = v + per; v < end; ++v) {
-      out[3 * v] = local[3 * v] + p[0];
-      out[3 * v + 1] = local[3 * v + 1] + p[1];
-      out[3 * v + 2] = local[3 * v + 2] + p[2];
-      tint[4 * v] = c[0]; tint[4 * v + 1] = c[1]; tint[4 * v + 2] = c[2]; tint[4 * v + 3] = shown;
-    }
-  };
-  BoxSet.prototype.changed = function () {
-    this.position.needsUpdate = true;
-    this.tint.needsUpdate = true;
-  };
+  // Corner c of a box is (±, ±, ±) by its bits; its 12 triangles and 12 edges.
+  const CORNER_TRIANGLES = [0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2,
+                            1, 3, 7, 1, 7, 5];
+  const CORNER_EDGES = [0, 1, 2, 3, 4, 5, 6, 7, 0, 2, 1, 3, 4, 6, 5, 7, 0, 4, 1, 5, 2, 6, 3, 7];
 
-  // All envelope boxes of one plan, as faces and as edges.
+  // All envelope boxes of one plan: one set of corners (relative to their
+  // UAV in `local`, placed each frame), drawn as faces and as edges.
   function PlanBoxes(plan) {
     const owners = [], boxes = [];
     uavs.forEach(function (u, i) { u.boxes.forEach(function (b) { owners.push(i); boxes.push(b); }); });
+    const count = boxes.length;
     this.owner = Int32Array.from(owners);
-    this.count = boxes.length;
-    const cube = new THREE.BoxBufferGeometry(1, 1, 1);
-    this.facesSet = new BoxSet(cube, boxes);
-    this.edgesSet = new BoxSet(new THREE.EdgesGeometry(cube), boxes);
-    this.faces = new THREE.Mesh(this.facesSet.geometry, boxMaterial(true, false));
-    this.edges = new THREE.LineSegments(this.edgesSet.geometry, boxMaterial(false, false));
+    this.count = count;
+    this.local = new Float32Array(24 * count);
+    boxes.forEach(function (b, k) {
+      for (let c = 0; c < 8; ++c)
+        for (let a = 0; a < 3; ++a) this.local[24 * k + 3 * c + a] = b[a] + ((c >> a) & 1 ? b[3 + a] : -b[3 + a]);
+    }, this);
+    this.position = new THREE.BufferAttribute(new Float32Array(this.local), 3);
+    this.tint = new THREE.BufferAttribute(new Float32Array(32 * count), 4);
+    this.position.setUsage(THREE.DynamicDrawUsage);
+    this.tint.setUsage(THREE.DynamicDrawUsage);
+    this.state = new Int8Array(count).fill(-1);  // the tint each box has: -1 none yet
+    const self = this;
+    function geometry(pattern) {
+      const g = new THREE.BufferGeometry();
+      g.setAttribute("position", self.position);
+      g.setAttribute("tint", self.tint);
+      const index = new Uint32Array(pattern.length * count);
+      for (let k = 0; k < count; ++k) for (let j = 0; j < pattern.length; ++j) index[k * pattern.length + j] = pattern[j] + 8 * k;
+      g.setIndex(new THREE.BufferAttribute(index, 1));
+      return g;
+    }
+    this.faces = new THREE.Mesh(geometry(CORNER_TRIANGLES), boxMaterial(true, false));
+    this.edges = new THREE.LineSegments(geometry(CORNER_EDGES), boxMaterial(false, false));
     this.faces.frustumCulled = false;
     this.edges.frustumCulled = false;
     this.plan = plan;
@@ -210,25 +196,37 @@
   const where = [0, 0, 0];
   const inConflict = new Uint8Array(n);
   const DARK = [0.15, 0.15, 0.15];
+
+  // States of a box's tint: its UAV's colour, selected, in conflict, absent.
+  const OWN = 0, SELECTED = 1, CONFLICT = 2, ABSENT = 3;
   PlanBoxes.prototype.update = function (time, selected) {
     const plan = this.plan;
     inConflict.fill(0);
     plan.conflicts.forEach(function (c) {
       if (time > c[2] && time < c[3]) { inConflict[c[0]] = 1; inConflict[c[1]] = 1; }
     });
-    const own = [0, 0, 0];
-    let last = -1, present = false;
+    const out = this.position.array, local = this.local, tint = this.tint.array;
+    let last = -1, present = false, tinted = false;
     for (let k = 0; k < this.count; ++k) {
       const i = this.owner[k];
       if (i !== last) { present = plan.tracks[i].at(time, where); last = i; }
-      const c = colours[i];
-      own[0] = c.r; own[1] = c.g; own[2] = c.b;
-      const tint = inConflict[i] ? RED : selected[i] ? DARK : own;
-      this.facesSet.place(k, where, tint, present ? 1 : 0);
-      if (this.edges.visible) this.edgesSet.place(k, where, tint, present ? 1 : 0);
+      for (let v = 24 * k, end = v + 24; v < end; v += 3) {
+        out[v] = local[v] + where[0];
+        out[v + 1] = local[v + 1] + where[1];
+        out[v + 2] = local[v + 2] + where[2];
+      }
+      const state = !present ? ABSENT : inConflict[i] ? CONFLICT : selected[i] ? SELECTED : OWN;
+      if (state === this.state[k]) continue;
+      this.state[k] = state;
+      tinted = true;
+      const c = state === CONFLICT ? RED : state === SELECTED ? DARK : [colours[i].r, colours[i].g, colours[i].b];
+      for (let v = 32 * k, end = v + 32; v < end; v += 4) {
+        tint[v] = c[0]; tint[v + 1] = c[1]; tint[v + 2] = c[2]; tint[v + 3] = state === ABSENT ? 0 : 1;
+      }
     }
-    this.facesSet.changed();
-    if (this.edges.visible) this.edgesSet.changed();
+    this.position.needsUpdate = true;
+    // Colours change only when a conflict begins or ends or the selection moves.
+    if (tinted) this.tint.needsUpdate = true;
   };
 
   // Line segments through the points, coloured per UAV; at most `budget`
@@ -414,7 +412,10 @@
       drawAt(time);
       workMs += performance.now() - began;
       dirty = false;
-      if (playing && marks.played === undefined && time > t0) marks.played = performance.now();
+      if (playing && marks.played === undefined && time > t0) {
+        marks.played = performance.now();
+        setTimeout(buildPlots, 0);
+      }
     }
     ++frames;
     requestAnimationFrame(frame);
@@ -521,13 +522,15 @@
   const allConflicts = [];
   plans.forEach(function (plan) { plan.conflicts.forEach(function (c) { allConflicts.push([c[2], c[3]]); }); });
 
-  timePlot(document.getElementById("plot-worst"),
-           merged(plans.map(function (p) { return { times: p.margins.times, values: p.margins.worst }; })),
-           ["t"].concat(plans.map(function (p) { return p.label; })),
-           { ylabel: "margin (m)", colors: planColours, underlayCallback: shade(allConflicts) });
-  document.getElementById("worst-note").textContent =
-    "Below 0 (red line): two envelopes overlap, a conflict (shaded: the exact detector's intervals). Margins above " +
-    fmt(data.reach, 2) + " m are not examined.";
+  function worstPlot() {
+    timePlot(document.getElementById("plot-worst"),
+             merged(plans.map(function (p) { return { times: p.margins.times, values: p.margins.worst }; })),
+             ["t"].concat(plans.map(function (p) { return p.label; })),
+             { ylabel: "margin (m)", colors: planColours, underlayCallback: shade(allConflicts) });
+    document.getElementById("worst-note").textContent =
+      "Below 0 (red line): two envelopes overlap, a conflict (shaded: the exact detector's intervals). Margins above " +
+      fmt(data.reach, 2) + " m are not examined.";
+  }
 
   // Pairs: every pair among any plan's closest, least margin first.
   const pairIndex = new Map();
@@ -691,16 +694,24 @@
 
   // ------------------------------------------------------------ start --
 
+  // The 3D view first: it plays while the plots are built.
   summary();
   conflictTable();
   resize();
   drawTimeline();
   window.addEventListener("resize", drawTimeline);
-  showPair(0);
-  showUav(selectedPair ? selectedPair.a : 0);
-  marks.plots = performance.now();
   drawAt(time);
   marks.frame = performance.now();
+  let plotsBuilt = false;
+  function buildPlots() {
+    if (plotsBuilt) return;
+    plotsBuilt = true;
+    worstPlot();
+    showPair(0);
+    showUav(selectedPair ? selectedPair.a : 0);
+    marks.plots = performance.now();
+  }
+  setTimeout(buildPlots, 500);
 
   // FNV-1a over a grid of pixels of what is drawn now.
   function frameSignature() {
