@@ -40,8 +40,38 @@ class BrowserError(Exception):
     """The browser failed, timed out or answered with an error."""
 
 
+SKIPPED = 77  # the exit status ctest reads as "skipped" (SKIP_RETURN_CODE)
+
+
 def available():
     return os.access(CHROMIUM, os.X_OK)
+
+
+def skip_without_chromium():
+    """SKIPPED, with the reason printed, when Chromium is absent; else None."""
+    if available():
+        return None
+    print(f"SKIPPED: {CHROMIUM} not found (scripts/setup.sh installs the Debian package chromium)")
+    return SKIPPED
+
+
+class Checks:
+    """The checks of a browser test: one ok/FAIL line each, then the exit
+    status (0 when all held, 1 otherwise)."""
+
+    def __init__(self):
+        self.failures = []
+
+    def __call__(self, ok, what):
+        print(("ok    " if ok else "FAIL  ") + what, flush=True)
+        if not ok:
+            self.failures.append(what)
+
+    def status(self):
+        if self.failures:
+            print(f"{len(self.failures)} check(s) failed")
+            return 1
+        return 0
 
 
 class Browser:

@@ -19,19 +19,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "scripts"))
 import browser  # noqa: E402
 
-failures = []
-
-
-def check(ok, what):
-    print(("ok    " if ok else "FAIL  ") + what, flush=True)
-    if not ok:
-        failures.append(what)
+check = browser.Checks()
 
 
 def main(argv):
-    if not browser.available():
-        print(f"SKIPPED: {browser.CHROMIUM} not found (scripts/setup.sh installs the Debian package chromium)")
-        return 77
+    if browser.skip_without_chromium():
+        return browser.SKIPPED
     deconflict, out = argv[0], argv[1]
     study = os.path.join(out, "smoke")
     shutil.rmtree(study, ignore_errors=True)
@@ -64,10 +57,7 @@ def main(argv):
         check(b.evaluate("document.querySelector('div.figure').innerText") != ticks_before,
               "the log-x switch redraws the axis")
         check(not b.errors, "no script error" + (f": {b.errors}" if b.errors else ""))
-    if failures:
-        print(f"{len(failures)} check(s) failed")
-        return 1
-    return 0
+    return check.status()
 
 
 if __name__ == "__main__":

@@ -30,15 +30,8 @@ REFERENCE = os.path.join(DATA, "reference.png")
 # for rasterisation differences, none for a box drawn elsewhere or not at all.
 MEAN_TOLERANCE = 3.0
 FRACTION_TOLERANCE = 0.01
-SKIP = 77
 
-failures = []
-
-
-def check(ok, what):
-    print(("ok    " if ok else "FAIL  ") + what)
-    if not ok:
-        failures.append(what)
+check = browser.Checks()
 
 
 def write_view(deconflict, out):
@@ -50,9 +43,8 @@ def write_view(deconflict, out):
 
 
 def main(argv):
-    if not browser.available():
-        print(f"SKIPPED: {browser.CHROMIUM} not found (scripts/setup.sh installs the Debian package chromium)")
-        return SKIP
+    if browser.skip_without_chromium():
+        return browser.SKIPPED
     deconflict, out = argv[0], argv[1]
     update = "--update-reference" in argv
     os.makedirs(out, exist_ok=True)
@@ -88,7 +80,7 @@ def main(argv):
             check(mean <= MEAN_TOLERANCE and fraction <= FRACTION_TOLERANCE,
                   f"the 3D view at t = 4.4 s matches the reference (mean difference {mean:.2f} of 255, "
                   f"{100 * fraction:.2f} % of pixels clearly different)")
-            if failures:
+            if check.failures:
                 with open(os.path.join(out, "view-actual.png"), "wb") as f:
                     f.write(shot)
         b.evaluate("(() => { const s = document.getElementById('layout'); s.value = 'overlay';"
@@ -96,10 +88,7 @@ def main(argv):
         check(b.evaluate("viewer.frameSignature()") != still[1], "the overlaid layout draws the plans differently")
         errors = b.errors + (b.evaluate("window.viewerErrors") or [])
         check(not errors, "no script error" + (f": {errors}" if errors else ""))
-    if failures:
-        print(f"{len(failures)} check(s) failed")
-        return 1
-    return 0
+    return check.status()
 
 
 if __name__ == "__main__":
