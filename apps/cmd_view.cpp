@@ -206,7 +206,8 @@ int run_view(ViewOptions o) {
                      {"plans", shown}};
 
   const std::string title = html_escaped(sc.name);
-  const std::string embedded = script_safe(data.dump());
+  // Names that are not UTF-8 are shown with replacement characters, not refused.
+  const std::string embedded = script_safe(data.dump(-1, ' ', false, json::error_handler_t::replace));
   const std::string page = assemble(view_assets::page, {{"TITLE", title},
                                                         {"LICENCES", view_assets::licences},
                                                         {"DYGRAPHS_CSS", view_assets::dygraphs_css},

@@ -5,9 +5,10 @@
 // interpolated here between trajectory points, for drawing only.
 //
 // Drawing stays cheap for 1,000 UAVs: all boxes of a plan are one mesh (and
-// one set of edges) whose vertices and colours are rewritten each frame, all
-// paths of a plan one line set (decimated), so a frame is a handful of draw
-// calls whatever the number of UAVs.
+// one set of edges over the same corners) whose corners are moved each frame
+// and whose colours are sent when they change, all paths of a plan one line
+// set (decimated), so a frame is a handful of draw calls whatever the number
+// of UAVs.
 //
 // window.viewer is the page's interface for tests and benchmarks: time(),
 // seek(t), play(), pause(), frameSignature() (a hash of the drawn pixels) and
