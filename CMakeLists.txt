@@ -10,6 +10,10 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Position-independent code throughout, so the static libraries link into
+# shared objects too (the Python module, a user's plugin or library).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 
 option(DECONFLICT_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(DECONFLICT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
@@ -69,13 +73,19 @@ function(deconflict_library name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   if(sources)
     add_library(deconflict_${name} STATIC ${sources})
-    target_include_directories(deconflict_${name} PUBLIC ${PROJECT_SOURCE_DIR})
-    target_link_libraries(deconflict_${name} PUBLIC ${ARG_DEPS} PRIVATE deconflict_warnings)
+    target_include_directories(deconflict_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/deconflict>)
+    target_link_libraries(deconflict_${name} PUBLIC ${ARG_DEPS} PRIVATE $<BUILD_INTERFACE:deconflict_warnings>)
+    # PIC code would otherwise let every global function be interposed,
+    # which stops GCC inlining and cloning them.
+    target_compile_options(deconflict_${name} PRIVATE -fno-semantic-interposition)
   else()  # a folder whose sources a later issue brings
     add_library(deconflict_${name} INTERFACE)
-    target_include_directories(deconflict_${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_include_directories(deconflict_${name} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/deconflict>)
     target_link_libraries(deconflict_${name} INTERFACE ${ARG_DEPS})
   endif()
+  set_property(GLOBAL APPEND PROPERTY DECONFLICT_LIBRARIES deconflict_${name})
 endfunction()
 
 add_subdirectory(core)
@@ -87,6 +97,9 @@ add_subdirectory(optimizers)
 add_subdirectory(solver)
 add_subdirectory(study)
 add_subdirectory(apps)
+# The installed package: libraries, headers, the CLI, the modules and
+# deconflictConfig.cmake (find_package(deconflict) -> deconflict::deconflict).
+include(cmake/install.cmake)
 
 if(DECONFLICT_BUILD_TESTS)
   enable_testing()

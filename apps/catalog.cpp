@@ -10,11 +10,11 @@ namespace deconflict::cli {
 
 std::vector<CatalogSection> full_catalog() {
   return {
-      {"optimizers (solve --optimizer)", optimizer_catalog()},
-      {"seeders (solve --seeder)", seeder_catalog()},
-      {"encodings (solve --encoding)", encoding_catalog()},
-      {"detectors (--detector)", detector_catalog()},
-      {"scenario families (generate FAMILY, parameters with --set or --uavs/--size/--seed)", family_catalog()},
+      {"optimizers", "optimizers (solve --optimizer)", optimizer_catalog()},
+      {"seeders", "seeders (solve --seeder)", seeder_catalog()},
+      {"encodings", "encodings (solve --encoding)", encoding_catalog()},
+      {"detectors", "detectors (--detector)", detector_catalog()},
+      {"families", "scenario families (generate FAMILY, parameters with --set or --uavs/--size/--seed)", family_catalog()},
   };
 }
 

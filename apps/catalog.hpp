@@ -10,7 +10,8 @@
 namespace deconflict::cli {
 
 struct CatalogSection {
-  std::string title;
+  std::string kind;   // the key of `list --json`: "optimizers", "seeders", ...
+  std::string title;  // the heading of `list`
   std::vector<ComponentInfo> items;
 };
 

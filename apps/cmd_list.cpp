@@ -1,9 +1,14 @@
-// `deconflict list`: every named component with its parameters and defaults.
+// `deconflict list`: every named component with its parameters and defaults,
+// as a table or (--json) as data for tuners: docs/FORMATS.md.
 #include "apps/cli.hpp"
 #include "apps/catalog.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 
 namespace deconflict::cli {
 
@@ -29,7 +34,40 @@ void print_section(const std::string& title, const std::vector<ComponentInfo>& i
   std::cout << "\n";
 }
 
-int run_list() {
+// A bound JSON can hold, or null for an unbounded one.
+nlohmann::json bound(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+nlohmann::json parameter_json(const ParamSpec& p) {
+  nlohmann::json j = {{"name", p.name}, {"doc", p.doc}, {"integer", p.integer}};
+  j["default"] = p.integer ? nlohmann::json(static_cast<long long>(p.default_value)) : nlohmann::json(p.default_value);
+  j["min"] = bound(p.min);
+  j["max"] = bound(p.max);
+  return j;
+}
+
+nlohmann::json catalog_json() {
+  nlohmann::json out = nlohmann::json::object();
+  for (const CatalogSection& section : full_catalog()) {
+    nlohmann::json& items = out[section.kind] = nlohmann::json::array();
+    for (const ComponentInfo& info : section.items) {
+      nlohmann::json params = nlohmann::json::array();
+      for (const ParamSpec& p : info.params) params.push_back(parameter_json(p));
+      const nlohmann::json item = {{"name", info.name}, {"doc", info.doc}, {"parameters", params}};
+      // "chain" is no optimizer of its own (a reserved name): its share is set as chain.share.
+      if (section.kind == "optimizers" && info.name == "chain")
+        out["chain"] = item;
+      else
+        items.push_back(item);
+    }
+  }
+  return out;
+}
+
+int run_list(bool json) {
+  if (json) {
+    std::cout << catalog_json().dump(1) << "\n";
+    return kExitOk;
+  }
   for (const CatalogSection& section : full_catalog()) print_section(section.title, section.items);
   std::cout << "Set a parameter with --set NAME.KEY=VALUE (e.g. --set pso.swarm=40).\n";
   return kExitOk;
@@ -40,7 +78,9 @@ int run_list() {
 void add_list(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "list", "the optimizers, seeders, detectors, encodings and scenario families, with parameters and defaults");
-  cmd->callback([&action] { action = [] { return run_list(); }; });
+  auto json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *json, "the catalogue as one JSON object: kinds, names, docs, parameters (docs/FORMATS.md)");
+  cmd->callback([&action, json] { action = [json] { return run_list(*json); }; });
 }
 
 }  // namespace deconflict::cli

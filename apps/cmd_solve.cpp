@@ -25,6 +25,7 @@ struct SolveCliOptions {
   std::optional<long long> iterations;
   std::optional<double> target;
   bool quiet = false;
+  bool json = false;
   SolveOptions solve;
 };
 
@@ -37,12 +38,13 @@ std::string default_out(const std::string& scenario) {
 namespace {
 
 int run_solve(SolveCliOptions& o) {
+  if (o.json && o.out == "-") throw InputError("--json and --out - both write to standard output: choose one");
   apply_sets(o.sets, o.solve);
   o.solve.budget = make_budget(o.time_s, o.evaluations, o.iterations, o.target);
   check_solve_options(o.solve);
   const Scenario sc = read_scenario(o.scenario);
   const std::string out = o.out.empty() ? default_out(o.scenario) : o.out;
-  ProgressObserver progress(!o.quiet);
+  ProgressObserver progress(!o.quiet && !o.json);
   const InterruptGuard interrupt;  // Ctrl-C stops the run; the best so far is still written
   o.solve.observer = &progress;
   const SolveResult result = solve(sc, o.solve);
@@ -52,7 +54,10 @@ int run_solve(SolveCliOptions& o) {
     if (!o.quiet) print_solve_summary(std::cerr, sc, result, "standard output");
   } else {
     write_solution(out, sc, result.record);
-    if (!o.quiet) print_solve_summary(std::cout, sc, result, out);
+    if (o.json)
+      std::cout << solve_summary_json(sc, result, out).dump() << "\n";
+    else if (!o.quiet)
+      print_solve_summary(std::cout, sc, result, out);
   }
   return result.record.feasible ? kExitOk : kExitNoFeasible;
 }
@@ -68,6 +73,7 @@ void add_solve(CLI::App& app, Action& action) {
   cmd->add_option("--out", o->out, "solution file to write (default: SCENARIO's stem + .sol.json, here; - for standard output)");
   cmd->add_option("--set", o->sets, "parameter COMPONENT.KEY=VALUE, repeatable (e.g. pso.swarm=40)");
   cmd->add_flag("--quiet", o->quiet, "no progress line and no summary");
+  cmd->add_flag("--json", o->json, "the summary as one JSON object on standard output, nothing else (docs/FORMATS.md)");
   add_solve_options(*cmd, o->solve);
   add_budget_options(*cmd, o->time_s, o->evaluations, o->iterations, o->target);
   cmd->callback([o, &action] { action = [o] { return run_solve(*o); }; });

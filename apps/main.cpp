@@ -2,11 +2,14 @@
 // trajectories. See README.md and ../shared/SPEC.md §4 for the commands.
 #include "apps/cli.hpp"
 #include "core/error.hpp"
+#include "optimizers/plugins.hpp"
 
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -32,6 +35,14 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("deconflict 0.1.0"));
   cli::Action action;
+  // Plugins register optimizers and seeders (optimizers/plugins.hpp): the
+  // files in DECONFLICT_PLUGINS, then those given here, before any command.
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins,
+                 "shared library registering optimizers or seeders (extern \"C\" deconflict_register()), "
+                 "repeatable; DECONFLICT_PLUGINS lists more, separated by ':'")
+      ->type_name("FILE");
+  app.fallthrough();  // --plugin also after the command's name
   cli::add_detect(app, action);
   cli::add_evaluate(app, action);
   cli::add_solve(app, action);
@@ -61,6 +72,8 @@ int main(int argc, char** argv) {
     return usage_error(app, e);
   }
   try {
+    load_plugins_from_environment();
+    for (const std::string& plugin : plugins) load_plugin(plugin);
     return action();
   } catch (const InputError& e) {
     std::cerr << "deconflict: " << e.what() << "\n";

@@ -81,4 +81,27 @@ void print_solve_summary(std::ostream& out, const Scenario& sc, const SolveResul
   out << "  wrote " << path << "\n";
 }
 
+nlohmann::json solve_summary_json(const Scenario& sc, const SolveResult& result, const std::string& path) {
+  const SolveSummary& s = result.summary;
+  const SolutionRecord& r = result.record;
+  nlohmann::json j = {{"scenario", sc.name},
+                      {"optimizer", r.optimizer},
+                      {"seeder", r.seeder},
+                      {"cost", r.cost.total()},
+                      {"feasible", r.feasible},
+                      {"on_time", r.on_time},
+                      {"evaluations", s.evaluations},
+                      {"iterations", s.iterations},
+                      {"wall_s", s.total_s},
+                      {"seed_s", s.seed_s},
+                      {"uavs", s.uavs},
+                      {"variables", s.variables},
+                      {"conflicts_before", s.conflicts_before},
+                      {"conflicts_after", s.conflicts_after},
+                      {"out", path}};
+  j["seed_cost"] = s.seed_cost ? nlohmann::json(*s.seed_cost) : nlohmann::json();
+  j["breakdown"] = {{"length", r.cost.length}, {"speed", r.cost.speed}, {"eta", r.cost.eta}, {"collision", r.cost.collision}};
+  return j;
+}
+
 }  // namespace deconflict::cli

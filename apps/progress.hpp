@@ -7,6 +7,7 @@
 #include "solver/solve.hpp"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <csignal>
@@ -16,9 +17,6 @@
 #include <vector>
 
 namespace deconflict::cli {
-
-inline constexpr long long kDefaultIterations = 100;
-inline constexpr double kDefaultTimeCap = 10.0;
 
 // Prints "best COST  EVALS evaluations  ELAPSED s" at most 10 times a second,
 // and stops the run once Ctrl-C was pressed.
@@ -55,6 +53,8 @@ class InterruptGuard {
 };
 
 void print_solve_summary(std::ostream& out, const Scenario& sc, const SolveResult& result, const std::string& path);
+// The same as one JSON object (`solve --json`, docs/FORMATS.md).
+nlohmann::json solve_summary_json(const Scenario& sc, const SolveResult& result, const std::string& path);
 
 // Shared by solve and demo.
 void apply_sets(const std::vector<std::string>& sets, SolveOptions& options);

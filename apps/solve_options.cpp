@@ -40,12 +40,7 @@ Budget make_budget(std::optional<double> time_s, std::optional<long long> evalua
   if (target && !std::isfinite(*target)) throw InputError("--target must be a finite cost, got " + format_number(*target));
   if (evaluations && *evaluations < 1) throw InputError("--evaluations must be at least 1");
   if (iterations && *iterations < 0) throw InputError("--iterations must not be negative");
-  Budget b{time_s, evaluations, iterations, target};
-  if (b.unlimited()) {  // the paper's run: 100 iterations, capped in time
-    b.iterations = kDefaultIterations;
-    b.time_s = kDefaultTimeCap;
-  }
-  return b;
+  return with_default_limits(Budget{time_s, evaluations, iterations, target});
 }
 
 void add_solve_options(CLI::App& cmd, SolveOptions& s) {

@@ -145,14 +145,33 @@ void check_solve_options(const SolveOptions& o) {
   }
 }
 
-SolveResult solve(const Scenario& scenario, const SolveOptions& o) {
-  check_solve_options(o);
+Budget with_default_limits(Budget b) {
+  if (!b.time_s && !b.evaluations && !b.iterations) {
+    b.iterations = kDefaultIterations;
+    b.time_s = kDefaultTimeCap;
+  }
+  return b;
+}
+
+namespace {
+
+SolveOptions with_default_budget(SolveOptions o) {
+  o.budget = with_default_limits(o.budget);
+  return o;
+}
+
+}  // namespace
+
+SolveResult solve(const Scenario& scenario, const SolveOptions& options) {
+  check_solve_options(options);
+  const SolveOptions o = with_default_budget(options);
   // By parts, each part builds its own optimizer with its own seed.
   if (decomposes(o, scenario.size())) return solve_decomposed(scenario, o, nullptr);
   return solve(scenario, o, *make_optimizer(o.optimizer, o.params, o.seed));
 }
 
-SolveResult solve(const Scenario& scenario, const SolveOptions& o, const Optimizer& optimizer) {
+SolveResult solve(const Scenario& scenario, const SolveOptions& options, const Optimizer& optimizer) {
+  const SolveOptions o = with_default_budget(options);
   if (decomposes(o, scenario.size())) return solve_decomposed(scenario, o, &optimizer);
   const auto t0 = std::chrono::steady_clock::now();
   auto sc = std::make_shared<const Scenario>(scenario);

@@ -28,6 +28,9 @@ struct SolveOptions {
   // Parameters by component name, e.g. params["pso"]["swarm"] = 40.
   std::map<std::string, std::map<std::string, double>> params;
   bool all_uavs = false;
+  // With no time, evaluation or iteration limit (a target alone is no
+  // limit: it may never be reached), solve() runs the CLI's default:
+  // kDefaultIterations iterations, at most kDefaultTimeCap seconds.
   Budget budget;
   std::uint64_t seed = 1;
   bool parallel = false;             // evaluate batches on TBB (same results)
@@ -36,6 +39,15 @@ struct SolveOptions {
   // kDecomposeMinUavs UAVs on, monolithic below; "on"; "off".
   std::string decompose = "auto";
 };
+
+// The default budget, the paper's run: 100 iterations, capped in time.
+inline constexpr long long kDefaultIterations = 100;
+inline constexpr double kDefaultTimeCap = 10.0;  // s
+
+// budget, or, when it sets no time, evaluation or iteration limit, the same
+// with kDefaultIterations and kDefaultTimeCap (its target kept): the budget
+// solve() runs with, and the CLI's.
+Budget with_default_limits(Budget budget);
 
 // `auto` decomposes scenarios of at least this many UAVs: below it the
 // monolithic run is as fast and optimises every UAV jointly.

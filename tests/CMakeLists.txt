@@ -57,3 +57,25 @@ endif()
 if(EXISTS /usr/bin/python3)
   add_test(NAME comparison_statistics COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_comparison.py)
 endif()
+
+# The external example's plugin, built here for test_cli: loaded by the CLI,
+# it registers the optimizer "compass".
+add_library(compass_plugin MODULE ${PROJECT_SOURCE_DIR}/examples/external/plugin.cpp)
+set_target_properties(compass_plugin PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(compass_plugin PRIVATE deconflict::plugin deconflict_warnings)
+add_dependencies(test_cli compass_plugin)
+target_compile_definitions(test_cli PRIVATE DECONFLICT_TEST_PLUGIN="$<TARGET_FILE:compass_plugin>"
+                           DECONFLICT_PAGMO_MODULE="$<TARGET_FILE:deconflict_pagmo>")
+
+# The installed package from outside (tests/external_package.cmake): install
+# into a fresh prefix, build examples/external against it, run it and its
+# plugin. Not in the sanitizer build: its installed libraries are compiled
+# with -fsanitize, so the outside project would have to be built with the
+# same flags and runtime; the install rules are the same in both builds.
+if(NOT DECONFLICT_SANITIZE)
+  add_test(NAME external_package
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/external-package -DCONFIG=$<CONFIG>
+                   "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}" -P ${CMAKE_CURRENT_SOURCE_DIR}/external_package.cmake)
+  set_tests_properties(external_package PROPERTIES TIMEOUT 600)
+endif()

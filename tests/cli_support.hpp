@@ -41,9 +41,11 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Result run(const std::string& args) const {
+  Result run(const std::string& args) const { return run_with("", args); }
+  // The same with the shell's variable assignments `env` ("NAME=VALUE ...") before the command.
+  Result run_with(const std::string& env, const std::string& args) const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + DECONFLICT_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
+    const std::string cmd = env + " '" + DECONFLICT_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
                             err.string() + "' </dev/null";
     const int raw = std::system(cmd.c_str());
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};

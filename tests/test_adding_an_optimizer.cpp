@@ -8,6 +8,8 @@
 #include "solver/solve.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -102,6 +104,80 @@ TEST(AddingAnOptimizer, ASeederRegisteredAtRunTimeIsUsedByName) {
   EXPECT_FALSE(listed(seeder_catalog(), "slow-two-velocity"));
   entry.info.name = "vertical";
   EXPECT_THROW(register_seeder(entry), InputError);
+}
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+// Whether `block` is in `file` in order: runs of consecutive lines, a "..."
+// line standing for any lines between two runs.
+bool holds(const std::vector<std::string>& file, const std::vector<std::string>& block) {
+  std::size_t at = 0;  // where the next run may start
+  std::size_t b = 0;
+  while (b < block.size()) {
+    std::size_t end = b;
+    while (end < block.size() && block[end] != "...") ++end;
+    bool found = false;
+    for (std::size_t f = at; !found && f + (end - b) <= file.size(); ++f) {
+      if (!std::equal(block.begin() + static_cast<std::ptrdiff_t>(b), block.begin() + static_cast<std::ptrdiff_t>(end),
+                      file.begin() + static_cast<std::ptrdiff_t>(f)))
+        continue;
+      found = true;
+      at = f + (end - b);
+    }
+    if (!found) return false;
+    b = end + 1;
+  }
+  return true;
+}
+
+// Every code block of the guide, and each marked one of the README, follows
+// a line "<!-- snippet: PATH -->" and is found in PATH, a file the tests
+// build or run: the docs cannot drift from the code unnoticed.
+TEST(AddingAnOptimizer, EverySnippetOfTheGuidesIsInAFileTheTestsBuild) {
+  const std::string root = DECONFLICT_SOURCE_DIR;
+  int checked = 0;
+  for (const auto& [doc, every_block] : {std::pair{"docs/ADDING_AN_OPTIMIZER.md", true}, {"README.md", false}}) {
+    const std::vector<std::string> lines = lines_of(root + "/" + doc);
+    ASSERT_FALSE(lines.empty()) << doc;
+    std::string source;  // the marker's file, for the next block
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const std::string& line = lines[k];
+      if (line.starts_with("<!-- snippet: ")) {
+        source = line.substr(14, line.size() - 14 - 4);
+        continue;
+      }
+      if (!line.starts_with("```") || line == "```") continue;
+      std::vector<std::string> block;
+      for (++k; k < lines.size() && lines[k] != "```"; ++k) block.push_back(lines[k]);
+      if (source.empty()) {
+        EXPECT_FALSE(every_block) << doc << ": the block ending at line " << k + 1 << " names no file";
+        continue;
+      }
+      const std::vector<std::string> file = lines_of(root + "/" + source);
+      EXPECT_FALSE(file.empty()) << doc << ": " << source << " is missing";
+      EXPECT_TRUE(holds(file, block)) << doc << ": the block ending at line " << k + 1 << " is not in " << source;
+      ++checked;
+      source.clear();
+    }
+  }
+  EXPECT_GE(checked, 8);
+}
+
+TEST(AddingAnOptimizer, TheSnippetCheckSeesAChange) {
+  const std::vector<std::string> file = {"a", "b", "c", "d"};
+  EXPECT_TRUE(holds(file, {"b", "c"}));
+  EXPECT_TRUE(holds(file, {"a", "...", "d"}));
+  EXPECT_FALSE(holds(file, {"a", "c"}));
+  EXPECT_FALSE(holds(file, {"c", "...", "b"}));
+  EXPECT_FALSE(holds(file, {"b", "x"}));
 }
 
 }  // namespace

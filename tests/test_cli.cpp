@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 #include "cli_support.hpp"
+#include "optimizers/registry.hpp"
+#include "seeders/catalog.hpp"
 #include <nlohmann/json.hpp>
 
 #include <csignal>
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 using namespace deconflict::test;
 
@@ -141,6 +145,134 @@ TEST_F(Cli, EvaluateOfTheNominalConflictIsInfeasible) {
   EXPECT_NEAR(j["conflicts"][0]["t_begin"].get<double>(), 3.0, 1e-12);
   EXPECT_NEAR(j["conflicts"][0]["t_end"].get<double>(), 5.0, 1e-12);
   EXPECT_NEAR(j["cost_breakdown"]["length"].get<double>(), 16.0, 1e-12);
+}
+
+// list --json: the whole catalogue as data, every registered optimizer in
+// the registry's order, each parameter with its default, range and kind.
+TEST_F(Cli, ListJsonIsTheCatalogueAsData) {
+  const Result r = run("list --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty());
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* kind : {"optimizers", "seeders", "encodings", "detectors", "families"})
+    EXPECT_FALSE(j.at(kind).empty()) << kind;
+  std::vector<std::string> listed, registered;
+  for (const auto& o : j["optimizers"]) listed.push_back(o["name"]);
+  for (const deconflict::OptimizerEntry& e : deconflict::optimizer_registry()) registered.push_back(e.info.name);
+  EXPECT_EQ(listed, registered);
+  EXPECT_EQ(j["seeders"].size(), deconflict::seeder_catalog().size());
+  EXPECT_EQ(j["chain"]["parameters"][0]["name"], "share");
+  const auto pso = std::find_if(j["optimizers"].begin(), j["optimizers"].end(),
+                                [](const nlohmann::json& o) { return o["name"] == "pso"; });
+  ASSERT_NE(pso, j["optimizers"].end());
+  EXPECT_FALSE((*pso)["doc"].get<std::string>().empty());
+  bool swarm = false;
+  for (const auto& p : (*pso)["parameters"]) {
+    EXPECT_LE(p["min"].get<double>(), p["default"].get<double>()) << p;
+    EXPECT_LE(p["default"].get<double>(), p["max"].get<double>()) << p;
+    if (p["name"] == "swarm") {
+      swarm = true;
+      EXPECT_TRUE(p["integer"].get<bool>());
+      EXPECT_TRUE(p["default"].is_number_integer());
+    }
+  }
+  EXPECT_TRUE(swarm);
+}
+
+// solve --json: the summary as one JSON object, the only thing on stdout.
+TEST_F(Cli, SolveJsonPrintsTheSummaryAsOneObject) {
+  const std::string out = (dir_ / "s.json").string();
+  const Result r = run("solve '" + example("star-4.json") + "' --evaluations 600 --seed 2 --json --out '" + out + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_EQ(lines(r.out), 1) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto sol = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(j["cost"].get<double>(), sol["cost"].get<double>());
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  EXPECT_TRUE(j["on_time"].get<bool>());
+  EXPECT_EQ(j["evaluations"].get<long long>(), 600);
+  EXPECT_GT(j["wall_s"].get<double>(), 0.0);
+  EXPECT_GE(j["seed_cost"].get<double>(), j["cost"].get<double>());
+  EXPECT_EQ(j["optimizer"], "pso");
+  EXPECT_EQ(j["out"], out);
+}
+
+// --out -: the solution is all of stdout; the summary goes to stderr.
+TEST_F(Cli, OutDashWritesOnlyTheSolutionToStdout) {
+  const Result r = run("solve '" + example("crossing-2.json") + "' --evaluations 300 --out -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto sol = nlohmann::json::parse(r.out);
+  EXPECT_EQ(sol["uavs"].size(), 2u);
+  EXPECT_TRUE(sol["feasible"].get<bool>());
+  EXPECT_THAT(r.err, HasSubstr("standard output"));
+  EXPECT_FALSE(fs::exists(fs::current_path() / "-"));
+  const Result quiet = run("solve '" + example("crossing-2.json") + "' --evaluations 300 --out - --quiet");
+  EXPECT_EQ(quiet.out, r.out);  // the same seed: the same solution
+  EXPECT_TRUE(quiet.err.empty());
+  const Result both = run("solve '" + example("crossing-2.json") + "' --out - --json");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_EQ(lines(both.err), 1);
+  EXPECT_TRUE(both.out.empty());
+}
+
+// A plugin (examples/external/plugin.cpp) adds "compass": listed, solved
+// with by name and in a chain, run in a study, from DECONFLICT_PLUGINS or --plugin.
+TEST_F(Cli, PluginsAddOptimizersEverywhere) {
+  const std::string plugin = DECONFLICT_TEST_PLUGIN;
+  const Result list = run_with("DECONFLICT_PLUGINS='" + plugin + "'", "list --json");
+  ASSERT_EQ(list.status, 0) << list.err;
+  const auto j = nlohmann::json::parse(list.out);
+  EXPECT_EQ(j["optimizers"].back()["name"], "compass");
+  EXPECT_EQ(j["optimizers"].back()["parameters"].size(), 2u);
+  EXPECT_THAT(run("list --plugin '" + plugin + "'").out, HasSubstr("compass search"));
+  const Result solve = run("--plugin '" + plugin + "' solve '" + example("star-4.json") +
+                           "' --optimizer compass+ceres --evaluations 400 --json --out '" + (dir_ / "s.json").string() + "'");
+  ASSERT_EQ(solve.status, 0) << solve.err;
+  EXPECT_EQ(nlohmann::json::parse(solve.out)["optimizer"], "compass+ceres");
+  const fs::path study = dir_ / "study.json";
+  std::ofstream(study) << R"({"name": "plugged", "problems": [{"family": "random", "uavs": 3, "count": 2, "seed": 1}],
+                              "optimizers": ["compass", "compass[step=0.2]"], "budget": {"evaluations": 200}})";
+  const Result ran = run_with("DECONFLICT_PLUGINS='" + plugin + "'",
+                              "study run '" + study.string() + "' --out '" + (dir_ / "out").string() + "' --quiet");
+  ASSERT_EQ(ran.status, 0) << ran.err;
+  EXPECT_EQ(lines(slurp(dir_ / "out/runs.csv")), 1 + 4);
+  EXPECT_EQ(run("study run '" + study.string() + "' --out '" + (dir_ / "out2").string() + "'").status, 2);
+  // Loading the same file twice registers it once.
+  EXPECT_EQ(run_with("DECONFLICT_PLUGINS='" + plugin + ":" + plugin + "'", "--plugin '" + plugin + "' list").status, 0);
+}
+
+TEST_F(Cli, BadPluginsAreOneLineAndExitTwo) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {(dir_ / "nosuch.so").string(), "no such file"},
+      {"/etc/hostname", "cannot load"},
+      {DECONFLICT_PAGMO_MODULE, "deconflict_register"},  // a shared library, but no plugin
+  };
+  for (const auto& [file, why] : cases) {
+    const Result r = run("--plugin '" + file + "' list");
+    EXPECT_EQ(r.status, 2) << file;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(why));
+    EXPECT_TRUE(r.out.empty());
+    EXPECT_EQ(run_with("DECONFLICT_PLUGINS='" + file + "'", "list").status, 2);
+  }
+}
+
+// pagmo's adapter is a module loaded only for a pagmo:* optimizer: the
+// program does not link libpagmo, and without the module everything else works.
+TEST_F(Cli, PagmoIsLoadedOnlyForItsOptimizers) {
+  EXPECT_THAT(run_with("LD_TRACE_LOADED_OBJECTS=1", "").out, Not(HasSubstr("libpagmo")));
+  const std::string missing = "DECONFLICT_MODULE_DIR='" + (dir_ / "none").string() + "'";
+  const std::string out = " --out '" + (dir_ / "s.json").string() + "'";
+  EXPECT_THAT(run_with(missing, "list").out, HasSubstr("pagmo:cmaes"));
+  EXPECT_EQ(run_with(missing, "solve '" + example("crossing-2.json") + "' --optimizer none" + out).status, 0);
+  const Result r = run_with(missing, "solve '" + example("crossing-2.json") + "' --optimizer pagmo:de" + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("deconflict_pagmo.so"));
+  const Result found = run("solve '" + example("crossing-2.json") + "' --optimizer pagmo:de --evaluations 200 --json" + out);
+  ASSERT_EQ(found.status, 0) << found.err;
+  EXPECT_EQ(nlohmann::json::parse(found.out)["evaluations"].get<long long>(), 200);
 }
 
 }  // namespace

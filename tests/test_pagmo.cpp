@@ -254,7 +254,7 @@ TEST(Pagmo, BadCombinationsAreInputErrorsBeforeAnyWork) {
   EXPECT_THROW(pagmo("cmaes", {{"pop", 4}}), InputError);  // below the range: cmaes needs 5
   EXPECT_THROW(pagmo("sade", {{"pop", 6}}), InputError);
   EXPECT_THROW(pagmo("de", {{"F", 1.5}}), InputError);
-  EXPECT_THROW(PagmoOptimizer("nosuch", {}, 1), InputError);
+  EXPECT_THROW(make_pagmo_optimizer("nosuch", {}, 1), InputError);
   // pagmo's own refusal, in one line without its file and line.
   try {
     pagmo("simulated_annealing", {{"Ts", 1}, {"Tf", 2}});

@@ -103,6 +103,28 @@ TEST(Solve, TargetCostStopsTheRun) {
   EXPECT_LE(r.record.cost.total(), *o.budget.target_cost);
 }
 
+// SolveOptions{} sets no limit: solve() runs the CLI's default budget
+// (kDefaultIterations iterations, at most kDefaultTimeCap s) and returns;
+// a target alone is no limit either, and gets the same iterations.
+TEST(Solve, AnEmptyBudgetRunsTheDefaultOne) {
+  const Scenario sc = random_scenario(4, 6);
+  const SolveResult r = solve(sc, SolveOptions{});
+  EXPECT_EQ(r.summary.iterations, kDefaultIterations);
+  EXPECT_LT(r.summary.total_s, kDefaultTimeCap);
+  EXPECT_TRUE(r.record.feasible);
+  SolveOptions target_only;
+  target_only.budget.target_cost = 0.0;  // below any plan's cost: never reached
+  EXPECT_EQ(solve(sc, target_only).summary.iterations, kDefaultIterations);
+  EXPECT_EQ(with_default_limits(Budget{}).iterations, kDefaultIterations);
+  EXPECT_EQ(with_default_limits(Budget{}).time_s, kDefaultTimeCap);
+  Budget evaluations_only;
+  evaluations_only.evaluations = 50;
+  const Budget kept = with_default_limits(evaluations_only);
+  EXPECT_EQ(kept.evaluations, 50);
+  EXPECT_FALSE(kept.iterations.has_value());
+  EXPECT_FALSE(kept.time_s.has_value());
+}
+
 TEST(Solve, OptimizerNoneReturnsTheSeedUnchanged) {
   const Scenario sc = random_scenario(4, 5);
   SolveOptions o;
