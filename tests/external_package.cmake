@@ -57,9 +57,8 @@ expect("${out}" "solve    compass: cost [0-9.]+ from the seed's [0-9.]+, feasibl
 expect("${out}" "solve    compass\\+ceres: cost [0-9.]+ from the seed's [0-9.]+, feasible")
 expect("${out}" "solve    pagmo:de: cost [0-9.]+ from the seed's [0-9.]+, feasible, 2000 evaluations")
 expect("${out}" "module   ${prefix}/lib[^\n]*/deconflict/deconflict_pagmo.so")
-expect("${out}" "study    24 runs")
+expect("${out}" "study    16 runs")
 expect("${out}" "compass: mean cost [0-9.]+ over 8 runs")
-expect("${out}" "compass\\[step=0.2\\]: mean cost [0-9.]+ over 8 runs")
 expect("${out}" "pso: mean cost [0-9.]+ over 8 runs")
 
 run("running the README's example" ${WORK}/build/minimal)

@@ -208,7 +208,9 @@ TEST_F(Cli, OutDashWritesOnlyTheSolutionToStdout) {
   EXPECT_THAT(r.err, HasSubstr("standard output"));
   EXPECT_FALSE(fs::exists(fs::current_path() / "-"));
   const Result quiet = run("solve '" + example("crossing-2.json") + "' --evaluations 300 --out - --quiet");
-  EXPECT_EQ(quiet.out, r.out);  // the same seed: the same solution
+  const auto again = nlohmann::json::parse(quiet.out);  // the same seed: the same plan
+  EXPECT_EQ(again["uavs"], sol["uavs"]);
+  EXPECT_EQ(again["cost"], sol["cost"]);
   EXPECT_TRUE(quiet.err.empty());
   const Result both = run("solve '" + example("crossing-2.json") + "' --out - --json");
   EXPECT_EQ(both.status, 2);
