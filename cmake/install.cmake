@@ -17,10 +17,10 @@ add_library(deconflict_package INTERFACE)
 set_target_properties(deconflict_package PROPERTIES EXPORT_NAME deconflict)
 target_link_libraries(deconflict_package INTERFACE ${deconflict_libraries})
 target_compile_features(deconflict_package INTERFACE cxx_std_20)
-# A program built against the installed package finds the modules through
-# its run path (the build tree's programs find them beside themselves).
+# A program or shared library built against the installed package finds the
+# modules through its run path (the build tree's find them beside themselves).
 target_link_options(deconflict_package INTERFACE
-                    "$<INSTALL_INTERFACE:$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:LINKER:-rpath,$<INSTALL_PREFIX>/${DECONFLICT_MODULE_DIR}>>")
+                    "$<INSTALL_INTERFACE:LINKER:-rpath,$<INSTALL_PREFIX>/${DECONFLICT_MODULE_DIR}>")
 add_library(deconflict::deconflict ALIAS deconflict_package)
 
 add_library(deconflict_plugin INTERFACE)
