@@ -15,6 +15,7 @@ option(DECONFLICT_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(DECONFLICT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(DECONFLICT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DECONFLICT_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(DECONFLICT_PYTHON "Build the Python module (python/) when Python 3 and pybind11 are found" ON)
 option(DECONFLICT_MPI "Use MPI when found: `mpirun -n P deconflict study run` spreads the runs over the ranks" ON)
 
 # Every dependency is settled here once, even those only later parts use.
@@ -48,6 +49,10 @@ elseif(DECONFLICT_MPI)
 else()
   message(STATUS "deconflict: MPI off (DECONFLICT_MPI=OFF)")
 endif()
+
+# Position-independent code: the Python module is a shared object linking the
+# static libraries.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 add_library(deconflict_warnings INTERFACE)
 target_compile_options(deconflict_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -95,3 +100,4 @@ endif()
 if(DECONFLICT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(python)

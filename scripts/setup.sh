@@ -11,7 +11,8 @@ cd "$(dirname "$0")/.."
 # deconflict study run`, docs/CLUSTER.md; -DDECONFLICT_MPI=OFF builds without).
 packages=(cmake g++ make libeigen3-dev libnlopt-cxx-dev libceres-dev libtbb-dev libbenchmark-dev
           libgtest-dev googletest nlohmann-json3-dev libcli11-dev libpagmo-dev python3 python3-matplotlib
-          python3-numpy python3-scipy python3-pandas python3-statsmodels
+          python3-numpy python3-scipy python3-pandas python3-statsmodels python3-dev pybind11-dev
+          python3-pytest python3-optuna
           libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do

@@ -152,23 +152,16 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& o) {
   return solve(scenario, o, *make_optimizer(o.optimizer, o.params, o.seed));
 }
 
-SolveResult solve(const Scenario& scenario, const SolveOptions& o, const Optimizer& optimizer) {
-  if (decomposes(o, scenario.size())) return solve_decomposed(scenario, o, &optimizer);
-  const auto t0 = std::chrono::steady_clock::now();
+PreparedProblem prepare_problem(const Scenario& scenario, const SolveOptions& o,
+                                std::chrono::steady_clock::time_point t0) {
   auto sc = std::make_shared<const Scenario>(scenario);
   std::shared_ptr<const Detector> detector =
       make_detector(o.detector, params_of(detector_catalog(), "detector", o.detector, params_for(o, o.detector)));
-
-  const Solution nominal = nominal_plan(*sc);
-  const std::vector<Conflict> nominal_conflicts = detector->report(*sc, nominal);
-  SolveResult result;
-  SolveSummary& summary = result.summary;
-  summary.uavs = sc->size();
-  summary.conflicts_before = conflicting_pairs(nominal_conflicts);
-
-  std::vector<Seed> seeds = find_seeds(*sc, *detector, o, t0, summary.seed_note);
-  summary.seed_s = seconds_since(t0);
-  summary.seeds = static_cast<int>(seeds.size());
+  Solution nominal = nominal_plan(*sc);
+  std::vector<Conflict> nominal_conflicts = detector->report(*sc, nominal);
+  std::string note;
+  std::vector<Seed> seeds = find_seeds(*sc, *detector, o, t0, note);
+  const double seed_s = seconds_since(t0);
 
   ProblemSpec spec;
   spec.encoding = o.encoding;
@@ -178,9 +171,37 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& o, const Optimiz
     const std::vector<int> moved = changed_uavs(s.solution, nominal);
     spec.extra.insert(spec.extra.end(), moved.begin(), moved.end());
   }
-  const Problem problem = make_problem(sc, detector, spec);
-  summary.variables = static_cast<int>(problem.encoding().variables().size());
+  Problem problem = make_problem(sc, detector, spec);
   for (Seed& s : seeds) s.x = problem.encoding().encode(s.solution);
+  return PreparedProblem{std::move(nominal), std::move(nominal_conflicts), std::move(seeds), std::move(note), seed_s,
+                         std::move(problem)};
+}
+
+SolutionRecord checked_record(const Scenario& scenario, Solution plan) {
+  SolutionRecord rec;
+  rec.solution = std::move(plan);
+  rec.conflicts = ExactDetector().report(scenario, rec.solution);
+  rec.cost = evaluate_cost(scenario, rec.solution, conflict_severity(rec.conflicts));
+  rec.feasible = rec.cost.collision == 0.0;
+  rec.on_time = on_time(scenario, rec.solution);
+  return rec;
+}
+
+SolveResult solve(const Scenario& scenario, const SolveOptions& o, const Optimizer& optimizer) {
+  if (decomposes(o, scenario.size())) return solve_decomposed(scenario, o, &optimizer);
+  const auto t0 = std::chrono::steady_clock::now();
+  PreparedProblem prepared = prepare_problem(scenario, o, t0);
+  const Problem& problem = prepared.problem;
+  const Scenario& sc = problem.scenario();
+  std::vector<Seed>& seeds = prepared.seeds;
+  SolveResult result;
+  SolveSummary& summary = result.summary;
+  summary.uavs = sc.size();
+  summary.conflicts_before = conflicting_pairs(prepared.nominal_conflicts);
+  summary.seed_note = std::move(prepared.seed_note);
+  summary.seed_s = prepared.seed_s;
+  summary.seeds = static_cast<int>(seeds.size());
+  summary.variables = static_cast<int>(problem.encoding().variables().size());
 
   Run run(problem, o.budget, o.observer, o.parallel, t0);
   for (const Seed& s : seeds) run.offer(s);
@@ -190,17 +211,9 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& o, const Optimiz
   }
   optimizer.run(run, seeds);
 
+  // Neither a seed nor a single evaluation: the nominal plan is reported.
+  result.record = checked_record(sc, run.has_best() ? run.best().solution : prepared.nominal);
   SolutionRecord& rec = result.record;
-  if (run.has_best()) {
-    rec.solution = run.best().solution;
-  } else {  // neither a seed nor a single evaluation: report the nominal plan
-    rec.solution = nominal;
-  }
-  // The verdict is always the exact detector's, whichever one guided the search.
-  rec.conflicts = ExactDetector().report(*sc, rec.solution);
-  rec.cost = evaluate_cost(*sc, rec.solution, conflict_severity(rec.conflicts));
-  rec.feasible = rec.cost.collision == 0.0;
-  rec.on_time = on_time(*sc, rec.solution);
   rec.optimizer = o.optimizer;
   rec.seeder = seeds.empty() ? "" : o.seeder;
   rec.seed = static_cast<long long>(o.seed);

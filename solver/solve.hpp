@@ -73,6 +73,27 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& options);
 // only its name in the record): for trying an optimizer before registering it.
 SolveResult solve(const Scenario& scenario, const SolveOptions& options, const Optimizer& optimizer);
 
+// What solve() hands its optimizer: the seeds (their vectors encoded where
+// the encoding holds them) and the problem over the UAVs in conflict and
+// those a seed moved (all with options.all_uavs). The Python module's
+// Problem is built by the same function, so it is the problem solve() sees.
+struct PreparedProblem {
+  Solution nominal;
+  std::vector<Conflict> nominal_conflicts;
+  std::vector<Seed> seeds;
+  std::string seed_note;  // what each seeder did
+  double seed_s = 0.0;    // from t0 to the last seed
+  Problem problem;
+};
+// Monolithic (no resolution by parts); InputError for unknown names or parameters.
+PreparedProblem prepare_problem(const Scenario& scenario, const SolveOptions& options,
+                                std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now());
+
+// A plan with the exact detector's verdict: its conflicts, cost, feasibility
+// and punctuality (what a solution file states), whichever detector guided
+// the search.
+SolutionRecord checked_record(const Scenario& scenario, Solution plan);
+
 // Checks that every component of options exists and every parameter is known
 // and in range; InputError otherwise. solve() calls it first.
 void check_solve_options(const SolveOptions& options);
