@@ -39,6 +39,9 @@ class Problem {
   Evaluation evaluate(std::span<const double> x) const;
   // out[k] = evaluate(xs[k]) for k < out.size(); parallel on TBB when asked.
   void evaluate_batch(std::span<const std::vector<double>> xs, std::span<Evaluation> out, bool parallel) const;
+  // The same for vectors stored one after another in `rows` (out.size() of
+  // them, dimension() values each; a NumPy batch without a copy).
+  void evaluate_rows(std::span<const double> rows, std::span<Evaluation> out, bool parallel) const;
 
  private:
   std::shared_ptr<const Scenario> scenario_;

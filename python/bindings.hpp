@@ -8,6 +8,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,10 +21,13 @@ using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 py::array_t<double> to_array(const std::vector<double>& values);
 
-// The rows of x (one vector or a 2-D batch, one vector per row), each with
-// bounds.size() components within the bounds (up to rounding, which is
-// snapped onto them). InputError naming the row and component otherwise.
-std::vector<std::vector<double>> checked_rows(const Array& x, const Bounds& bounds);
+// The vectors of x (one vector, or a 2-D batch of one vector per row), row
+// after row: x's own buffer when every value lies within the bounds, else a
+// copy in `copy` with the values within rounding of a bound snapped onto it.
+// InputError naming the row and component of a value further out, or a
+// vector of the wrong size. rows: how many vectors.
+std::span<const double> checked_rows(const Array& x, const Bounds& bounds, std::vector<double>& copy,
+                                     std::size_t& rows);
 
 // register_optimizer / unregister_optimizer for optimizers written in Python,
 // and the Run they are handed.

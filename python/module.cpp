@@ -35,33 +35,48 @@ py::array_t<double> to_array(const std::vector<double>& values) {
   return a;
 }
 
-std::vector<std::vector<double>> checked_rows(const Array& x, const Bounds& bounds) {
+namespace {
+
+std::string number_text(double v) { return py::str(py::float_(v)).cast<std::string>(); }
+
+}  // namespace
+
+std::span<const double> checked_rows(const Array& x, const Bounds& bounds, std::vector<double>& copy,
+                                     std::size_t& rows) {
   if (x.ndim() != 1 && x.ndim() != 2)
     throw InputError("x must be one vector or a 2-D batch (one vector per row), got " + std::to_string(x.ndim()) +
                      " dimensions");
   const bool batch = x.ndim() == 2;
-  const auto rows = static_cast<std::size_t>(batch ? x.shape(0) : 1);
+  rows = static_cast<std::size_t>(batch ? x.shape(0) : 1);
   const auto columns = static_cast<std::size_t>(x.shape(batch ? 1 : 0));
   if (columns != bounds.size())
     throw InputError("x has " + std::to_string(columns) + " components per vector, the problem " +
                      std::to_string(bounds.size()));
-  std::vector<std::vector<double>> out(rows);
-  const double* data = x.data();
+  const std::span<const double> given(x.data(), rows * columns);
+  bool inside = true;
+  for (std::size_t i = 0; inside && i < given.size(); ++i)
+    inside = given[i] >= bounds.lower[i % columns] && given[i] <= bounds.upper[i % columns];
+  if (inside) return given;
+  copy.assign(given.begin(), given.end());
+  std::vector<double> row;
   for (std::size_t k = 0; k < rows; ++k) {
-    out[k].assign(data + k * columns, data + (k + 1) * columns);
-    if (bounds.snap(out[k])) continue;
+    row.assign(given.begin() + static_cast<std::ptrdiff_t>(k * columns),
+               given.begin() + static_cast<std::ptrdiff_t>((k + 1) * columns));
+    if (bounds.snap(row)) {
+      std::copy(row.begin(), row.end(), copy.begin() + static_cast<std::ptrdiff_t>(k * columns));
+      continue;
+    }
     for (std::size_t d = 0; d < columns; ++d) {
-      const double v = data[k * columns + d];
+      const double v = row[d];
       if (v >= bounds.lower[d] && v <= bounds.upper[d]) continue;
       std::string where = batch ? "x[" + std::to_string(k) + ", " : "x[";
       where += std::to_string(d);
       where += "] = ";
-      throw InputError(where + py::str(py::float_(v)).cast<std::string>() + " is outside the bounds [" +
-                       py::str(py::float_(bounds.lower[d])).cast<std::string>() + ", " +
-                       py::str(py::float_(bounds.upper[d])).cast<std::string>() + "]");
+      throw InputError(where + number_text(v) + " is outside the bounds [" + number_text(bounds.lower[d]) + ", " +
+                       number_text(bounds.upper[d]) + "]");
     }
   }
-  return out;
+  return copy;
 }
 
 namespace {
@@ -329,49 +344,65 @@ PyProblem make_py_problem(const py::handle& scenario, const Choices& choices, co
   return {std::make_shared<const PreparedProblem>(prepare_problem(*sc.scenario, o))};
 }
 
+// cost and feasible at once; the breakdown when asked for.
 struct PyEvaluation {
-  py::object cost, feasible, breakdown;
-};
+  py::object cost, feasible;
+  std::vector<Evaluation> evaluations;
+  bool batch = false;
 
-PyEvaluation evaluation_of(const Evaluation& e) {
-  return {py::float_(e.cost), py::bool_(e.feasible), breakdown_dict(e.breakdown)};
-}
+  py::dict breakdown() const {
+    if (!batch) return breakdown_dict(evaluations.front().breakdown);
+    py::dict d;
+    const auto column = [this](double CostBreakdown::*term) {
+      py::array_t<double> a(static_cast<py::ssize_t>(evaluations.size()));
+      for (std::size_t k = 0; k < evaluations.size(); ++k) a.mutable_data()[k] = evaluations[k].breakdown.*term;
+      return a;
+    };
+    d["length"] = column(&CostBreakdown::length);
+    d["speed"] = column(&CostBreakdown::speed);
+    d["eta"] = column(&CostBreakdown::eta);
+    d["collision"] = column(&CostBreakdown::collision);
+    return d;
+  }
+};
 
 PyEvaluation evaluate(const PyProblem& self, const Array& x, bool parallel) {
   const Problem& problem = self.problem();
-  const std::vector<std::vector<double>> rows = checked_rows(x, problem.bounds());
-  std::vector<Evaluation> out(rows.size());
+  std::vector<double> copy;
+  std::size_t rows = 0;
+  const std::span<const double> data = checked_rows(x, problem.bounds(), copy, rows);
+  PyEvaluation result;
+  result.evaluations.resize(rows);
+  result.batch = x.ndim() == 2;
   {
     const py::gil_scoped_release release;
-    problem.evaluate_batch(rows, out, parallel && rows.size() > 1);
+    problem.evaluate_rows(data, result.evaluations, parallel && rows > 1);
   }
-  if (x.ndim() == 1) return evaluation_of(out.front());
-  const auto n = static_cast<py::ssize_t>(out.size());
-  py::array_t<double> cost(n), length(n), speed(n), eta(n), collision(n);
+  if (!result.batch) {
+    result.cost = py::float_(result.evaluations.front().cost);
+    result.feasible = py::bool_(result.evaluations.front().feasible);
+    return result;
+  }
+  const auto n = static_cast<py::ssize_t>(rows);
+  py::array_t<double> cost(n);
   py::array_t<bool> feasible(n);
   for (py::ssize_t k = 0; k < n; ++k) {
-    const Evaluation& e = out[static_cast<std::size_t>(k)];
-    cost.mutable_data()[k] = e.cost;
-    feasible.mutable_data()[k] = e.feasible;
-    length.mutable_data()[k] = e.breakdown.length;
-    speed.mutable_data()[k] = e.breakdown.speed;
-    eta.mutable_data()[k] = e.breakdown.eta;
-    collision.mutable_data()[k] = e.breakdown.collision;
+    cost.mutable_data()[k] = result.evaluations[static_cast<std::size_t>(k)].cost;
+    feasible.mutable_data()[k] = result.evaluations[static_cast<std::size_t>(k)].feasible;
   }
-  py::dict breakdown;
-  breakdown["length"] = length;
-  breakdown["speed"] = speed;
-  breakdown["eta"] = eta;
-  breakdown["collision"] = collision;
-  return {cost, feasible, breakdown};
+  result.cost = std::move(cost);
+  result.feasible = std::move(feasible);
+  return result;
 }
 
 PySolution to_solution(const PyProblem& self, const Array& x) {
   if (x.ndim() != 1) throw InputError("to_solution takes one vector");
   const Problem& problem = self.problem();
-  const std::vector<std::vector<double>> rows = checked_rows(x, problem.bounds());
+  std::vector<double> copy;
+  std::size_t rows = 0;
+  const std::span<const double> data = checked_rows(x, problem.bounds(), copy, rows);
   const Scenario& sc = problem.scenario();
-  return {std::make_shared<const Scenario>(sc), checked_record(sc, problem.encoding().decode(rows.front()))};
+  return {std::make_shared<const Scenario>(sc), checked_record(sc, problem.encoding().decode(data))};
 }
 
 py::list seeds_of(const PyProblem& self) {
@@ -553,7 +584,7 @@ void bind_problem(py::module_& m) {
                                             "numbers for one vector, NumPy arrays for a batch")
       .def_readonly("cost", &PyEvaluation::cost)
       .def_readonly("feasible", &PyEvaluation::feasible)
-      .def_readonly("breakdown", &PyEvaluation::breakdown)
+      .def_property_readonly("breakdown", &PyEvaluation::breakdown)
       .def("__repr__", [](const PyEvaluation& e) {
         return "<deconflict.Evaluation cost=" + py::repr(e.cost).cast<std::string>() +
                " feasible=" + py::repr(e.feasible).cast<std::string>() + ">";

@@ -61,18 +61,26 @@ class RunView {
   // The cost of x, or None once the evaluation budget is spent.
   py::object evaluate(const Array& x) const {
     if (x.ndim() != 1) throw InputError("Run.evaluate takes one vector; use evaluate_batch for a 2-D batch");
-    const std::vector<std::vector<double>> rows = checked_rows(x, run().problem().bounds());
+    std::vector<double> copy;
+    std::size_t rows = 0;
+    const std::span<const double> data = checked_rows(x, run().problem().bounds(), copy, rows);
     std::optional<Evaluation> e;
     {
       const py::gil_scoped_release release;
-      e = run().evaluate(rows.front());
+      e = run().evaluate(data);
     }
     return e ? py::object(py::float_(e->cost)) : py::none();
   }
 
   // The costs of the rows of X; those past the evaluation budget stay inf.
   py::array_t<double> evaluate_batch(const Array& x) const {
-    const std::vector<std::vector<double>> rows = checked_rows(x, run().problem().bounds());
+    std::vector<double> copy;
+    std::size_t count = 0;
+    const std::span<const double> data = checked_rows(x, run().problem().bounds(), copy, count);
+    // Run::evaluate_batch takes one vector per row.
+    const std::size_t d = run().problem().dimension();
+    std::vector<std::vector<double>> rows(count);
+    for (std::size_t k = 0; k < count; ++k) rows[k].assign(data.begin() + k * d, data.begin() + (k + 1) * d);
     std::vector<Evaluation> out;
     {
       const py::gil_scoped_release release;
@@ -128,6 +136,7 @@ class PythonOptimizer final : public Optimizer {
 
   void run(Run& run, const std::vector<Seed>& seeds) const override {
     run.set_optimizer_name(name_);
+    if (run.problem().dimension() == 0) return;  // nothing to optimise
     const py::gil_scoped_acquire gil;
     py::list starts;
     for (const Seed& s : seeds)

@@ -232,3 +232,13 @@ def test_a_python_optimizer_in_a_study_gives_the_same_rows_serial_or_with_two_jo
     assert a.equals(b)
     assert set(a["optimizer"]) == {"py-steps", "py-random", "pso"} and (a["evaluations"] == 600).all()
     assert len(parallel.traces) > 18 and os.path.exists(tmp_path / "two" / "runs.csv")
+
+
+def test_study_rows_are_plain_lists_without_pandas(monkeypatch):
+    import sys
+    monkeypatch.setitem(sys.modules, "pandas", None)  # import pandas now fails
+    rows = deconflict.run_study(os.path.join(os.path.dirname(__file__), "..", "..", "examples", "studies", "smoke.json"))
+    assert isinstance(rows.runs, list) and len(rows.runs) == 8 and rows.summary["complete"]
+    first = rows.runs[0]
+    assert isinstance(first["cost"], float) and isinstance(first["evaluations"], int)
+    assert first["feasible"] in (True, False) and {r["config"] for r in rows.runs} == {"pso[swarm=10]", "none"}
