@@ -68,3 +68,11 @@ if(DECONFLICT_BUILD_TESTS)
   endforeach()
   set_tests_properties(${python_tests} PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
 endif()
+
+# `cmake --install` of the Python component into a fresh prefix gives a
+# package that imports and solves from there.
+if(DECONFLICT_BUILD_TESTS)
+  set(prefix ${CMAKE_CURRENT_BINARY_DIR}/installed)
+  add_test(NAME python_installed
+           COMMAND sh -c "rm -rf '${prefix}' && '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${prefix}' --component python >/dev/null && cd / && PYTHONPATH='${prefix}/${DECONFLICT_PYTHON_INSTALL_DIR}' '${Python3_EXECUTABLE}' -c \"import deconflict; assert deconflict.__file__.startswith('${prefix}/'); assert deconflict.solve(deconflict.Scenario.generate('random', uavs=3)).feasible\"")
+endif()
