@@ -122,6 +122,7 @@ class NearIndex {
       slice_ = (h.end - h.begin) / slices_;
     }
     keys_.resize(n);
+    hover_keys_.resize(n);
     for (std::size_t i = 0; i < n; ++i) insert(static_cast<int>(i), plan.trajectories[i]);
   }
 
@@ -129,6 +130,10 @@ class NearIndex {
     for (const std::uint64_t key : keys_[static_cast<std::size_t>(uav)]) {
       std::vector<int>& cell = cells_[key];
       cell.erase(std::remove(cell.begin(), cell.end(), uav), cell.end());
+    }
+    for (const std::uint64_t key : hover_keys_[static_cast<std::size_t>(uav)]) {
+      std::vector<Hover>& cell = hovers_[key];
+      cell.erase(std::remove_if(cell.begin(), cell.end(), [uav](const Hover& h) { return h.uav == uav; }), cell.end());
     }
     insert(uav, trajectory);
   }
@@ -138,15 +143,30 @@ class NearIndex {
   // same slice or up to `slop` slices either side.
   void near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
             std::vector<int>& out) const {
-    for_each_cell(trajectory, envelope, margin, [&](int k, int ix, int iy) {
-      for (int s = std::max(0, k - slop); s <= std::min(slices_ - 1, k + slop); ++s) {
+    for_each_cell(trajectory, envelope, margin, [&](int k0, int k1, int ix, int iy) {
+      const int from = std::max(0, k0 - slop);
+      const int to = std::min(slices_ - 1, k1 + slop);
+      for (int s = from; s <= to; ++s) {
         const auto it = cells_.find(key(s, ix, iy));
         if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
       }
+      const auto it = hovers_.find(key(0, ix, iy));
+      if (it == hovers_.end()) return;
+      for (const Hover& h : it->second)
+        if (h.k0 <= to && from <= h.k1) out.push_back(h.uav);
     });
   }
 
  private:
+  // A UAV parked at a point over slices k0..k1 (the hovers of
+  // Presence::always): one entry per cell instead of one per slice, since a
+  // hover may span every slice of the horizon.
+  struct Hover {
+    int uav;
+    int k0;
+    int k1;
+  };
+
   static int cells_along(double extent, double cell) {
     const double n = std::ceil(extent / cell);
     if (!(n >= 1.0)) return 1;
@@ -173,24 +193,25 @@ class NearIndex {
     return a.p + u * (b.p - a.p);
   }
 
-  // Calls f(slice, lo, hi) with the box of the reference point's positions
-  // during (part of) each slice, the hovers of Presence::always included.
+  // Calls f(k0, k1, lo, hi) with the box of the reference point's positions
+  // during slices k0..k1: one call per slice of flight, one per hover of
+  // Presence::always over all the slices it spans.
   template <class F>
   void for_each_piece(const Trajectory4D& traj, F&& f) const {
     const std::vector<Point4D>& pts = traj.points();
     if (pts.empty()) return;
     if (scenario_->presence == Presence::always) {
-      for (int k = 0; k <= slice_of(pts.front().t); ++k) f(k, pts.front().p, pts.front().p);
-      for (int k = slice_of(pts.back().t); k < slices_; ++k) f(k, pts.back().p, pts.back().p);
+      f(0, slice_of(pts.front().t), pts.front().p, pts.front().p);
+      f(slice_of(pts.back().t), slices_ - 1, pts.back().p, pts.back().p);
     }
-    if (pts.size() == 1) f(slice_of(pts.front().t), pts.front().p, pts.front().p);
+    if (pts.size() == 1) f(slice_of(pts.front().t), slice_of(pts.front().t), pts.front().p, pts.front().p);
     for (std::size_t j = 0; j + 1 < pts.size(); ++j) {
       const Point4D& a = pts[j];
       const Point4D& b = pts[j + 1];
       for (int k = slice_of(a.t); k <= slice_of(b.t); ++k) {
         const Vec3 p = between(a, b, std::max(a.t, slice_begin(k)));
         const Vec3 q = between(a, b, std::min(b.t, slice_end(k)));
-        f(k, p.cwiseMin(q), p.cwiseMax(q));
+        f(k, k, p.cwiseMin(q), p.cwiseMax(q));
       }
     }
   }
@@ -199,24 +220,38 @@ class NearIndex {
   void for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f) const {
     const Box& box = envelope.bounds();
     const double slack = 1e-6 + margin;
-    for_each_piece(traj, [&](int k, const Vec3& lo, const Vec3& hi) {
+    for_each_piece(traj, [&](int k0, int k1, const Vec3& lo, const Vec3& hi) {
       const int ix0 = clamp_index((lo.x() + box.lo().x() - slack - x0_) / cell_, nx_);
       const int ix1 = clamp_index((hi.x() + box.hi().x() + slack - x0_) / cell_, nx_);
       const int iy0 = clamp_index((lo.y() + box.lo().y() - slack - y0_) / cell_, ny_);
       const int iy1 = clamp_index((hi.y() + box.hi().y() + slack - y0_) / cell_, ny_);
       for (int iy = iy0; iy <= iy1; ++iy)
-        for (int ix = ix0; ix <= ix1; ++ix) f(k, ix, iy);
+        for (int ix = ix0; ix <= ix1; ++ix) f(k0, k1, ix, iy);
     });
   }
 
   void insert(int uav, const Trajectory4D& trajectory) {
     std::vector<std::uint64_t>& keys = keys_[static_cast<std::size_t>(uav)];
+    std::vector<std::uint64_t>& hover_keys = hover_keys_[static_cast<std::size_t>(uav)];
     keys.clear();
+    hover_keys.clear();
+    std::vector<std::pair<std::uint64_t, Hover>> hovers;
     for_each_cell(trajectory, scenario_->uavs[static_cast<std::size_t>(uav)].envelope, 0.0,
-                  [&](int k, int ix, int iy) { keys.push_back(key(k, ix, iy)); });
+                  [&](int k0, int k1, int ix, int iy) {
+                    if (k0 == k1)
+                      keys.push_back(key(k0, ix, iy));
+                    else
+                      hovers.emplace_back(key(0, ix, iy), Hover{uav, k0, k1});
+                  });
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     for (const std::uint64_t k : keys) cells_[k].push_back(uav);
+    for (const auto& [k, h] : hovers) {
+      hovers_[k].push_back(h);
+      hover_keys.push_back(k);
+    }
+    std::sort(hover_keys.begin(), hover_keys.end());
+    hover_keys.erase(std::unique(hover_keys.begin(), hover_keys.end()), hover_keys.end());
   }
 
   const Scenario* scenario_;
@@ -228,8 +263,10 @@ class NearIndex {
   double h0_ = 0.0;
   double slice_ = 1.0;
   int slices_ = 1;
-  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
-  std::vector<std::vector<std::uint64_t>> keys_;  // per UAV, the cells it is in
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;   // by (slice, cell): UAVs flying there
+  std::unordered_map<std::uint64_t, std::vector<Hover>> hovers_;  // by cell (slice 0): UAVs parked there
+  std::vector<std::vector<std::uint64_t>> keys_;        // per UAV, the (slice, cell) keys it is in
+  std::vector<std::vector<std::uint64_t>> hover_keys_;  // per UAV, the cells it is parked in
 };
 
 // One part as a problem of its own: its UAVs first (the variables), then
@@ -383,6 +420,7 @@ struct PartRun {
   std::vector<int> obstacles;
   std::string note;
   double end_s = 0.0;
+  bool skipped = false;  // not run: the time budget was spent before its turn
 };
 
 class Decomposition {
@@ -416,7 +454,7 @@ class Decomposition {
     const int components = static_cast<int>(parts_.size());
     for (int repair = 0; repair <= kMaxUnionRepairs; ++repair) {
       seed_all();
-      if (stop_.load() || !repair_union()) break;
+      if (stopped() || !repair_union()) break;
     }
     const double seed_s = elapsed();
     record_global(true);
@@ -530,14 +568,23 @@ class Decomposition {
 
   // ---- running parts ----
 
-  PartRun seed_part(const Part& part, const std::vector<int>& obstacles) const {
+  // Seeds the part among its obstacles. With an evaluation budget it
+  // evaluates at most `quota` seeds, and past it only until one fits (the
+  // first plan of a part, like a monolithic run's first seed, is always
+  // taken); past the time budget it does not run.
+  PartRun seed_part(const Part& part, const std::vector<int>& obstacles, std::optional<long long> quota) const {
     PartRun out;
     out.members = part.members;
     out.obstacles = obstacles;
+    if (out_of_time()) {
+      out.skipped = true;
+      return out;
+    }
     const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_);
     const Problem problem = make_part_problem(sub, o_);
     const std::vector<Seed> seeds = find_seeds(*sub.scenario, *sub.detector, o_, t0_, out.note);
     const auto consider = [&](const std::string& origin, const Solution& seed) {
+      if (quota && out.evaluations >= *quota && out.plan) return true;
       const OwnPlan own = sub.own(seed);
       const Evaluation e = problem.evaluate(sub.with(own));
       ++out.evaluations;
@@ -772,16 +819,17 @@ class Decomposition {
     components_.push_back(std::move(entry));
   }
 
-  // Phase 1: every part gets a plan that fits, in rounds of waves. Like a
-  // monolithic run's seeding it ignores the time budget (a plan for every
-  // part is the anytime guarantee); only the user's stop ends it early.
+  // Phase 1: every part gets a plan that fits, in rounds of waves, within
+  // the budget: past the time budget the parts still waiting keep their
+  // nominal plans (the whole plan is then not feasible and says how many
+  // parts were seeded), and a stop ends it early too.
   void seed_all() {
     for (int round = 0; round < kMaxSeedRounds; ++round) {
       const std::vector<int> todo = pending();
       if (todo.empty()) return;
       ++rounds_;
       for (std::size_t w = 0; w < todo.size(); w += kPartsPerWave) {
-        if (stop_.load()) return;
+        if (stopped()) return;
         std::vector<int> wave;
         for (std::size_t k = w; k < std::min(todo.size(), w + kPartsPerWave); ++k) {
           const Part& part = parts_[static_cast<std::size_t>(todo[k])];
@@ -790,7 +838,7 @@ class Decomposition {
         if (wave.empty()) continue;
         const std::vector<PartRun> runs =
             run_wave(wave, [&](std::size_t, const Part& part, const std::vector<int>& obstacles) {
-              return seed_part(part, obstacles);
+              return seed_part(part, obstacles, seed_quota(part));
             });
         for (std::size_t k = 0; k < wave.size(); ++k) apply_seed(wave[k], runs[k]);
         tell_observer();
@@ -798,7 +846,16 @@ class Decomposition {
     }
   }
 
+  // A part's share of the evaluations left, by its UAVs; none without an
+  // evaluation budget.
+  std::optional<long long> seed_quota(const Part& part) const {
+    if (!o_.budget.evaluations) return std::nullopt;
+    const double left = static_cast<double>(std::max(0LL, *o_.budget.evaluations - evaluations_));
+    return static_cast<long long>(left * static_cast<double>(part.members.size()) / static_cast<double>(sc_.size()));
+  }
+
   void apply_seed(int p, const PartRun& r) {
+    if (r.skipped) return;
     evaluations_ += r.evaluations;
     Part& part = parts_[static_cast<std::size_t>(p)];
     // Merged, or merged into, by a part handled earlier in this wave: the
@@ -912,7 +969,17 @@ class Decomposition {
               const double share = static_cast<double>(part.members.size()) / weight;
               Budget b;
               b.iterations = o_.budget.iterations;
-              if (evaluations_left) b.evaluations = std::max(1LL, static_cast<long long>(*evaluations_left * share));
+              // A part whose share is under one evaluation does not run:
+              // its Run would take a first one all the same.
+              if (evaluations_left) {
+                b.evaluations = static_cast<long long>(*evaluations_left * share);
+                if (*b.evaluations < 1) {
+                  PartRun none;
+                  none.members = part.members;
+                  none.skipped = true;
+                  return none;
+                }
+              }
               if (wave_end)
                 b.time_s = std::max(0.0, seconds(Clock::now(), *wave_end)) * threads *
                            static_cast<double>(part.members.size()) / wave_weight;
@@ -1046,6 +1113,7 @@ class Decomposition {
 
   // Returns the part to optimise again (its plan did not fit), or -1.
   int apply_optimized(int p, const PartRun& r) {
+    if (r.skipped) return -1;
     evaluations_ += r.evaluations;
     iterations_ += r.iterations;
     Part& part = parts_[static_cast<std::size_t>(p)];
@@ -1121,12 +1189,14 @@ class Decomposition {
     int parts = 0;
     int largest = 0;
     int failed = 0;
+    int unseeded = 0;  // left waiting when the budget ended the seeding
     for (const Part& part : parts_) {
       if (!part.alive) continue;
       ++parts;
       largest = std::max(largest, static_cast<int>(part.members.size()));
       summary.variables += static_cast<int>(part.members.size());
       failed += part.failed ? 1 : 0;
+      unseeded += !part.failed && !part.accepted ? 1 : 0;
     }
     summary.uavs = sc_.size();
     summary.components = parts;
@@ -1139,6 +1209,11 @@ class Decomposition {
                         " splits (largest " + std::to_string(largest) + " UAVs), " + std::to_string(rounds_) +
                         " seeding rounds" +
                         (failed > 0 ? ", " + std::to_string(failed) + " parts without a plan" : "");
+    if (unseeded > 0) {
+      summary.seed_note += ", ";
+      summary.seed_note += std::to_string(unseeded);
+      summary.seed_note += " parts not seeded before the budget ended (a longer --time gives them plans)";
+    }
     if (!trace_.empty()) summary.seed_cost = trace_.front().cost;
     summary.seed_s = seed_s;
     summary.evaluations = evaluations_;

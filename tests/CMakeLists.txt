@@ -9,6 +9,7 @@ set(test_links_detectors deconflict_detectors)
 set(test_links_generators deconflict_generators)
 set(test_links_seeders deconflict_generators deconflict_seeders)
 set(test_links_problems deconflict_problems)
+set(test_links_separation deconflict_generators)
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # test_study_mpi starts `mpirun -n 2`: only in a build with MPI, and not under
 # the sanitizers: there LeakSanitizer fails even a bare MPI_Init + MPI_Finalize
@@ -56,4 +57,42 @@ endif()
 # on cases with known answers.
 if(EXISTS /usr/bin/python3)
   add_test(NAME comparison_statistics COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_comparison.py)
+endif()
+
+# The page of `deconflict view` in headless Chromium: no script error, the
+# animation advances, a screenshot matches tests/data/view/reference.png.
+# Skipped (exit 77) where /usr/bin/chromium is not installed.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME view_browser
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_view_browser.py $<TARGET_FILE:deconflict>
+                   ${CMAKE_CURRENT_BINARY_DIR}/view)
+  set_tests_properties(view_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()
+if(EXISTS /usr/bin/python3)
+  add_test(NAME report_browser
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_browser.py $<TARGET_FILE:deconflict>
+                   ${CMAKE_CURRENT_BINARY_DIR}/report-html)
+  set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()
+
+# The external example's plugin, built here for test_cli: loaded by the CLI,
+# it registers the optimizer "compass".
+add_library(compass_plugin MODULE ${PROJECT_SOURCE_DIR}/examples/external/plugin.cpp)
+set_target_properties(compass_plugin PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(compass_plugin PRIVATE deconflict::plugin deconflict_warnings)
+add_dependencies(test_cli compass_plugin)
+target_compile_definitions(test_cli PRIVATE DECONFLICT_TEST_PLUGIN="$<TARGET_FILE:compass_plugin>"
+                           DECONFLICT_PAGMO_MODULE="$<TARGET_FILE:deconflict_pagmo>")
+
+# The installed package from outside (tests/external_package.cmake): install
+# into a fresh prefix, build examples/external against it, run it and its
+# plugin. Not in the sanitizer build: its installed libraries are compiled
+# with -fsanitize, so the outside project would have to be built with the
+# same flags and runtime; the install rules are the same in both builds.
+if(NOT DECONFLICT_SANITIZE)
+  add_test(NAME external_package
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/external-package -DCONFIG=$<CONFIG>
+                   "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}" -P ${CMAKE_CURRENT_SOURCE_DIR}/external_package.cmake)
+  set_tests_properties(external_package PROPERTIES TIMEOUT 600)
 endif()

@@ -1,6 +1,7 @@
-"""The Python snippets of the README ("From Python") and of
-docs/ADDING_AN_OPTIMIZER.md ("In Python") run as written: each section's
-```python blocks in order, in one namespace, in a scratch folder."""
+"""The Python snippet of the README ("From Python") runs as written: the
+section's ```python blocks in order, in one namespace, in a scratch folder.
+(Those of docs/ADDING_AN_OPTIMIZER.md are parts of examples/python/, run as
+tests themselves, and tests/test_adding_an_optimizer.cpp finds them there.)"""
 import os
 import re
 
@@ -22,8 +23,7 @@ def snippets(path, heading):
     return blocks
 
 
-@pytest.mark.parametrize("path, heading", [("README.md", "## From Python"),
-                                           ("docs/ADDING_AN_OPTIMIZER.md", "## In Python")])
+@pytest.mark.parametrize("path, heading", [("README.md", "## From Python")])
 def test_the_snippets_run(path, heading, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     before = {c["name"] for c in deconflict.optimizer_catalog()}
