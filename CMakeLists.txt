@@ -54,10 +54,6 @@ else()
   message(STATUS "deconflict: MPI off (DECONFLICT_MPI=OFF)")
 endif()
 
-# Position-independent code: the Python module is a shared object linking the
-# static libraries.
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-
 add_library(deconflict_warnings INTERFACE)
 target_compile_options(deconflict_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion $<$<BOOL:${DECONFLICT_WERROR}>:-Werror>)

@@ -100,6 +100,8 @@ def test_solve_keeps_its_budget_and_repeats_itself(tmp_path):
     assert checked.cost == pytest.approx(r.cost, rel=1e-12) and checked.feasible
     assert deconflict.evaluate(five(), r.solution.to_dict()).cost == pytest.approx(r.cost, rel=1e-12)
     assert deconflict.solve(five()).summary["iterations"] == 100  # the CLI's default budget
+    pagmo = deconflict.solve(five(), optimizer="pagmo:sade", budget={"evaluations": 600})  # the module loaded on demand
+    assert pagmo.feasible and pagmo.summary["evaluations"] == 600
 
 
 def test_a_callback_sees_the_run_and_can_stop_it():
