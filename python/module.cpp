@@ -109,13 +109,22 @@ std::string path_of(const py::handle& h) { return py::str(py::module_::import("o
 
 // ---- Scenarios and solutions
 
+double number_of(const py::handle& v, const std::string& what) {
+  if (py::isinstance<py::str>(v) || v.is_none()) throw InputError(what + ": value must be a finite number");
+  try {
+    return v.cast<double>();
+  } catch (const py::cast_error&) {
+    throw InputError(what + ": value must be a finite number");
+  }
+}
+
 struct PyScenario {
   std::shared_ptr<const Scenario> scenario;
 };
 
 PyScenario generated(const std::string& family, int index, const py::kwargs& options) {
   std::map<std::string, double> values;
-  for (const auto& [key, value] : options) values[key.cast<std::string>()] = value.cast<double>();
+  for (const auto& [key, value] : options) values[key.cast<std::string>()] = number_of(value, family + "." + key.cast<std::string>());
   if (index < 0) throw InputError("index must not be negative, got " + std::to_string(index));
   return {std::make_shared<const Scenario>(generate_scenario(family, family_options(family, values), index))};
 }
@@ -171,15 +180,6 @@ PySolution evaluated(const py::handle& scenario_h, const py::handle& solution_h)
 }
 
 // ---- Options as the CLI and the study files have them
-
-double number_of(const py::handle& v, const std::string& what) {
-  if (py::isinstance<py::str>(v) || v.is_none()) throw InputError(what + ": value must be a finite number");
-  try {
-    return v.cast<double>();
-  } catch (const py::cast_error&) {
-    throw InputError(what + ": value must be a finite number");
-  }
-}
 
 // {"pso": {"swarm": 40}} or {"pso.swarm": 40}, as --set takes them.
 ComponentParams params_arg(const py::handle& params) {
