@@ -19,6 +19,7 @@ option(DECONFLICT_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(DECONFLICT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(DECONFLICT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DECONFLICT_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(DECONFLICT_PYTHON "Build the Python module (python/) when Python 3 and pybind11 are found" ON)
 option(DECONFLICT_MPI "Use MPI when found: `mpirun -n P deconflict study run` spreads the runs over the ranks" ON)
 
 # Every dependency is settled here once, even those only later parts use.
@@ -108,3 +109,4 @@ endif()
 if(DECONFLICT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(python)
