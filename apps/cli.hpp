@@ -1,6 +1,6 @@
 // Shared plumbing of the `deconflict` subcommands: each subcommand file adds
 // itself to the CLI11 app and returns the action to run once parsing is done;
-// main() maps InputError to one line on stderr and exit status 2 (SPEC §4).
+// main() maps InputError to one line on stderr and exit status 2 (docs/FORMATS.md).
 #pragma once
 
 #include "core/scenario.hpp"
@@ -15,7 +15,7 @@
 
 namespace deconflict::cli {
 
-// Exit statuses of SPEC §4.
+// Exit statuses of docs/FORMATS.md.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitNoFeasible = 1;
 inline constexpr int kExitBadInput = 2;

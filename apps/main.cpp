@@ -1,5 +1,5 @@
 // deconflict: detect and resolve conflicts between UAVs flying 4D
-// trajectories. See README.md and ../shared/SPEC.md §4 for the commands.
+// trajectories. See README.md and docs/FORMATS.md for the commands and exit statuses.
 #include "apps/cli.hpp"
 #include "core/error.hpp"
 
@@ -12,7 +12,7 @@ namespace {
 
 using namespace deconflict;
 
-// CLI11's own error codes are not SPEC's: usage errors are status 2, help 0.
+// CLI11's own error codes are not docs/FORMATS.md's: usage errors are status 2, help 0.
 int usage_error(const CLI::App& app, const CLI::ParseError& e) {
   if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
     std::ostringstream out;

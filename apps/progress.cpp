@@ -78,6 +78,7 @@ void print_solve_summary(std::ostream& out, const Scenario& sc, const SolveResul
       << ", collision " << fixed(r.cost.collision, 3) << ")\n";
   out << "  " << (r.feasible ? "feasible" : "NOT feasible") << ", " << (r.on_time ? "on time" : "late") << ", "
       << s.evaluations << " evaluations, " << s.iterations << " iterations, " << fixed(s.total_s, 3) << " s\n";
+  out << "  stop    " << stop_reason_name(s.stop) << ": " << s.stop_message << "\n";
   out << "  wrote " << path << "\n";
 }
 

@@ -1,6 +1,7 @@
 #include "apps/progress.hpp"
 
 #include "core/error.hpp"
+#include "core/json_io.hpp"
 #include "core/params.hpp"
 
 #include <array>
@@ -12,12 +13,6 @@ namespace deconflict::cli {
 namespace {
 
 constexpr double kMaxTimeBudget = 1e6;  // s, as a study's budget.time
-
-std::string format_number(double x) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
-  return std::string(buffer.data(), result.ptr);
-}
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 // 5,000 evaluations of pso, ga and random on five-UAV random scenarios.
 #include "generators/families.hpp"
 #include "optimizers/ga.hpp"
+#include "optimizers/ga_internal.hpp"
 #include "solver/solve.hpp"
 
 #include <benchmark/benchmark.h>
@@ -34,7 +35,7 @@ void BM_GaBreedPerChild(benchmark::State& state) {
   }
   std::vector<std::vector<double>> next;
   for (auto _ : state) {
-    ga.breed(x, cost, bounds, rng, next);
+    detail::ga_breed(ga.params(), x, cost, bounds, rng, next);
     benchmark::DoNotOptimize(next.back().back());
   }
   state.SetItemsProcessed(state.iterations() * (p.pop - p.elites));

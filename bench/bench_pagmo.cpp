@@ -191,7 +191,7 @@ void BM_PagmoEvalTime(benchmark::State& state) {
         for (const std::vector<double>& x : xs) benchmark::DoNotOptimize(replay.evaluate(x));
       });
       Run through_pagmo(p.problem, evaluations_budget(xs.size()));
-      adapter_s += cpu_seconds([&] { benchmark::DoNotOptimize(evaluate_through_pagmo(through_pagmo, xs)); });
+      adapter_s += cpu_seconds([&] { benchmark::DoNotOptimize(detail::evaluate_through_pagmo(through_pagmo, xs)); });
       optimizer_s += timed.seconds;
       evaluations += timed.evaluations;
       replayed += static_cast<long long>(xs.size());

@@ -5,10 +5,13 @@
 // counts its time too, and the counter `ok` gives the share of successes.
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
+#include "seeders/auto_seeds.hpp"
 #include "seeders/catalog.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,14 +31,26 @@ std::vector<deconflict::Scenario> scenarios(const std::string& family, int uavs)
 void run_seeder(benchmark::State& state, const std::string& seeder_name, const std::string& family, int uavs) {
   const std::vector<deconflict::Scenario> batch = scenarios(family, uavs);
   const deconflict::ExactDetector detector;
-  const std::unique_ptr<deconflict::Seeder> seeder = deconflict::make_seeder(seeder_name);
+  // `auto` is every seeder in turn, each plan kept; the others are one Seeder.
+  const std::unique_ptr<deconflict::Seeder> seeder =
+      seeder_name == "auto" ? nullptr : deconflict::make_seeder(seeder_name);
   std::size_t k = 0;
   long long ok = 0;
   long long runs = 0;
   for (auto _ : state) {
-    const deconflict::SeedResult r = seeder->seed(batch[k], detector);
-    benchmark::DoNotOptimize(r.solution);
-    ok += r.solution ? 1 : 0;
+    bool found = false;
+    if (seeder) {
+      const deconflict::SeedResult r = seeder->seed(batch[k], detector);
+      benchmark::DoNotOptimize(r.solution);
+      found = r.solution.has_value();
+    } else {
+      std::string note;
+      const std::vector<deconflict::FoundPlan> plans = deconflict::run_seeders(
+          "auto", batch[k], detector, {}, std::chrono::steady_clock::now(), std::nullopt, note);
+      benchmark::DoNotOptimize(plans);
+      found = !plans.empty();
+    }
+    ok += found ? 1 : 0;
     ++runs;
     k = (k + 1) % batch.size();
   }

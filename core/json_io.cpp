@@ -19,6 +19,13 @@
 
 namespace deconflict {
 
+// Shortest text that reads back as the same double ("-1", "0.1", "1e+300").
+std::string format_number(double x) {
+  std::array<char, 32> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  return std::string(buffer.data(), result.ptr);
+}
+
 namespace {
 
 using nlohmann::json;
@@ -34,13 +41,6 @@ std::string one_line(std::string text) {
 }
 
 std::string system_message(int err) { return std::generic_category().message(err); }
-
-// Shortest text that reads back as the same double ("-1", "0.1", "1e+300").
-std::string format_number(double x) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
-  return std::string(buffer.data(), result.ptr);
-}
 
 std::string format_vec(const Vec3& v) {
   // Appended piece by piece: GCC 12 sees a false -Wrestrict in "[" + s + ...

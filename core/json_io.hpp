@@ -33,6 +33,9 @@ struct SolutionRecord {
   nlohmann::json extra = nlohmann::json::object();  // further fields, written as they are
 };
 
+// Shortest text that reads back as the same double ("-1", "0.1", "1e+300").
+std::string format_number(double x);
+
 Scenario scenario_from_json(const nlohmann::json& j, const std::string& source);
 nlohmann::json scenario_to_json(const Scenario& scenario);
 Scenario read_scenario(const std::string& path);

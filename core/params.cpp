@@ -97,4 +97,10 @@ ParamValues checked_params(const ComponentInfo& info, const std::string& kind,
   return ParamValues(info.params, values);
 }
 
+const std::map<std::string, double>& params_for(const ComponentParams& params, const std::string& component) {
+  static const std::map<std::string, double> kNone;
+  const auto it = params.find(component);
+  return it == params.end() ? kNone : it->second;
+}
+
 }  // namespace deconflict

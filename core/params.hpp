@@ -62,6 +62,12 @@ void check_param(const std::string& owner, const ParamSpec& spec, double value);
 // Parses "KEY=VALUE" (value a finite number); InputError otherwise.
 std::pair<std::string, double> parse_assignment(const std::string& text);
 
+// Parameter values by component name: {"pso": {"swarm": 40}, "chain": {"share": 0.7}}.
+using ComponentParams = std::map<std::string, std::map<std::string, double>>;
+
+// The values given for `component` (empty when none are).
+const std::map<std::string, double>& params_for(const ComponentParams& params, const std::string& component);
+
 // Description of a named component for `deconflict list`.
 struct ComponentInfo {
   std::string name;

@@ -1,4 +1,5 @@
 #include "optimizers/ceres_polish.hpp"
+#include "optimizers/ceres_internal.hpp"
 
 #include "core/error.hpp"
 #include "detectors/exact.hpp"
@@ -457,17 +458,17 @@ double soft_slope(const Vec<double>& d, const Vec<double>& v, const Vec3& h, dou
   return slope / sum;
 }
 
-// The instant in [lo, hi] at which the box pair's soft separation is least.
-// Between consecutive points of the two paths (the cuts) the relative
-// motion is linear and the soft separation convex in time, so each piece has
-// one minimum: where its slope vanishes, or an end. The hard separation
-// (convex and piecewise linear there, least at an end, at a zero of an axis
-// offset or where two axes' terms cross) says which piece to search: the
-// soft one lies within a fraction of the softness of it. An end that is a
-// point of a path is reported as such, since its time moves with x.
-// hard_min, when given, receives the least hard separation.
-Approach closest_approach(const Path<double>& pa, const Path<double>& pb, const BoxPair& bp, double lo, double hi,
-                          double soft, double* hard_min = nullptr) {
+// The offset between a box pair of two paths at an instant.
+struct RelativeMotion {
+  const Path<double>& a;
+  const Path<double>& b;
+  const Vec3& offset;
+  Vec<double> at(double t) const { return offset_difference(position_at(a, t), position_at(b, t), offset); }
+};
+
+// lo, hi and every point of either path between them, in time order: the
+// cuts between which the relative motion is linear.
+std::vector<Approach> cuts_of(const Path<double>& pa, const Path<double>& pb, double lo, double hi) {
   std::vector<Approach> cuts{{lo}, {hi}};
   for (int which = 0; which < 2; ++which) {
     const Path<double>& p = which == 0 ? pa : pb;
@@ -475,35 +476,46 @@ Approach closest_approach(const Path<double>& pa, const Path<double>& pb, const 
       if (p[k].t > lo && p[k].t < hi) cuts.push_back({p[k].t, 0.0, which, k});
   }
   std::sort(cuts.begin(), cuts.end(), [](const Approach& x, const Approach& y) { return x.t < y.t; });
-  const auto offset_at = [&](double t) { return offset_difference(position_at(pa, t), position_at(pb, t), bp.offset); };
+  return cuts;
+}
 
-  // The hard minimum: which piece (c) or cut (c, at_cut) holds it.
-  double hard = std::numeric_limits<double>::infinity();
-  double hard_t = lo;
+// The least hard separation and where: on piece c (between cuts c and
+// c + 1), or at cut c (at_cut).
+struct HardMinimum {
+  double separation = std::numeric_limits<double>::infinity();
+  double t = 0.0;
   std::size_t piece = 0;
   bool at_cut = true;
+};
+
+// The hard separation is convex and piecewise linear on each piece, least at
+// an end, at a zero of an axis offset or where two axes' terms cross.
+HardMinimum hard_minimum(const std::vector<Approach>& cuts, const RelativeMotion& motion, const Vec3& half,
+                         double lo) {
+  HardMinimum m;
+  m.t = lo;
   const auto consider = [&](double value, double t, std::size_t c, bool cut) {
-    if (value < hard) {
-      hard = value;
-      hard_t = t;
-      piece = c;
-      at_cut = cut;
+    if (value < m.separation) {
+      m.separation = value;
+      m.t = t;
+      m.piece = c;
+      m.at_cut = cut;
     }
   };
   for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
     const double t0 = cuts[c].t;
     const double t1 = cuts[c + 1].t;
-    const Vec<double> d0 = offset_at(t0);
-    const Vec<double> d1 = offset_at(t1);
-    consider(hard_separation(d0, bp.half), t0, c, true);
-    consider(hard_separation(d1, bp.half), t1, c + 1, true);
+    const Vec<double> d0 = motion.at(t0);
+    const Vec<double> d1 = motion.at(t1);
+    consider(hard_separation(d0, half), t0, c, true);
+    consider(hard_separation(d1, half), t1, c + 1, true);
     if (!(t1 > t0)) continue;
     Vec<double> v;
     for (int a = 0; a < 3; ++a) v[a] = d1[a] - d0[a];
     const auto inside = [&](double s) {
       if (s > 0.0 && s < 1.0)
-        consider(hard_separation({d0[0] + s * v[0], d0[1] + s * v[1], d0[2] + s * v[2]}, bp.half),
-                 t0 + s * (t1 - t0), c, false);
+        consider(hard_separation({d0[0] + s * v[0], d0[1] + s * v[1], d0[2] + s * v[2]}, half), t0 + s * (t1 - t0),
+                 c, false);
     };
     for (int a = 0; a < 3; ++a)
       if (v[a] != 0.0) inside(-d0[a] / v[a]);
@@ -513,83 +525,101 @@ Approach closest_approach(const Path<double>& pa, const Path<double>& pb, const 
           for (const double sb : {-1.0, 1.0}) {
             // sa·d_a(s) − h_a = sb·d_b(s) − h_b, d(s) = d0 + s·v
             const double slope = sa * v[a] - sb * v[b];
-            if (slope != 0.0) inside((bp.half[a] - bp.half[b] - sa * d0[a] + sb * d0[b]) / slope);
+            if (slope != 0.0) inside((half[a] - half[b] - sa * d0[a] + sb * d0[b]) / slope);
           }
   }
+  return m;
+}
 
-  if (hard_min) *hard_min = hard;
+// The soft minimum on piece c (cuts[c] to cuts[c + 1], c + 1 a cut): where
+// the slope changes sign, by the Illinois variant of regula falsi (the slope
+// is monotone on a piece), starting from a bracket around hard_t when it
+// holds the turn.
+Approach soft_minimum(const std::vector<Approach>& cuts, std::size_t c, const RelativeMotion& motion, const Vec3& half,
+                      double soft, double hard_t) {
+  const double t0 = cuts[c].t;
+  const double t1 = cuts[c + 1].t;
+  const Vec<double> d0 = motion.at(t0);
+  const Vec<double> d1 = motion.at(t1);
+  Vec<double> v{0.0, 0.0, 0.0};
+  if (t1 > t0)
+    for (int a = 0; a < 3; ++a) v[a] = (d1[a] - d0[a]) / (t1 - t0);
+  const auto offset = [&](double t) {
+    return Vec<double>{d0[0] + (t - t0) * v[0], d0[1] + (t - t0) * v[1], d0[2] + (t - t0) * v[2]};
+  };
+  const auto slope = [&](double t) { return soft_slope(offset(t), v, half, soft); };
+  Approach found{t0, 0.0, cuts[c].path, cuts[c].knot};  // rising from the start: least there
+  double left = t0;
+  double right = t1;
+  double slope_left = slope(left);
+  double slope_right = slope(right);
+  // The soft function turns within a few softness-lengths of travel of
+  // the hard kink: start from that bracket when it holds the turn.
+  const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  const double reach = kBracket * soft / std::max(speed, 1e-12);
+  const double resolution = kResolution * soft / std::max(speed, 1e-12);
+  if (slope_left < 0.0 && slope_right > 0.0 && hard_t > t0 - reach && hard_t < t1 + reach) {
+    const double a = std::max(t0, hard_t - reach);
+    const double b = std::min(t1, hard_t + reach);
+    const double slope_a = slope(a);
+    const double slope_b = slope(b);
+    if (slope_a < 0.0 && slope_b > 0.0) {
+      left = a;
+      right = b;
+      slope_left = slope_a;
+      slope_right = slope_b;
+    }
+  }
+  if (t1 > t0 && slope_left < 0.0 && slope_right <= 0.0) {
+    found = {t1, 0.0, cuts[c + 1].path, cuts[c + 1].knot};
+  } else if (t1 > t0 && slope_left < 0.0) {
+    int kept = 0;  // which side the last two steps kept: -1 left, +1 right
+    double t = left;
+    for (int k = 0; k < kSearchSteps && right - left > resolution; ++k) {
+      t = std::clamp(right - slope_right * (right - left) / (slope_right - slope_left), left, right);
+      const double st = slope(t);
+      if (st == 0.0) break;
+      if (st < 0.0) {
+        left = t;
+        slope_left = st;
+        if (kept == -1) slope_right *= 0.5;
+        kept = -1;
+      } else {
+        right = t;
+        slope_right = st;
+        if (kept == 1) slope_left *= 0.5;
+        kept = 1;
+      }
+    }
+    found = {t};
+  }
+  found.separation = soft_separation(offset(found.t), half, soft);
+  return found;
+}
 
-  // The soft minimum on the piece holding the hard one, or on both pieces
-  // beside the cut holding it: where the slope changes sign, by the
-  // Illinois variant of regula falsi (the slope is monotone on a piece).
+// The instant in [lo, hi] at which the box pair's soft separation is least.
+// Between consecutive points of the two paths (the cuts) the relative
+// motion is linear and the soft separation convex in time, so each piece has
+// one minimum: where its slope vanishes, or an end. The hard separation
+// says which piece to search: the soft one lies within a fraction of the
+// softness of it (the piece holding it, or both pieces beside the cut
+// holding it). An end that is a point of a path is reported as such, since
+// its time moves with x. hard_min, when given, receives the least hard
+// separation.
+Approach closest_approach(const Path<double>& pa, const Path<double>& pb, const BoxPair& bp, double lo, double hi,
+                          double soft, double* hard_min = nullptr) {
+  const std::vector<Approach> cuts = cuts_of(pa, pb, lo, hi);
+  const RelativeMotion motion{pa, pb, bp.offset};
+  const HardMinimum hard = hard_minimum(cuts, motion, bp.half, lo);
+  if (hard_min) *hard_min = hard.separation;
   Approach best;
   const auto search = [&](std::size_t c) {
     if (c + 1 >= cuts.size()) return;
-    const double t0 = cuts[c].t;
-    const double t1 = cuts[c + 1].t;
-    const Vec<double> d0 = offset_at(t0);
-    const Vec<double> d1 = offset_at(t1);
-    Vec<double> v{0.0, 0.0, 0.0};
-    if (t1 > t0)
-      for (int a = 0; a < 3; ++a) v[a] = (d1[a] - d0[a]) / (t1 - t0);
-    const auto offset = [&](double t) {
-      return Vec<double>{d0[0] + (t - t0) * v[0], d0[1] + (t - t0) * v[1], d0[2] + (t - t0) * v[2]};
-    };
-    const auto slope = [&](double t) { return soft_slope(offset(t), v, bp.half, soft); };
-    Approach found{t0, 0.0, cuts[c].path, cuts[c].knot};  // rising from the start: least there
-    double left = t0;
-    double right = t1;
-    double slope_left = slope(left);
-    double slope_right = slope(right);
-    // The soft function turns within a few softness-lengths of travel of
-    // the hard kink: start from that bracket when it holds the turn.
-    const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    const double reach = kBracket * soft / std::max(speed, 1e-12);
-    const double resolution = kResolution * soft / std::max(speed, 1e-12);
-    if (slope_left < 0.0 && slope_right > 0.0 && hard_t > t0 - reach && hard_t < t1 + reach) {
-      const double a = std::max(t0, hard_t - reach);
-      const double b = std::min(t1, hard_t + reach);
-      const double slope_a = slope(a);
-      const double slope_b = slope(b);
-      if (slope_a < 0.0 && slope_b > 0.0) {
-        left = a;
-        right = b;
-        slope_left = slope_a;
-        slope_right = slope_b;
-      }
-    }
-    if (t1 > t0 && slope_left < 0.0 && slope_right <= 0.0) {
-      found = {t1, 0.0, cuts[c + 1].path, cuts[c + 1].knot};
-    } else if (t1 > t0 && slope_left < 0.0) {
-      int kept = 0;  // which side the last two steps kept: -1 left, +1 right
-      double t = left;
-      for (int k = 0; k < kSearchSteps && right - left > resolution; ++k) {
-        t = std::clamp(right - slope_right * (right - left) / (slope_right - slope_left), left, right);
-        const double st = slope(t);
-        if (st == 0.0) break;
-        if (st < 0.0) {
-          left = t;
-          slope_left = st;
-          if (kept == -1) slope_right *= 0.5;
-          kept = -1;
-        } else {
-          right = t;
-          slope_right = st;
-          if (kept == 1) slope_left *= 0.5;
-          kept = 1;
-        }
-      }
-      found = {t};
-    }
-    found.separation = soft_separation(offset(found.t), bp.half, soft);
+    const Approach found = soft_minimum(cuts, c, motion, bp.half, soft, hard.t);
     if (found.separation < best.separation) best = found;
   };
-  if (at_cut) {
-    if (piece > 0) search(piece - 1);
-    search(piece);
-  } else {
-    search(piece);
-  }
+  if (hard.at_cut && hard.piece > 0) search(hard.piece - 1);
+  search(hard.piece);
   return best;
 }
 
@@ -1022,6 +1052,8 @@ OptimizerEntry ceres_entry() {
           [](const ParamValues& v, std::uint64_t) { return std::make_unique<CeresPolish>(CeresParams::from(v)); }};
 }
 
+namespace detail {
+
 std::optional<Solution> ceres_decode(const Problem& problem, std::span<const double> x) {
   const std::optional<Models> models = build_models(problem);
   if (!models || x.size() != problem.dimension()) return std::nullopt;
@@ -1033,5 +1065,7 @@ std::optional<Solution> ceres_decode(const Problem& problem, std::span<const dou
   }
   return s;
 }
+
+}  // namespace detail
 
 }  // namespace deconflict

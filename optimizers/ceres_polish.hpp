@@ -39,8 +39,6 @@
 
 #include "optimizers/registry.hpp"
 
-#include <optional>
-#include <span>
 
 namespace deconflict {
 
@@ -70,10 +68,5 @@ class CeresPolish final : public Optimizer {
 };
 
 OptimizerEntry ceres_entry();
-
-// The solution the stage's own (templated) decode gives for x, instantiated
-// for double: equal to problem.encoding().decode(x) within rounding. Nothing
-// for an encoding the stage does not know. For tests.
-std::optional<Solution> ceres_decode(const Problem& problem, std::span<const double> x);
 
 }  // namespace deconflict

@@ -1,4 +1,5 @@
 #include "optimizers/ga.hpp"
+#include "optimizers/ga_internal.hpp"
 
 #include "core/error.hpp"
 
@@ -114,15 +115,17 @@ double polynomial_step(double eta, std::mt19937_64& rng) {
 
 }  // namespace
 
-void Ga::breed(const std::vector<std::vector<double>>& x, const std::vector<double>& cost, const Bounds& b,
-               std::mt19937_64& rng, std::vector<std::vector<double>>& next) const {
+namespace detail {
+
+void ga_breed(const GaParams& params, const std::vector<std::vector<double>>& x, const std::vector<double>& cost,
+              const Bounds& b, std::mt19937_64& rng, std::vector<std::vector<double>>& next) {
   const std::size_t n = x.size();
   const std::size_t dim = b.size();
   next.resize(n);
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&cost](std::size_t i, std::size_t j) { return cost[i] < cost[j]; });
-  const auto elites = static_cast<std::size_t>(params_.elites);
+  const auto elites = static_cast<std::size_t>(params.elites);
   for (std::size_t k = 0; k < elites; ++k) next[k] = x[order[k]];
 
   std::vector<double> spare;  // the twin of the last child when the count of children is odd
@@ -130,27 +133,29 @@ void Ga::breed(const std::vector<std::vector<double>>& x, const std::vector<doub
     const std::size_t last = std::min(n, k + 2);
     std::vector<double>& c1 = next[k];
     std::vector<double>& c2 = k + 1 < n ? next[k + 1] : spare;
-    c1 = x[select(cost, params_.tournament, rng)];
-    c2 = x[select(cost, params_.tournament, rng)];
-    if (uniform01(rng) < params_.crossover)
+    c1 = x[select(cost, params.tournament, rng)];
+    c2 = x[select(cost, params.tournament, rng)];
+    if (uniform01(rng) < params.crossover)
       for (std::size_t d = 0; d < dim; ++d) {
-        if (params_.crossover_op == 0) {
-          if (uniform01(rng) < 0.5) sbx_gene(c1[d], c2[d], params_.eta_c, rng);
+        if (params.crossover_op == 0) {
+          if (uniform01(rng) < 0.5) sbx_gene(c1[d], c2[d], params.eta_c, rng);
         } else {
-          blx_gene(c1[d], c2[d], params_.alpha, rng);
+          blx_gene(c1[d], c2[d], params.alpha, rng);
         }
       }
     for (std::size_t c = k; c < last; ++c)
       for (std::size_t d = 0; d < dim; ++d) {
         double& gene = next[c][d];
         const double width = b.upper[d] - b.lower[d];
-        if (uniform01(rng) < params_.mutation)
-          gene += width * (params_.mutation_op == 0 ? polynomial_step(params_.eta_m, rng)
-                                                    : params_.sigma * standard_normal(rng));
+        if (uniform01(rng) < params.mutation)
+          gene += width * (params.mutation_op == 0 ? polynomial_step(params.eta_m, rng)
+                                                    : params.sigma * standard_normal(rng));
         gene = std::clamp(gene, b.lower[d], b.upper[d]);
       }
   }
 }
+
+}  // namespace detail
 
 void Ga::run(Run& run, const std::vector<Seed>& seeds) const {
   run.set_optimizer_name(name());
@@ -177,7 +182,7 @@ void Ga::run(Run& run, const std::vector<Seed>& seeds) const {
   std::vector<std::vector<double>> next;
   std::vector<double> next_cost(n);
   while (!run.done()) {
-    breed(x, cost, b, rng, next);
+    detail::ga_breed(params_, x, cost, b, rng, next);
     // The elites keep their cost (ascending, as breed() placed them); only
     // the children are evaluated.
     std::partial_sort_copy(cost.begin(), cost.end(), next_cost.begin(),

@@ -19,8 +19,6 @@
 
 #include "optimizers/registry.hpp"
 
-#include <random>
-
 namespace deconflict {
 
 struct GaParams {
@@ -48,13 +46,6 @@ class Ga final : public Optimizer {
   std::string name() const override { return "ga"; }
   void run(Run& run, const std::vector<Seed>& seeds) const override;
   const GaParams& params() const { return params_; }
-
-  // The next generation of (x, cost) within bounds, into next (pop vectors):
-  // first the `elites` best of x (ascending cost, ties by index) unchanged,
-  // then children of tournament-selected parents. Public so that elitism and
-  // the operators can be tested on their own.
-  void breed(const std::vector<std::vector<double>>& x, const std::vector<double>& cost, const Bounds& bounds,
-             std::mt19937_64& rng, std::vector<std::vector<double>>& next) const;
 
  private:
   GaParams params_;

@@ -1,4 +1,4 @@
-// `none`: returns the seeder's solution unchanged (SPEC §4), the zero point
+// `none`: returns the seeder's solution unchanged, the zero point
 // of every comparison.
 #pragma once
 

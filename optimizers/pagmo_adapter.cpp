@@ -562,7 +562,7 @@ std::vector<OptimizerEntry> pagmo_entries() {
   return entries;
 }
 
-std::size_t evaluate_through_pagmo(Run& run, std::span<const std::vector<double>> xs) {
+std::size_t detail::evaluate_through_pagmo(Run& run, std::span<const std::vector<double>> xs) {
   Evaluator evaluator(run, std::numeric_limits<long long>::max());  // no generations: no iterations
   const pagmo::problem problem{DeconflictionUdp(evaluator)};
   std::size_t done = 0;

@@ -81,7 +81,9 @@ std::vector<OptimizerEntry> with_pagmo_entries(std::vector<OptimizerEntry> entri
 // Evaluates each x, in order, the way pagmo's algorithms do through the
 // adapter (pagmo::problem::fitness, the adapter's problem, the run) until
 // the run's budget ends; returns how many. For benchmarks: the adapter's own
-// cost per evaluation, without any algorithm.
+// cost per evaluation, without any algorithm; not part of the interface.
+namespace detail {
 std::size_t evaluate_through_pagmo(Run& run, std::span<const std::vector<double>> xs);
+}  // namespace detail
 
 }  // namespace deconflict

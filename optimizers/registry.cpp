@@ -25,12 +25,6 @@ const ComponentInfo kChain{
     "chain", "optimizers joined by '+' run in turn on one budget (pso+ceres); each starts from the best so far",
     {{"share", 0.8, 0.01, 0.99, "fraction of the budget for the stages before the last"}}};
 
-const std::map<std::string, double>& params_for(const ComponentParams& params, const std::string& component) {
-  static const std::map<std::string, double> kNone;
-  const auto it = params.find(component);
-  return it == params.end() ? kNone : it->second;
-}
-
 std::vector<OptimizerEntry> built_in_entries() {
   std::vector<OptimizerEntry> own = {none_entry()};
   for (OptimizerEntry& e : pso_entries()) own.push_back(std::move(e));

@@ -24,9 +24,6 @@ struct OptimizerEntry {
   std::function<std::unique_ptr<Optimizer>(const ParamValues& params, std::uint64_t seed)> make;
 };
 
-// Parameters by component name: {"pso": {"swarm": 40}, "chain": {"share": 0.7}}.
-using ComponentParams = std::map<std::string, std::map<std::string, double>>;
-
 // Every registered optimizer, in the order `list` shows them: the built-in
 // ones, then those registered at run time in their order. A copy, so that a
 // registration on another thread cannot change it under the caller.

@@ -19,6 +19,28 @@ long long Run::evaluations_left() const {
   return std::max(0LL, left);
 }
 
+const char* stop_reason_name(StopReason reason) {
+  switch (reason) {
+    case StopReason::evaluations: return "evaluations";
+    case StopReason::iterations: return "iterations";
+    case StopReason::time: return "time";
+    case StopReason::target: return "target";
+    case StopReason::stopped: return "stopped";
+    case StopReason::nothing_to_optimize: return "nothing";
+    case StopReason::finished: return "finished";
+  }
+  return "finished";
+}
+
+StopReason Run::stop_reason() const {
+  if (stop_requested_ || (observer_ != nullptr && observer_->stop_requested())) return StopReason::stopped;
+  if (budget_.target_cost && has_best() && best_.evaluation.cost <= *budget_.target_cost) return StopReason::target;
+  if (budget_.evaluations && evaluations_ >= *budget_.evaluations) return StopReason::evaluations;
+  if (budget_.iterations && iterations_ >= *budget_.iterations) return StopReason::iterations;
+  if (budget_.time_s && elapsed() >= *budget_.time_s) return StopReason::time;
+  return StopReason::finished;
+}
+
 bool Run::done() const {
   // The observer's own stop (a signal) is read here, not only at the end of
   // an iteration: an iteration of a huge swarm may last seconds.

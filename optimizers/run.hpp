@@ -70,6 +70,16 @@ struct StageUse {
   double wall_s = 0.0;
 };
 
+// Why a run ended (the role of Ceres' TerminationType): the budget kind that
+// was spent, the target reached, a stop asked by the observer or a signal,
+// nothing to optimise (no variable), or the optimizer ending on its own
+// (converged, or nothing more to try) with budget left.
+enum class StopReason { evaluations, iterations, time, target, stopped, nothing_to_optimize, finished };
+
+// "evaluations", "iterations", "time", "target", "stopped", "nothing",
+// "finished": the names of the solution file's `stop.reason`.
+const char* stop_reason_name(StopReason reason);
+
 class Run {
  public:
   // The clock starts at `start` (default: now), so time spent before the run
@@ -96,6 +106,10 @@ class Run {
   void end_iteration();
   // True once any budget is spent, the target reached or the observer said stop.
   bool done() const;
+  // Why the run ended, asked once the optimizer has returned: the first of
+  // stop, target, evaluations, iterations and time that holds (a chain's
+  // stage limits aside), else `finished`.
+  StopReason stop_reason() const;
 
   const Incumbent& best() const { return best_; }
   bool has_best() const { return best_.evaluation.cost < std::numeric_limits<double>::infinity(); }
@@ -106,16 +120,19 @@ class Run {
   // Wall time at which the incumbent first became feasible, if it has.
   std::optional<double> first_feasible_s() const { return first_feasible_s_; }
   long long evaluations_left() const;
-  // While set, done() also holds once the stage's share is spent.
-  void set_stage_limit(const StageLimit& limit) { stage_ = limit; }
-  void clear_stage_limit() { stage_ = StageLimit{}; }
   // A chain's record of each stage it ran, in order (empty for one optimizer).
-  void record_stage(StageUse use) { stages_.push_back(std::move(use)); }
   const std::vector<StageUse>& stages() const { return stages_; }
   // Name recorded with improvements found by the optimizer (not seeds).
   void set_optimizer_name(std::string name) { optimizer_name_ = std::move(name); }
 
  private:
+  // Only a chain cuts the run into stages: while a stage limit is set,
+  // done() also holds once the stage's share is spent.
+  friend class ChainOptimizer;
+  void set_stage_limit(const StageLimit& limit) { stage_ = limit; }
+  void clear_stage_limit() { stage_ = StageLimit{}; }
+  void record_stage(StageUse use) { stages_.push_back(std::move(use)); }
+
   void consider(const Evaluation& e, std::span<const double> x);
   void improve(const Evaluation& e, Solution solution, std::optional<std::vector<double>> x, std::string origin,
                std::optional<double> at_s = std::nullopt);

@@ -3,7 +3,7 @@
 
 usage: pso_sweep.py BUILD_DIR OUT [--set sweep|targets] [--seeds 5] [--jobs 2]
 
-Writes a study file (SPEC §5) and runs it with `deconflict study run`: each
+Writes a study file (docs/FORMATS.md) and runs it with `deconflict study run`: each
 configuration on the same generated scenarios, one run of 10,000 evaluations
 per scenario and seed, read at the checkpoints 1,000, 3,000 and 10,000
 (PSO's search does not depend on its budget, so a checkpoint is the run with

@@ -11,7 +11,7 @@ ranks, Holm-corrected Wilcoxon tests with effect sizes, a critical-difference
 diagram, and per-family and per-UAV-count breakdowns. Then the tables below,
 normalised within the study.
 
-Reads DIR/runs.csv and DIR/traces.csv (SPEC §5), and when present
+Reads DIR/runs.csv and DIR/traces.csv (docs/FORMATS.md), and when present
 DIR/study.json (for its name and checkpoints) and DIR/solutions/ (for the
 speed changes of Fig. 6), and writes DIR/report.md with its PNG figures, and
 DIR/ioh-precision/: the runs for IOHanalyzer in relative precision (raw_y =
@@ -52,7 +52,7 @@ against evaluations, and against iteration when traces.csv has an
 of two-parameter sweeps (configurations named like pso[phi_g=0.5,phi_p=0.1]),
 and, from DIR/solutions/, the speed changes per UAV as box plots (Fig. 6).
 
-Fig. 6 reads DIR/solutions/**/*.json: SPEC §3 solution files with, besides
+Fig. 6 reads DIR/solutions/**/*.json: docs/FORMATS.md solution files with, besides
 the standard fields, "problem" and "config" as in runs.csv (the solution
 file's "optimizer" is used too). The nominal speeds come from the scenario:
 DIR/scenarios/PROBLEM.json, or PROBLEM (or the file's "scenario") read as a
@@ -555,14 +555,14 @@ def sweeps_of(labels):
 # ------------------------------------------------------------ solutions --
 
 def speed_changes(folder, runs):
-    """From DIR/solutions/**/*.json (SPEC §3 files), per (configuration,
+    """From DIR/solutions/**/*.json (docs/FORMATS.md files), per (configuration,
     UAV count): per UAV index, the segment speeds and, where the scenario is
     found, sqrt(sum_j (u_j - u_{j-1})^2) with u_0 the nominal speed.
     Returns (data, note)."""
     files = sorted(glob.glob(os.path.join(folder, "solutions", "**", "*.json"), recursive=True))
     if not files:
         return {}, ("no `solutions/` folder in the study output: Fig. 6 skipped (expected: "
-                    "`solutions/*.json`, SPEC §3 solution files, with `problem` and `config` fields)")
+                    "`solutions/*.json`, docs/FORMATS.md solution files, with `problem` and `config` fields)")
     by_problem_label = {}
     for r in runs:
         by_problem_label.setdefault(r.problem, r)
@@ -575,7 +575,7 @@ def speed_changes(folder, runs):
             uavs = sol["uavs"]
             trajectories = [[tuple(float(v) for v in p) for p in u["trajectory"]] for u in uavs]
         except (KeyError, TypeError, ValueError):
-            raise InputError(f"{path}: not a solution file (SPEC §3)")
+            raise InputError(f"{path}: not a solution file (docs/FORMATS.md)")
         problem = str(sol.get("problem", sol.get("scenario", "")))
         optimizer = str(sol.get("optimizer", ""))
         config = str(sol.get("config", ""))

@@ -1,6 +1,6 @@
 #include "seeders/catalog.hpp"
 
-#include "seeders/auto_seeder.hpp"
+#include "seeders/auto_seeds.hpp"
 #include "seeders/identity.hpp"
 #include "seeders/one_at_a_time.hpp"
 #include "seeders/priority_planner.hpp"
@@ -179,6 +179,19 @@ std::vector<ComponentInfo> seeder_catalog() {
 
 namespace {
 
+// Said from auto_order(), the order run_seeders() follows.
+std::string auto_doc() {
+  std::string doc = "the default: the seeders in turn, every plan found is a seed: ";
+  doc += joined_names(auto_order(1));
+  doc += " (priority only while no seed is on time); from ";
+  doc += std::to_string(kPriorityFirstUavs);
+  doc += " UAVs on ";
+  doc += joined_names(auto_order(kPriorityFirstUavs));
+  doc += " (two-velocity only while no seed is on time, one-at-a-time while there is none); a conflict-free "
+         "nominal plan ends it; takes their parameters";
+  return doc;
+}
+
 std::vector<ComponentInfo> built_in_catalog() {
   std::vector<ParamSpec> all;
   for (const auto& group :
@@ -206,10 +219,7 @@ std::vector<ComponentInfo> built_in_catalog() {
        "prioritized space-time planner: UAVs one by one against those placed as moving obstacles, each taking its "
        "cheapest clear candidate (speed profiles, cruise levels, lateral offsets; late ones last); for dense traffic",
        priority_params()},
-      {"auto",
-       "the cheapest of identity, two-velocity, vertical, roundabout, one-at-a-time and priority (default); takes "
-       "their parameters",
-       all},
+      {"auto", auto_doc(), all},
   };
 }
 
@@ -231,14 +241,8 @@ std::unique_ptr<Seeder> make_seeder(const std::string& name, const ParamValues& 
   if (name == "roundabout") return std::make_unique<RoundaboutSeeder>(roundabout_options(v));
   if (name == "priority") return std::make_unique<PriorityPlannerSeeder>(priority_options(v, deadline));
   // "auto": component_of() refused every other name.
-  std::vector<std::unique_ptr<Seeder>> candidates;
-  candidates.push_back(std::make_unique<IdentitySeeder>());
-  candidates.push_back(std::make_unique<TwoVelocitySeeder>(two_velocity_options(v)));
-  candidates.push_back(std::make_unique<VerticalSeeder>(vertical_options(v)));
-  candidates.push_back(std::make_unique<RoundaboutSeeder>(roundabout_options(v)));
-  candidates.push_back(std::make_unique<OneAtATimeSeeder>(one_at_a_time_options(v)));
-  candidates.push_back(std::make_unique<PriorityPlannerSeeder>(priority_options(v, deadline)));
-  return std::make_unique<AutoSeeder>(std::move(candidates));
+  throw InputError("seeder 'auto' is every seeder in turn, keeping every plan: run_seeders() runs it "
+                   "(seeders/auto_seeds.hpp)");
 }
 
 }  // namespace deconflict

@@ -16,8 +16,6 @@ namespace {
 constexpr const char* kName = "priority";
 using Clock = std::chrono::steady_clock;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// Relative slack on the speed bounds: rounding, not more.
-constexpr double kBoundSlack = 1e-12;
 // Shorter than this (m) is no stretch at all.
 constexpr double kTiny = 1e-9;
 // Candidates tested between two looks at the clock.
@@ -148,14 +146,7 @@ std::optional<Trajectory4D> timed(const UavSpec& uav, const Path& path, const st
   b.hover_until(end);
   if (b.size() == 1) b.hover_until(uav.eta);  // a route of one place
   Trajectory4D traj = b.build();
-  const std::vector<Point4D>& p = traj.points();
-  for (std::size_t j = 0; j + 1 < p.size(); ++j) {
-    const double distance = (p[j + 1].p - p[j].p).norm();
-    if (distance == 0.0) continue;  // a hover
-    const double speed = distance / (p[j + 1].t - p[j].t);
-    if (!(speed >= uav.speed_min * (1.0 - kBoundSlack) && speed <= uav.speed_max * (1.0 + kBoundSlack)))
-      return std::nullopt;
-  }
+  if (!within_speed_bounds(uav, traj)) return std::nullopt;
   return traj;
 }
 
@@ -655,14 +646,7 @@ class Planner {
     for (const int v : victims) {
       const auto uv = static_cast<std::size_t>(v);
       before += own_cost(sc_, v, plan.trajectories[uv]);
-      std::vector<int> around;
-      PairwiseChecker vc = checker_against_all(trial, v, around);
-      double all_arrived = -kInfinity;
-      for (const int j : around) all_arrived = std::max(all_arrived, trial.trajectories[static_cast<std::size_t>(j)].end_time());
-      Pass pass;
-      const std::optional<std::pair<double, double>> vconflict =
-          conflict_arc(sc_, detector_, trial, around, v, nominal_.trajectories[uv]);
-      std::optional<Trajectory4D> t = place(v, vc, vconflict, all_arrived, pass);
+      std::optional<Trajectory4D> t = place_among_all(trial, v);
       if (!t) return;
       after += own_cost(sc_, v, *t);
       trial.trajectories[uv] = std::move(*t);
@@ -670,22 +654,23 @@ class Planner {
     if (after < before) plan = std::move(trial);
   }
 
-  // UAV i planned again against every other UAV's trajectory in plan.
-  void replan_alone(Solution& plan, int i) const {
-    const auto ui = static_cast<std::size_t>(i);
-    PairwiseChecker checker(sc_, detector_, i);
+  // UAV i placed anew against every other UAV's trajectory in plan.
+  std::optional<Trajectory4D> place_among_all(const Solution& plan, int i) const {
     std::vector<int> others;
-    for (int j = 0; j < sc_.size(); ++j)
-      if (j != i) {
-        others.push_back(j);
-        checker.add_other(j, plan.trajectories[static_cast<std::size_t>(j)]);
-      }
+    PairwiseChecker checker = checker_against_all(plan, i, others);
     double all_arrived = -kInfinity;
     for (const int j : others) all_arrived = std::max(all_arrived, plan.trajectories[static_cast<std::size_t>(j)].end_time());
     Pass pass;
     const std::optional<std::pair<double, double>> conflict =
-        conflict_arc(sc_, detector_, plan, others, i, nominal_.trajectories[ui]);
-    std::optional<Trajectory4D> t = place(i, checker, conflict, all_arrived, pass);
+        conflict_arc(sc_, detector_, plan, others, i, nominal_.trajectories[static_cast<std::size_t>(i)]);
+    return place(i, checker, conflict, all_arrived, pass);
+  }
+
+  // UAV i planned again against every other UAV's trajectory in plan, kept
+  // when it costs less.
+  void replan_alone(Solution& plan, int i) const {
+    const auto ui = static_cast<std::size_t>(i);
+    std::optional<Trajectory4D> t = place_among_all(plan, i);
     if (t && own_cost(sc_, i, *t) < own_cost(sc_, i, plan.trajectories[ui])) plan.trajectories[ui] = std::move(*t);
   }
 

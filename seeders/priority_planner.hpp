@@ -4,7 +4,7 @@
 // it, and every UAV not in conflict, as moving obstacles flying their fixed
 // trajectories (hovering at their starts and goals as the scenario's
 // presence rule says, which the detector takes care of), and takes the
-// cheapest candidate (cost of SPEC §1: length, speed changes, lateness) that
+// cheapest candidate (cost of docs/FORMATS.md: length, speed changes, lateness) that
 // the detector finds clear of them all.
 //
 // Candidates are built from paths and timings. Paths keep every route

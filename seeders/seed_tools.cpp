@@ -155,4 +155,16 @@ SeedResult seed_failure(const std::string& seeder, const std::string& reason) {
   return SeedResult{std::nullopt, seeder + ": " + reason};
 }
 
+bool within_speed_bounds(const UavSpec& uav, const Trajectory4D& traj) {
+  constexpr double kBoundSlack = 1e-12;
+  const std::vector<Point4D>& p = traj.points();
+  for (std::size_t j = 0; j + 1 < p.size(); ++j) {
+    const double distance = (p[j + 1].p - p[j].p).norm();
+    if (distance == 0.0) continue;  // a hover
+    const double speed = distance / (p[j + 1].t - p[j].t);
+    if (!(speed >= uav.speed_min * (1.0 - kBoundSlack) && speed <= uav.speed_max * (1.0 + kBoundSlack))) return false;
+  }
+  return true;
+}
+
 }  // namespace deconflict

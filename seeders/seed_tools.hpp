@@ -58,6 +58,10 @@ class TrajectoryBuilder {
   std::vector<Point4D> points_;
 };
 
+// Whether every moving segment of traj flies within uav's speed bounds
+// (up to a relative 1e-12: the rounding of times computed from speeds).
+bool within_speed_bounds(const UavSpec& uav, const Trajectory4D& traj);
+
 // The route of uav flown at constant speed from time t0, waypoint by waypoint.
 Trajectory4D fly_route(const UavSpec& uav, double t0, double speed);
 

@@ -13,8 +13,6 @@ namespace deconflict {
 namespace {
 
 constexpr const char* kName = "vertical";
-// Relative slack on the speed bounds: rounding, not more.
-constexpr double kBoundSlack = 1e-12;
 // The waypoint stays this fraction of its leg's duration away from the leg's
 // ends, so both sectors have time to fly.
 constexpr double kEdgeFraction = 0.05;
@@ -119,14 +117,7 @@ std::optional<Trajectory4D> lifted(const Scenario& scenario, int i, const std::v
   }
   if (b.build().size() == 1) b.hover_until(uav.eta);  // a route of one place
   Trajectory4D traj = b.build();
-  const std::vector<Point4D>& p = traj.points();
-  for (std::size_t j = 0; j + 1 < p.size(); ++j) {
-    const double distance = (p[j + 1].p - p[j].p).norm();
-    if (distance == 0.0) continue;  // a hover
-    const double speed = distance / (p[j + 1].t - p[j].t);
-    if (speed < uav.speed_min * (1.0 - kBoundSlack) || speed > uav.speed_max * (1.0 + kBoundSlack))
-      return std::nullopt;
-  }
+  if (!within_speed_bounds(uav, traj)) return std::nullopt;
   return traj;
 }
 

@@ -4,9 +4,10 @@
 #include "core/error.hpp"
 #include "detectors/catalog.hpp"
 #include "detectors/exact.hpp"
-#include "detectors/obstacles.hpp"
 #include "optimizers/registry.hpp"
-#include "problems/catalog.hpp"
+#include "solver/near_index.hpp"
+#include "solver/result.hpp"
+#include "solver/sub_problem.hpp"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -20,7 +21,6 @@
 #include <numeric>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <utility>
 
 namespace deconflict {
@@ -36,9 +36,6 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Anything beyond is caught when the plan is checked against the whole.
 constexpr double kObstacleMargin = 3.0;
 constexpr int kObstacleSlop = 1;
-// How far (m, horizontally) a part's plans may stray from its UAVs' routes
-// and current trajectories: the sub-problem's workspace (all heights).
-constexpr double kRegionMargin = 5.0;
 // Seeding rounds before parts that keep failing to fit are given up on.
 constexpr int kMaxSeedRounds = 64;
 // Union checks that found a conflict the parts did not see (a safety net:
@@ -59,12 +56,6 @@ double seconds(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
 }
 
-const std::map<std::string, double>& params_for(const SolveOptions& o, const std::string& component) {
-  static const std::map<std::string, double> kNone;
-  const auto it = o.params.find(component);
-  return it == o.params.end() ? kNone : it->second;
-}
-
 std::vector<int> sorted_unique(std::vector<int> v) {
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
@@ -80,275 +71,6 @@ int find_root(std::vector<int>& parent, int i) {
     i = up;
   }
   return i;
-}
-
-// Where every UAV of the whole plan is, coarsely and cheaply updated: the
-// horizontal box its reference point covers during each time slice, hashed
-// by (slice, x cell, y cell). Two UAVs whose envelopes overlap at some
-// instant have pieces in a common cell of that instant's slice (times outside
-// the layout's horizon fall in its first or last slice), so a query with no
-// margin and no slop misses no conflict; margin and slop widen it.
-class NearIndex {
- public:
-  NearIndex(const Scenario& scenario, const Solution& plan) : scenario_(&scenario) {
-    const Workspace& ws = scenario.workspace;
-    const auto n = static_cast<std::size_t>(scenario.size());
-    double footprint = 0.0;
-    double speed = 0.0;
-    int moving = 0;
-    for (const UavSpec& uav : scenario.uavs) {
-      const Vec3& half = uav.envelope.bounds().half_size;
-      footprint = std::max(footprint, 2.0 * std::max(half.x(), half.y()));
-      if (uav.nominal_speed() > 0.0) {
-        speed += uav.nominal_speed();
-        ++moving;
-      }
-    }
-    // A cell is about the area each UAV has, and never narrower than the
-    // reach of an obstacle query, so a query looks at a few cells only.
-    const double area = (ws.max.x() - ws.min.x()) * (ws.max.y() - ws.min.y());
-    cell_ = std::max({std::sqrt(area / static_cast<double>(std::max<std::size_t>(n, 1))),
-                      2.0 * (footprint + kObstacleMargin), 1e-3});
-    x0_ = ws.min.x();
-    y0_ = ws.min.y();
-    nx_ = cells_along(ws.max.x() - x0_, cell_);
-    ny_ = cells_along(ws.max.y() - y0_, cell_);
-    const Horizon h = horizon_of(plan);
-    if (h.end > h.begin) {
-      // A slice lasts about the time to cross a cell at the mean speed.
-      const double mean_speed = moving > 0 ? speed / moving : 1.0;
-      h0_ = h.begin;
-      slices_ = cells_along(h.end - h.begin, cell_ / std::max(mean_speed, 1e-3));
-      slice_ = (h.end - h.begin) / slices_;
-    }
-    keys_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) insert(static_cast<int>(i), plan.trajectories[i]);
-  }
-
-  void replace(int uav, const Trajectory4D& trajectory) {
-    for (const std::uint64_t key : keys_[static_cast<std::size_t>(uav)]) {
-      std::vector<int>& cell = cells_[key];
-      cell.erase(std::remove(cell.begin(), cell.end(), uav), cell.end());
-    }
-    insert(uav, trajectory);
-  }
-
-  // Appends every UAV with a piece in a cell that some piece of `trajectory`
-  // (flown with `envelope`, grown by `margin` horizontally) covers, in the
-  // same slice or up to `slop` slices either side.
-  void near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
-            std::vector<int>& out) const {
-    for_each_cell(trajectory, envelope, margin, [&](int k, int ix, int iy) {
-      for (int s = std::max(0, k - slop); s <= std::min(slices_ - 1, k + slop); ++s) {
-        const auto it = cells_.find(key(s, ix, iy));
-        if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
-      }
-    });
-  }
-
- private:
-  static int cells_along(double extent, double cell) {
-    const double n = std::ceil(extent / cell);
-    if (!(n >= 1.0)) return 1;
-    return static_cast<int>(std::min(n, 4096.0));
-  }
-  static int clamp_index(double f, int n) {
-    if (!(f > 0.0)) return 0;
-    if (f >= n - 1) return n - 1;
-    return static_cast<int>(f);
-  }
-  int slice_of(double t) const { return clamp_index((t - h0_) / slice_, slices_); }
-  // Slice k covers [begin, end]; the first and last reach out to infinity.
-  double slice_begin(int k) const { return k == 0 ? -kInfinity : h0_ + k * slice_; }
-  double slice_end(int k) const { return k + 1 >= slices_ ? kInfinity : h0_ + (k + 1) * slice_; }
-  std::uint64_t key(int k, int ix, int iy) const {
-    return (static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(ny_) + static_cast<std::uint64_t>(iy)) *
-               static_cast<std::uint64_t>(nx_) +
-           static_cast<std::uint64_t>(ix);
-  }
-
-  static Vec3 between(const Point4D& a, const Point4D& b, double t) {
-    if (!(b.t > a.t)) return a.p;
-    const double u = std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0);
-    return a.p + u * (b.p - a.p);
-  }
-
-  // Calls f(slice, lo, hi) with the box of the reference point's positions
-  // during (part of) each slice, the hovers of Presence::always included.
-  template <class F>
-  void for_each_piece(const Trajectory4D& traj, F&& f) const {
-    const std::vector<Point4D>& pts = traj.points();
-    if (pts.empty()) return;
-    if (scenario_->presence == Presence::always) {
-      for (int k = 0; k <= slice_of(pts.front().t); ++k) f(k, pts.front().p, pts.front().p);
-      for (int k = slice_of(pts.back().t); k < slices_; ++k) f(k, pts.back().p, pts.back().p);
-    }
-    if (pts.size() == 1) f(slice_of(pts.front().t), pts.front().p, pts.front().p);
-    for (std::size_t j = 0; j + 1 < pts.size(); ++j) {
-      const Point4D& a = pts[j];
-      const Point4D& b = pts[j + 1];
-      for (int k = slice_of(a.t); k <= slice_of(b.t); ++k) {
-        const Vec3 p = between(a, b, std::max(a.t, slice_begin(k)));
-        const Vec3 q = between(a, b, std::min(b.t, slice_end(k)));
-        f(k, p.cwiseMin(q), p.cwiseMax(q));
-      }
-    }
-  }
-
-  template <class F>
-  void for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f) const {
-    const Box& box = envelope.bounds();
-    const double slack = 1e-6 + margin;
-    for_each_piece(traj, [&](int k, const Vec3& lo, const Vec3& hi) {
-      const int ix0 = clamp_index((lo.x() + box.lo().x() - slack - x0_) / cell_, nx_);
-      const int ix1 = clamp_index((hi.x() + box.hi().x() + slack - x0_) / cell_, nx_);
-      const int iy0 = clamp_index((lo.y() + box.lo().y() - slack - y0_) / cell_, ny_);
-      const int iy1 = clamp_index((hi.y() + box.hi().y() + slack - y0_) / cell_, ny_);
-      for (int iy = iy0; iy <= iy1; ++iy)
-        for (int ix = ix0; ix <= ix1; ++ix) f(k, ix, iy);
-    });
-  }
-
-  void insert(int uav, const Trajectory4D& trajectory) {
-    std::vector<std::uint64_t>& keys = keys_[static_cast<std::size_t>(uav)];
-    keys.clear();
-    for_each_cell(trajectory, scenario_->uavs[static_cast<std::size_t>(uav)].envelope, 0.0,
-                  [&](int k, int ix, int iy) { keys.push_back(key(k, ix, iy)); });
-    std::sort(keys.begin(), keys.end());
-    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-    for (const std::uint64_t k : keys) cells_[k].push_back(uav);
-  }
-
-  const Scenario* scenario_;
-  double cell_ = 1.0;
-  double x0_ = 0.0;
-  double y0_ = 0.0;
-  int nx_ = 1;
-  int ny_ = 1;
-  double h0_ = 0.0;
-  double slice_ = 1.0;
-  int slices_ = 1;
-  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
-  std::vector<std::vector<std::uint64_t>> keys_;  // per UAV, the cells it is in
-};
-
-// One part as a problem of its own: its UAVs first (the variables), then
-// its obstacles, each parked at one point of the sub-problem's workspace in
-// the sub-scenario (so they add nothing to its cost and break none of its
-// bounds) while the detector flies them on their real trajectories.
-struct SubProblem {
-  std::shared_ptr<const Scenario> scenario;
-  std::shared_ptr<const ObstacleDetector> detector;
-  std::size_t members = 0;
-  std::vector<int> obstacles;  // scenario indices in the whole
-  Solution parked;             // the sub-scenario's nominal plan
-
-  Solution with(const std::vector<Trajectory4D>& own) const {
-    Solution s = parked;
-    std::copy(own.begin(), own.end(), s.trajectories.begin());
-    return s;
-  }
-  std::vector<Trajectory4D> own(const Solution& s) const {
-    return {s.trajectories.begin(), s.trajectories.begin() + static_cast<std::ptrdiff_t>(members)};
-  }
-};
-
-// The workspace of a part: its UAVs' routes and current trajectories,
-// grown by kRegionMargin horizontally, at every height, within the whole's.
-Workspace region_of(const Scenario& sc, const Solution& plan, const std::vector<int>& members) {
-  Vec3 lo = Vec3::Constant(kInfinity);
-  Vec3 hi = Vec3::Constant(-kInfinity);
-  for (const int i : members) {
-    for (const Vec3& p : sc.uavs[static_cast<std::size_t>(i)].waypoints) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    for (const Point4D& q : plan.trajectories[static_cast<std::size_t>(i)].points()) {
-      lo = lo.cwiseMin(q.p);
-      hi = hi.cwiseMax(q.p);
-    }
-  }
-  const Vec3 grow(kRegionMargin, kRegionMargin, 0.0);
-  Workspace w{(lo - grow).cwiseMax(sc.workspace.min), (hi + grow).cwiseMin(sc.workspace.max)};
-  w.min.z() = sc.workspace.min.z();
-  w.max.z() = sc.workspace.max.z();
-  return w;
-}
-
-SubProblem make_sub_problem(const Scenario& sc, const Solution& plan, const std::vector<int>& members,
-                            const std::vector<int>& obstacles, const std::shared_ptr<const Detector>& base) {
-  Scenario sub;
-  sub.name = sc.name;
-  sub.presence = sc.presence;
-  sub.cost = sc.cost;
-  sub.workspace = region_of(sc, plan, members);
-  sub.uavs.reserve(members.size() + obstacles.size());
-  for (const int i : members) sub.uavs.push_back(sc.uavs[static_cast<std::size_t>(i)]);
-  std::vector<FixedTrajectory> fixed;
-  for (const int j : obstacles) {
-    const Trajectory4D& traj = plan.trajectories[static_cast<std::size_t>(j)];
-    UavSpec parked = sc.uavs[static_cast<std::size_t>(j)];
-    const Vec3 at = traj.start().cwiseMax(sub.workspace.min).cwiseMin(sub.workspace.max);
-    parked.waypoints = {at, at};
-    parked.start_time = traj.start_time();
-    parked.eta = traj.end_time() > traj.start_time() ? traj.end_time() : traj.start_time() + 1.0;
-    sub.uavs.push_back(std::move(parked));
-    fixed.push_back(FixedTrajectory{sc.uavs[static_cast<std::size_t>(j)].id, traj});
-  }
-  SubProblem p;
-  p.members = members.size();
-  p.obstacles = obstacles;
-  p.parked = nominal_plan(sub);
-  p.scenario = std::make_shared<const Scenario>(std::move(sub));
-  p.detector = std::make_shared<const ObstacleDetector>(base, std::move(fixed));
-  return p;
-}
-
-// Sectors a leg is cut into when the encoding reshapes it: M waypoints give
-// M + 1 (waypoint-speed), or the encoding's `sectors` (speed-only).
-int sectors_per_leg(const SolveOptions& o) {
-  const ParamValues params = params_of(encoding_catalog(), "encoding", o.encoding, params_for(o, o.encoding));
-  return static_cast<int>(o.encoding == "speed-only" ? params.get_int("sectors") : params.get_int("waypoints") + 1);
-}
-
-// A two-waypoint route flown at nominal speed, cut into equal sectors: the
-// nominal trajectory as the encoding holds it.
-Trajectory4D cut_nominal(const UavSpec& uav, int sectors) {
-  Trajectory4D traj;
-  for (int j = 0; j <= sectors; ++j) {
-    const double u = static_cast<double>(j) / sectors;
-    traj.push_back(uav.start_time + u * uav.duration(), uav.waypoints[0] + u * (uav.waypoints[1] - uav.waypoints[0]));
-  }
-  traj.points().back() = Point4D{uav.eta, uav.waypoints[1]};
-  return traj;
-}
-
-// A seed the encoding cannot hold (one of its UAVs waits, say, and is
-// late) is still a good place to start from: the UAVs it can hold as they
-// are, the others on their nominal routes. No vector when some route has
-// more than two waypoints.
-std::optional<std::vector<double>> nearest_vector(const SubProblem& sub, const Encoding& encoding, const Solution& seed,
-                                                 int sectors) {
-  for (std::size_t k = 0; k < sub.members; ++k)
-    if (sub.scenario->uavs[k].waypoints.size() != 2) return std::nullopt;
-  Solution plain = seed;
-  for (std::size_t k = 0; k < sub.members; ++k) plain.trajectories[k] = cut_nominal(sub.scenario->uavs[k], sectors);
-  Solution mixed = plain;
-  for (std::size_t k = 0; k < sub.members; ++k) {
-    Solution probe = plain;
-    probe.trajectories[k] = seed.trajectories[k];
-    if (encoding.encode(probe)) mixed.trajectories[k] = seed.trajectories[k];
-  }
-  return encoding.encode(mixed);
-}
-
-Problem make_part_problem(const SubProblem& sub, const SolveOptions& o) {
-  ProblemSpec spec;
-  spec.encoding = o.encoding;
-  spec.params = params_for(o, o.encoding);
-  for (std::size_t k = 0; k < sub.scenario->uavs.size(); ++k)
-    (k < sub.members ? spec.extra : spec.fixed).push_back(static_cast<int>(k));
-  return make_problem(sub.scenario, sub.detector, spec);
 }
 
 // Ends a part's run at the solve's deadline or when the user asked to stop
@@ -384,6 +106,7 @@ struct PartRun {
   std::string note;
   double end_s = 0.0;
   bool skipped = false;  // not run: the time budget was spent before its turn
+  std::optional<StopReason> stop;  // why its optimizer's run ended
 };
 
 class Decomposition {
@@ -394,9 +117,9 @@ class Decomposition {
         shared_(shared),
         t0_(Clock::now()),
         base_(make_detector(o_.detector,
-                            params_of(detector_catalog(), "detector", o_.detector, params_for(o_, o_.detector)))),
+                            params_of(detector_catalog(), "detector", o_.detector, params_for(o_.params, o_.detector)))),
         plan_(nominal_plan(sc_)),
-        index_(sc_, plan_) {
+        index_(sc_, plan_, kObstacleMargin) {
     if (o_.budget.time_s) deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
                                                 std::chrono::duration<double>(*o_.budget.time_s));
     owner_.assign(static_cast<std::size_t>(sc_.size()), -1);
@@ -624,6 +347,7 @@ class Decomposition {
 
     out.evaluations = run.evaluations();
     out.iterations = run.iterations();
+    out.stop = run.stop_reason();
     if (run.has_best() && run.best().evaluation.feasible) {
       out.plan = sub.own(run.best().solution);
       out.cost = run.best().evaluation.cost;
@@ -882,6 +606,25 @@ class Decomposition {
     return repaired;
   }
 
+  // What one optimisation pass may spend: its share of the evaluations and
+  // of the time left, divided among its parts by their UAVs.
+  struct PassShare {
+    std::optional<double> evaluations;
+    Clock::time_point start;
+    std::optional<Clock::time_point> end;
+    double weight = 0.0;  // the UAVs of the pass's parts
+  };
+
+  // What a pass leaves for the next one.
+  struct PassOutcome {
+    std::vector<int> again;
+    std::vector<int> stuck;  // late UAVs alone that found nothing better
+    bool changed = false;    // a plan was accepted
+    bool regrouped = false;  // a part was split or grouped
+    bool target_reached = false;
+    std::vector<StopReason> stops;  // why each part's run ended
+  };
+
   // Phase 2: the optimizer on every part, under shares of what is left.
   void optimize_all() {
     if (o_.optimizer == "none") return;
@@ -891,107 +634,139 @@ class Decomposition {
     todo = by_first_uav(std::move(todo));
     for (int pass = 0; pass < kMaxOptimizePasses && !todo.empty() && !stopped(); ++pass) {
       const bool last = pass + 1 == kMaxOptimizePasses;
-      std::optional<double> evaluations_left;
-      if (o_.budget.evaluations) {
-        const long long left = *o_.budget.evaluations - evaluations_;
-        if (left <= 0) return;
-        evaluations_left = static_cast<double>(left) * (last ? 1.0 : kPassShare);
-      }
-      const Clock::time_point pass_start = Clock::now();
-      std::optional<Clock::time_point> pass_end;
-      if (deadline_)
-        pass_end = pass_start + std::chrono::duration_cast<Clock::duration>((*deadline_ - pass_start) *
-                                                                            (last ? 1.0 : kPassShare));
-      double weight = 0.0;
-      for (const int p : todo) weight += static_cast<double>(parts_[static_cast<std::size_t>(p)].members.size());
-      double done_weight = 0.0;
-      std::vector<int> again;
-      std::vector<int> stuck;  // late UAVs alone that found nothing better
-      bool changed = false;    // a plan was accepted
-      bool regrouped = false;  // a part was split or grouped
-      for (std::size_t w = 0; w < todo.size(); w += kPartsPerWave) {
-        if (stopped()) break;
-        std::vector<int> wave;
-        double wave_weight = 0.0;
-        for (std::size_t k = w; k < std::min(todo.size(), w + kPartsPerWave); ++k) {
-          const Part& part = parts_[static_cast<std::size_t>(todo[k])];
-          if (!part.alive || !part.accepted) continue;
-          wave.push_back(todo[k]);
-          wave_weight += static_cast<double>(part.members.size());
-        }
-        done_weight += wave_weight;
-        if (wave.empty()) continue;
-        std::optional<Clock::time_point> wave_end;
-        if (pass_end)
-          wave_end = pass_start + std::chrono::duration_cast<Clock::duration>((*pass_end - pass_start) *
-                                                                              (done_weight / weight));
-        const double threads =
-            std::min<double>(static_cast<double>(wave.size()), tbb::this_task_arena::max_concurrency());
-        const std::vector<PartRun> runs =
-            run_wave(wave, [&](std::size_t, const Part& part, const std::vector<int>& obstacles) {
-              const double share = static_cast<double>(part.members.size()) / weight;
-              Budget b;
-              b.iterations = o_.budget.iterations;
-              // A part whose share is under one evaluation does not run:
-              // its Run would take a first one all the same.
-              if (evaluations_left) {
-                b.evaluations = static_cast<long long>(*evaluations_left * share);
-                if (*b.evaluations < 1) {
-                  PartRun none;
-                  none.members = part.members;
-                  none.skipped = true;
-                  return none;
-                }
-              }
-              if (wave_end)
-                b.time_s = std::max(0.0, seconds(Clock::now(), *wave_end)) * threads *
-                           static_cast<double>(part.members.size()) / wave_weight;
-              // A target cost is the whole plan's: a part's run needs a budget of its own.
-              if (b.unlimited()) b.iterations = kUnlimitedPartIterations;
-              return optimize_part(part, obstacles, b, pass);
-            });
-        for (std::size_t k = 0; k < wave.size(); ++k) {
-          const int before = static_cast<int>(trace_.size());
-          const int p = apply_optimized(wave[k], runs[k]);
-          changed = changed || static_cast<int>(trace_.size()) > before;
-          if (p >= 0) {
-            again.push_back(p);
-          } else if (!last && has_late(wave[k])) {
-            // Still late after its run: each late UAV on its own next; a
-            // late UAV alone, or a group, with the UAVs in its way.
-            const bool grouped = parts_[static_cast<std::size_t>(wave[k])].grouped;
-            const std::vector<int> singles = grouped ? std::vector<int>{} : split_late(wave[k]);
-            again.insert(again.end(), singles.begin(), singles.end());
-            regrouped = regrouped || !singles.empty();
-            if (singles.empty()) stuck.push_back(wave[k]);
-          }
-        }
-        tell_observer();
-        if (o_.budget.target_cost && !trace_.empty() && trace_.back().feasible &&
-            trace_.back().cost <= *o_.budget.target_cost)
-          return;
-      }
-      for (const int p : stuck) {
-        const int g = group_with_blockers(p);
-        if (g >= 0) {
-          again.push_back(g);
-          regrouped = true;
-          continue;
-        }
-        // Nobody new in its way: its late UAVs alone again, or the UAV alone
-        // again, among what changed around them.
-        const std::vector<int> singles = split_late(p);
-        again.insert(again.end(), singles.begin(), singles.end());
-        regrouped = regrouped || !singles.empty();
-        if (singles.empty()) again.push_back(p);
-      }
+      const std::optional<PassShare> share = pass_share(todo, last);
+      if (!share) return;
+      PassOutcome out = optimize_pass(todo, pass, last, *share);
+      last_pass_stops_ = out.stops;
+      if (out.target_reached) return;
+      regroup_stuck(out);
       // Without a change to the whole plan or to the parts another pass
       // would see the same.
-      if (!changed && !regrouped) return;
+      if (!out.changed && !out.regrouped) return;
       todo.clear();
-      for (const int p : again)
+      for (const int p : out.again)
         if (parts_[static_cast<std::size_t>(p)].alive) todo.push_back(p);
       todo = by_first_uav(std::move(todo));
+    }
+  }
+
+  // Nothing when the evaluation budget is spent. A pass that may be followed
+  // by another takes kPassShare of what is left.
+  std::optional<PassShare> pass_share(const std::vector<int>& todo, bool last) const {
+    PassShare share;
+    if (o_.budget.evaluations) {
+      const long long left = *o_.budget.evaluations - evaluations_;
+      if (left <= 0) return std::nullopt;
+      share.evaluations = static_cast<double>(left) * (last ? 1.0 : kPassShare);
+    }
+    share.start = Clock::now();
+    if (deadline_)
+      share.end = share.start + std::chrono::duration_cast<Clock::duration>((*deadline_ - share.start) *
+                                                                            (last ? 1.0 : kPassShare));
+    for (const int p : todo) share.weight += static_cast<double>(parts_[static_cast<std::size_t>(p)].members.size());
+    return share;
+  }
+
+  // The parts of todo in waves, each part under its share of the pass.
+  PassOutcome optimize_pass(const std::vector<int>& todo, int pass, bool last, const PassShare& share) {
+    PassOutcome out;
+    double done_weight = 0.0;
+    for (std::size_t w = 0; w < todo.size(); w += kPartsPerWave) {
+      if (stopped()) break;
+      std::vector<int> wave;
+      double wave_weight = 0.0;
+      for (std::size_t k = w; k < std::min(todo.size(), w + kPartsPerWave); ++k) {
+        const Part& part = parts_[static_cast<std::size_t>(todo[k])];
+        if (!part.alive || !part.accepted) continue;
+        wave.push_back(todo[k]);
+        wave_weight += static_cast<double>(part.members.size());
+      }
+      done_weight += wave_weight;
+      if (wave.empty()) continue;
+      std::optional<Clock::time_point> wave_end;
+      if (share.end)
+        wave_end = share.start + std::chrono::duration_cast<Clock::duration>((*share.end - share.start) *
+                                                                            (done_weight / share.weight));
+      const double threads =
+          std::min<double>(static_cast<double>(wave.size()), tbb::this_task_arena::max_concurrency());
+      const std::vector<PartRun> runs =
+          run_wave(wave, [&](std::size_t, const Part& part, const std::vector<int>& obstacles) {
+            const std::optional<Budget> b = part_budget(part, share, wave_end, threads, wave_weight);
+            if (!b) {
+              PartRun none;
+              none.members = part.members;
+              none.skipped = true;
+              return none;
+            }
+            return optimize_part(part, obstacles, *b, pass);
+          });
+      for (std::size_t k = 0; k < wave.size(); ++k) after_run(wave[k], runs[k], last, out);
+      tell_observer();
+      if (o_.budget.target_cost && !trace_.empty() && trace_.back().feasible &&
+          trace_.back().cost <= *o_.budget.target_cost) {
+        out.target_reached = true;
+        return out;
+      }
+    }
+    return out;
+  }
+
+  // A part's budget: the same iterations as every part, evaluations by its
+  // UAVs' share of the pass, and the wave's time left on `threads` threads
+  // by its UAVs' share of the wave's. None when its share is under one
+  // evaluation (its Run would take a first one all the same).
+  std::optional<Budget> part_budget(const Part& part, const PassShare& share,
+                                    std::optional<Clock::time_point> wave_end, double threads,
+                                    double wave_weight) const {
+    Budget b;
+    b.iterations = o_.budget.iterations;
+    if (share.evaluations) {
+      const double fraction = static_cast<double>(part.members.size()) / share.weight;
+      b.evaluations = static_cast<long long>(*share.evaluations * fraction);
+      if (*b.evaluations < 1) return std::nullopt;
+    }
+    if (wave_end)
+      b.time_s = std::max(0.0, seconds(Clock::now(), *wave_end)) * threads *
+                 static_cast<double>(part.members.size()) / wave_weight;
+    // A target cost is the whole plan's: a part's run needs a budget of its own.
+    if (b.unlimited()) b.iterations = kUnlimitedPartIterations;
+    return b;
+  }
+
+  // Applies part p's run; a part still late after it has each late UAV on
+  // its own next (a late UAV alone, or a group, with the UAVs in its way).
+  void after_run(int p, const PartRun& run, bool last, PassOutcome& out) {
+    starved_ = starved_ || run.skipped;
+    if (run.stop) out.stops.push_back(*run.stop);
+    const int before = static_cast<int>(trace_.size());
+    const int again = apply_optimized(p, run);
+    out.changed = out.changed || static_cast<int>(trace_.size()) > before;
+    if (again >= 0) {
+      out.again.push_back(again);
+    } else if (!last && has_late(p)) {
+      const bool grouped = parts_[static_cast<std::size_t>(p)].grouped;
+      const std::vector<int> singles = grouped ? std::vector<int>{} : split_late(p);
+      out.again.insert(out.again.end(), singles.begin(), singles.end());
+      out.regrouped = out.regrouped || !singles.empty();
+      if (singles.empty()) out.stuck.push_back(p);
+    }
+  }
+
+  // Late UAVs alone that found nothing better are grouped with what blocks
+  // them, or, with nobody new in their way, tried alone again among what
+  // changed around them.
+  void regroup_stuck(PassOutcome& out) {
+    for (const int p : out.stuck) {
+      const int g = group_with_blockers(p);
+      if (g >= 0) {
+        out.again.push_back(g);
+        out.regrouped = true;
+        continue;
+      }
+      const std::vector<int> singles = split_late(p);
+      out.again.insert(out.again.end(), singles.begin(), singles.end());
+      out.regrouped = out.regrouped || !singles.empty();
+      if (singles.empty()) out.again.push_back(p);
     }
   }
 
@@ -1136,19 +911,7 @@ class Decomposition {
   }
 
   SolveResult finish(const std::vector<Conflict>& nominal_conflicts, int components, double seed_s) {
-    SolveResult result;
-    SolveSummary& summary = result.summary;
-    SolutionRecord& rec = result.record;
-    rec.solution = plan_;
-    rec.conflicts = exact_.report(sc_, plan_);
-    rec.cost = evaluate_cost(sc_, rec.solution, conflict_severity(rec.conflicts));
-    rec.feasible = rec.cost.collision == 0.0;
-    rec.on_time = on_time(sc_, rec.solution);
-    rec.optimizer = o_.optimizer;
-    rec.seeder = o_.seeder;
-    rec.seed = static_cast<long long>(o_.seed);
-    rec.trace = trace_;
-
+    SolveSummary summary;
     int parts = 0;
     int largest = 0;
     int failed = 0;
@@ -1164,7 +927,6 @@ class Decomposition {
     summary.uavs = sc_.size();
     summary.components = parts;
     summary.conflicts_before = conflicting_pairs(nominal_conflicts);
-    summary.conflicts_after = conflicting_pairs(rec.conflicts);
     summary.seeds = parts - failed;
     summary.seed_origin = "parts";
     summary.seed_note = std::to_string(components) + " conflict components, " + std::to_string(parts) +
@@ -1179,23 +941,43 @@ class Decomposition {
     }
     if (!trace_.empty()) summary.seed_cost = trace_.front().cost;
     summary.seed_s = seed_s;
-    summary.evaluations = evaluations_;
-    summary.iterations = iterations_;
-    summary.first_feasible_s = first_feasible_s_;
-    summary.total_s = elapsed();
 
-    rec.extra["encoding"] = o_.encoding;
-    rec.extra["detector"] = o_.detector;
-    rec.extra["decompose"] = true;
-    rec.extra["variables"] = summary.variables;
-    rec.extra["evaluations"] = evaluations_;
-    rec.extra["iterations"] = iterations_;
-    rec.extra["seed_origin"] = summary.seed_origin;
-    rec.extra["seeder_note"] = summary.seed_note;
-    if (first_on_time_s_) rec.extra["first_on_time_s"] = *first_on_time_s_;
-    rec.extra["components"] = components_;
-    rec.extra["wall_s"] = summary.total_s;
+    RunOutcome outcome;
+    outcome.plan = plan_;
+    outcome.trace = trace_;
+    outcome.evaluations = evaluations_;
+    outcome.iterations = iterations_;
+    outcome.first_feasible_s = first_feasible_s_;
+    outcome.stop = stop_reason(parts);
+    outcome.seeder = o_.seeder;
+    SolveResult result = assemble_result(sc_, o_, std::move(summary), std::move(outcome), t0_);
+    nlohmann::json& extra = result.record.extra;
+    extra["decompose"] = true;
+    if (first_on_time_s_) extra["first_on_time_s"] = *first_on_time_s_;
+    extra["components"] = components_;
     return result;
+  }
+
+  // Why the resolution by parts ended: the whole plan's own limits first
+  // (a stop, the target, the evaluations spent or too few left for a part
+  // to run, the time), then what ended the parts' runs in the last pass
+  // (their shares of the evaluations, their iterations, their time), else
+  // the passes ended with nothing left to change.
+  StopReason stop_reason(int parts) const {
+    if (parts == 0) return StopReason::nothing_to_optimize;
+    if (stop_.load() || (o_.observer != nullptr && o_.observer->stop_requested())) return StopReason::stopped;
+    const Budget& b = o_.budget;
+    if (b.target_cost && !trace_.empty() && trace_.back().feasible && trace_.back().cost <= *b.target_cost)
+      return StopReason::target;
+    if (b.evaluations && (evaluations_ >= *b.evaluations || starved_)) return StopReason::evaluations;
+    if (out_of_time()) return StopReason::time;
+    const auto any = [&](StopReason r) {
+      return std::find(last_pass_stops_.begin(), last_pass_stops_.end(), r) != last_pass_stops_.end();
+    };
+    for (const StopReason r : {StopReason::evaluations, StopReason::iterations, StopReason::time})
+      if (any(r)) return r;
+    if (any(StopReason::stopped)) return StopReason::time;  // a part's run cut at the deadline
+    return StopReason::finished;
   }
 
   const Scenario& sc_;
@@ -1220,6 +1002,8 @@ class Decomposition {
   int merges_ = 0;
   int splits_ = 0;
   bool feasible_ = false;
+  bool starved_ = false;  // a part did not run: its share of the evaluations was under one
+  std::vector<StopReason> last_pass_stops_;  // why each part's run of the last pass ended
   Trace trace_;
   std::optional<double> first_feasible_s_;
   std::optional<double> first_on_time_s_;  // feasible and on time

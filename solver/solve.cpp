@@ -3,11 +3,12 @@
 #include "core/cost.hpp"
 #include "core/error.hpp"
 #include "detectors/catalog.hpp"
-#include "detectors/exact.hpp"
 #include "optimizers/registry.hpp"
 #include "problems/catalog.hpp"
+#include "seeders/auto_seeds.hpp"
 #include "seeders/catalog.hpp"
 #include "solver/decompose.hpp"
+#include "solver/result.hpp"
 
 #include <chrono>
 #include <memory>
@@ -15,12 +16,6 @@
 namespace deconflict {
 
 namespace {
-
-const std::map<std::string, double>& params_for(const SolveOptions& o, const std::string& component) {
-  static const std::map<std::string, double> kNone;
-  const auto it = o.params.find(component);
-  return it == o.params.end() ? kNone : it->second;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -39,75 +34,13 @@ std::vector<int> changed_uavs(const Solution& plan, const Solution& nominal) {
   return changed;
 }
 
-// The seeders `auto` tries, fastest first so that the first feasible plan
-// comes early: every success becomes a seed (and a special particle).
-// Below kPriorityFirstUavs UAVs (the paper's cases) the prioritized planner
-// comes last and runs only when no seed so far is on time, so wherever the
-// others give an on-time seed the seeds are theirs alone. From
-// kPriorityFirstUavs on it goes first, then vertical (cruise levels for
-// crossing flows) and roundabout (circles); two-velocity's greedy passes
-// and one-at-a-time's turns cost much on hundreds of UAVs (and fail where
-// the planner is needed), so two-velocity runs only while no seed is on
-// time, one-at-a-time only while there is no seed at all.
-const std::vector<std::string> kAutoOrder = {"identity", "one-at-a-time", "vertical", "roundabout",
-                                              "two-velocity", "priority"};
-const std::vector<std::string> kAutoOrderDense = {"identity", "priority", "vertical", "roundabout", "two-velocity",
-                                                   "one-at-a-time"};
-constexpr int kPriorityFirstUavs = 13;
-
-// Only the parameters of `auto` that this candidate knows.
-std::map<std::string, double> known_params(const std::string& seeder, const std::map<std::string, double>& all) {
-  std::map<std::string, double> known;
-  for (const ComponentInfo& info : seeder_catalog())
-    if (info.name == seeder)
-      for (const ParamSpec& p : info.params)
-        if (const auto it = all.find(p.name); it != all.end()) known.insert(*it);
-  return known;
-}
-
 }  // namespace
 
 std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const SolveOptions& o,
                              std::chrono::steady_clock::time_point t0, std::string& note) {
-  const bool automatic = o.seeder == "auto";
-  const std::vector<std::string>& order = sc.size() >= kPriorityFirstUavs ? kAutoOrderDense : kAutoOrder;
-  const std::vector<std::string> names = automatic ? order : std::vector<std::string>{o.seeder};
-  std::optional<std::chrono::steady_clock::time_point> deadline;
-  if (o.budget.time_s)
-    deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>(*o.budget.time_s));
   std::vector<Seed> seeds;
-  const bool dense = sc.size() >= kPriorityFirstUavs;
-  bool have_on_time = false;
-  for (const std::string& name : names) {
-    // Past the time budget, a seed in hand is enough.
-    if (automatic && !seeds.empty() && deadline && std::chrono::steady_clock::now() >= *deadline) {
-      note += "; " + name + ": not run (time budget spent)";
-      continue;
-    }
-    const bool optional = dense ? name == "two-velocity" || name == "one-at-a-time" : name == "priority";
-    if (automatic && have_on_time && optional) {
-      note += "; " + name + ": not run (an on-time seed is in hand)";
-      continue;
-    }
-    // One-at-a-time is always late, and slowest on large problems: on dense
-    // ones any seed in hand (the planner's, late for a few UAVs) is better.
-    if (automatic && dense && name == "one-at-a-time" && !seeds.empty()) {
-      note += "; " + name + ": not run (a seed is in hand)";
-      continue;
-    }
-    const std::map<std::string, double> given = params_for(o, o.seeder);
-    const auto seeder = make_seeder(
-        name, params_of(seeder_catalog(), "seeder", name, automatic ? known_params(name, given) : given), deadline);
-    SeedResult r = seeder->seed(sc, detector);
-    note += (note.empty() ? "" : "; ") + (r.solution ? name + ": ok" : r.note);
-    if (r.solution) {
-      have_on_time = have_on_time || on_time(sc, *r.solution);
-      seeds.push_back(Seed{name, std::move(*r.solution), std::nullopt, seconds_since(t0)});
-    }
-    // The nominal plan is the cheapest plan there is: nothing else can beat it.
-    if (automatic && name == "identity" && !seeds.empty()) break;
-  }
+  for (FoundPlan& plan : run_seeders(o.seeder, sc, detector, params_for(o.params, o.seeder), t0, o.budget.time_s, note))
+    seeds.push_back(Seed{std::move(plan.seeder), std::move(plan.solution), std::nullopt, plan.found_s});
   return seeds;
 }
 
@@ -132,9 +65,9 @@ void check_solve_options(const SolveOptions& o) {
   // Building every component checks its name and parameters; nothing runs.
   const std::vector<std::string> stages = optimizer_stages(o.optimizer);
   make_optimizer(o.optimizer, o.params, o.seed);
-  params_of(seeder_catalog(), "seeder", o.seeder, params_for(o, o.seeder));
-  params_of(encoding_catalog(), "encoding", o.encoding, params_for(o, o.encoding));
-  params_of(detector_catalog(), "detector", o.detector, params_for(o, o.detector));
+  params_of(seeder_catalog(), "seeder", o.seeder, params_for(o.params, o.seeder));
+  params_of(encoding_catalog(), "encoding", o.encoding, params_for(o.params, o.encoding));
+  params_of(detector_catalog(), "detector", o.detector, params_for(o.params, o.detector));
   for (const auto& [component, values] : o.params) {
     bool used = component == o.seeder || component == o.encoding || component == o.detector ||
                 (component == "chain" && stages.size() > 1);
@@ -157,12 +90,11 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& o, const Optimiz
   const auto t0 = std::chrono::steady_clock::now();
   auto sc = std::make_shared<const Scenario>(scenario);
   std::shared_ptr<const Detector> detector =
-      make_detector(o.detector, params_of(detector_catalog(), "detector", o.detector, params_for(o, o.detector)));
+      make_detector(o.detector, params_of(detector_catalog(), "detector", o.detector, params_for(o.params, o.detector)));
 
   const Solution nominal = nominal_plan(*sc);
   const std::vector<Conflict> nominal_conflicts = detector->report(*sc, nominal);
-  SolveResult result;
-  SolveSummary& summary = result.summary;
+  SolveSummary summary;
   summary.uavs = sc->size();
   summary.conflicts_before = conflicting_pairs(nominal_conflicts);
 
@@ -172,7 +104,7 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& o, const Optimiz
 
   ProblemSpec spec;
   spec.encoding = o.encoding;
-  spec.params = params_for(o, o.encoding);
+  spec.params = params_for(o.params, o.encoding);
   spec.all_uavs = o.all_uavs;
   for (const Seed& s : seeds) {
     const std::vector<int> moved = changed_uavs(s.solution, nominal);
@@ -190,36 +122,18 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& o, const Optimiz
   }
   optimizer.run(run, seeds);
 
-  SolutionRecord& rec = result.record;
-  if (run.has_best()) {
-    rec.solution = run.best().solution;
-  } else {  // neither a seed nor a single evaluation: report the nominal plan
-    rec.solution = nominal;
-  }
-  // The verdict is always the exact detector's, whichever one guided the search.
-  rec.conflicts = ExactDetector().report(*sc, rec.solution);
-  rec.cost = evaluate_cost(*sc, rec.solution, conflict_severity(rec.conflicts));
-  rec.feasible = rec.cost.collision == 0.0;
-  rec.on_time = on_time(*sc, rec.solution);
-  rec.optimizer = o.optimizer;
-  rec.seeder = seeds.empty() ? "" : o.seeder;
-  rec.seed = static_cast<long long>(o.seed);
-  rec.trace = run.trace();
-  rec.extra["encoding"] = o.encoding;
-  rec.extra["detector"] = o.detector;
-  rec.extra["variables"] = summary.variables;
-  rec.extra["evaluations"] = run.evaluations();
-  rec.extra["iterations"] = run.iterations();
-  rec.extra["improved_by"] = run.has_best() ? run.best().origin : "";
-  rec.extra["seed_origin"] = summary.seed_origin;
-  if (!summary.seed_note.empty()) rec.extra["seeder_note"] = summary.seed_note;
-
-  summary.conflicts_after = conflicting_pairs(rec.conflicts);
-  summary.evaluations = run.evaluations();
-  summary.iterations = run.iterations();
-  summary.first_feasible_s = run.first_feasible_s();
-  summary.total_s = seconds_since(t0);
-  rec.extra["wall_s"] = summary.total_s;
+  RunOutcome outcome;
+  // Neither a seed nor a single evaluation: report the nominal plan.
+  outcome.plan = run.has_best() ? run.best().solution : nominal;
+  outcome.trace = run.trace();
+  outcome.evaluations = run.evaluations();
+  outcome.iterations = run.iterations();
+  outcome.first_feasible_s = run.first_feasible_s();
+  outcome.stop = summary.variables == 0 ? StopReason::nothing_to_optimize : run.stop_reason();
+  outcome.seeder = seeds.empty() ? "" : o.seeder;
+  const std::string improved_by = run.has_best() ? run.best().origin : "";
+  SolveResult result = assemble_result(*sc, o, std::move(summary), std::move(outcome), t0);
+  result.record.extra["improved_by"] = improved_by;
   return result;
 }
 

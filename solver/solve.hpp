@@ -59,6 +59,8 @@ struct SolveSummary {
   long long iterations = 0;
   std::optional<double> first_feasible_s;
   int components = 0;            // sub-problems solved by parts (0: monolithic)
+  StopReason stop = StopReason::finished;  // why the optimisation ended
+  std::string stop_message;                // the same in words, with the limit
 };
 
 struct SolveResult {
@@ -80,11 +82,10 @@ void check_solve_options(const SolveOptions& options);
 // Conflicting pairs in a sorted conflict list.
 int conflicting_pairs(const std::vector<Conflict>& conflicts);
 
-// Runs the chosen seeder (every candidate for `auto`, fastest first), each
-// seed stamped with the time it was found on the clock started at t0; note
-// says what each did. A time budget (from t0) is the planner's deadline, and
-// once it has passed `auto` runs no further seeder if it has a seed. Shared
-// with the resolution by parts.
+// The plans of run_seeders() (seeders/auto_seeds.hpp: the chosen seeder,
+// or every one in turn for `auto`) as seeds, each stamped with the time it
+// was found on the clock started at t0; note says what each seeder did.
+// Shared with the resolution by parts.
 std::vector<Seed> find_seeds(const Scenario& scenario, const Detector& detector, const SolveOptions& options,
                              std::chrono::steady_clock::time_point t0, std::string& note);
 

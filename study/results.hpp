@@ -4,7 +4,7 @@
 // a kill loses at most the last, torn, line; a run counts as done only once
 // its runs.csv row is complete (its traces.csv rows are written first).
 //
-// runs.csv: run_id, then SPEC §5's problem, uavs, optimizer, config, seed,
+// runs.csv: run_id, then docs/FORMATS.md's problem, uavs, optimizer, config, seed,
 // cost, feasible, on_time, evaluations, wall_s, first_feasible_s, then
 // cpu_s (the run's thread CPU time: comparable even on a busy machine),
 // repetition, set, set_name, instance, iterations, improvements, seed_cost,
@@ -12,7 +12,7 @@
 // speed, eta, collision, and one cost_eN / cost_tS column per checkpoint (the
 // best cost after N evaluations / S seconds; the final one for a run that
 // ended before; empty before the first solution).
-// traces.csv: run_id, SPEC §5's problem, optimizer, config, seed,
+// traces.csv: run_id, docs/FORMATS.md's problem, optimizer, config, seed,
 // evaluations, wall_s, cost, feasible, then iteration, uavs.
 #pragma once
 

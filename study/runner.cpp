@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -289,6 +290,60 @@ double thread_cpu_s() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+// Each problem of the pending runs, once, in out's scenario folder (and the
+// solution folder made), for a study that saves its solutions.
+void write_scenarios(const Study& study, const fs::path& out, const std::vector<long long>& pending) {
+  fs::create_directories(out / kSolutions);
+  fs::create_directories(out / kScenarios);
+  std::vector<char> written(study.problems.size(), 0);
+  for (const long long id : pending) {
+    const auto p = static_cast<std::size_t>(run_spec(study, id).problem);
+    const fs::path file = out / kScenarios / scenario_file(study.problems[p].name);
+    if (!written[p] && !exists(file.string())) write_scenario(file.string(), *study.problems[p].scenario);
+    written[p] = 1;
+  }
+}
+
+// One run's rows for the result files and what it took.
+struct FinishedRun {
+  std::string traces_text;
+  std::string run_text;
+  double call_s = 0.0;
+  double cpu_s = 0.0;
+};
+
+// Solves run `spec` on one core and writes its solution file when the study
+// saves them; nothing when a stop cut it short (not a result).
+std::optional<FinishedRun> run_one(const Study& study, const RunSpec& spec, const std::function<bool()>& stop,
+                                   const fs::path& out) {
+  const StudyProblem& problem = study.problems[static_cast<std::size_t>(spec.problem)];
+  SolveOptions options = study.configs[static_cast<std::size_t>(spec.config)].options;
+  options.budget = study.budget;
+  options.seed = spec.seed;
+  options.parallel = false;  // one core per run: wall times stay comparable
+  StopObserver observer(stop);
+  options.observer = &observer;
+  // A run's share of the study is the whole call: also the checks
+  // before solve's own clock starts and the clean-up after it stops.
+  const auto call0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_s();
+  const SolveResult result = solve(*problem.scenario, options);
+  FinishedRun run;
+  run.call_s = seconds_since(call0);
+  run.cpu_s = thread_cpu_s() - cpu0;
+  if (stop()) return std::nullopt;
+  if (study.save_solutions) {  // before the rows: a run without its row is run again
+    SolutionRecord record = result.record;
+    record.extra["run_id"] = spec.id;
+    record.extra["problem"] = problem.name;
+    record.extra["config"] = study.configs[static_cast<std::size_t>(spec.config)].label;
+    write_solution(solution_path(out, spec.id), *problem.scenario, record);
+  }
+  run.traces_text = trace_rows(study, spec, result);
+  run.run_text = run_row(study, spec, result, run.cpu_s) + "\n";
+  return run;
+}
+
 }  // namespace
 
 Shard parse_shard(const std::string& text) {
@@ -319,17 +374,7 @@ StudyRunSummary run_study(const Study& study, const StudyRunOptions& o) {
   for (const long long id : ids)
     if (!done[static_cast<std::size_t>(id)]) pending.push_back(id);
   summary.resumed = summary.total - static_cast<long long>(pending.size());
-  if (study.save_solutions) {
-    fs::create_directories(out / kSolutions);
-    fs::create_directories(out / kScenarios);
-    std::vector<char> written(study.problems.size(), 0);
-    for (const long long id : pending) {
-      const auto p = static_cast<std::size_t>(run_spec(study, id).problem);
-      const fs::path file = out / kScenarios / scenario_file(study.problems[p].name);
-      if (!written[p] && !exists(file.string())) write_scenario(file.string(), *study.problems[p].scenario);
-      written[p] = 1;
-    }
-  }
+  if (study.save_solutions) write_scenarios(study, out, pending);
   summary.jobs = o.jobs > 0 ? o.jobs : tbb::info::default_concurrency();
 
   std::atomic<bool> stopping{false};
@@ -348,37 +393,14 @@ StudyRunSummary run_study(const Study& study, const StudyRunOptions& o) {
           [&](const tbb::blocked_range<std::size_t>& range) {
             for (std::size_t k = range.begin(); k != range.end(); ++k) {
               if (stop()) return;
-              const RunSpec spec = run_spec(study, pending[k]);
-              const StudyProblem& problem = study.problems[static_cast<std::size_t>(spec.problem)];
-              SolveOptions options = study.configs[static_cast<std::size_t>(spec.config)].options;
-              options.budget = study.budget;
-              options.seed = spec.seed;
-              options.parallel = false;  // one core per run: wall times stay comparable
-              StopObserver observer(stop);
-              options.observer = &observer;
-              // A run's share of the study is the whole call: also the checks
-              // before solve's own clock starts and the clean-up after it stops.
-              const auto call0 = std::chrono::steady_clock::now();
-              const double cpu0 = thread_cpu_s();
-              const SolveResult result = solve(*problem.scenario, options);
-              const double call_s = seconds_since(call0);
-              const double cpu_s = thread_cpu_s() - cpu0;
-              if (stop()) return;  // possibly cut short: not a result
-              if (study.save_solutions) {  // before the rows: a run without its row is run again
-                SolutionRecord record = result.record;
-                record.extra["run_id"] = spec.id;
-                record.extra["problem"] = problem.name;
-                record.extra["config"] = study.configs[static_cast<std::size_t>(spec.config)].label;
-                write_solution(solution_path(out, spec.id), *problem.scenario, record);
-              }
-              const std::string traces_text = trace_rows(study, spec, result);
-              const std::string run_text = run_row(study, spec, result, cpu_s) + "\n";
+              const std::optional<FinishedRun> run = run_one(study, run_spec(study, pending[k]), stop, out);
+              if (!run) return;
               const std::lock_guard<std::mutex> guard(lock);
-              traces_file.write(traces_text);  // first: a run is done once its runs.csv row is in
-              runs_file.write(run_text);
+              traces_file.write(run->traces_text);  // first: a run is done once its runs.csv row is in
+              runs_file.write(run->run_text);
               ++summary.ran;
-              summary.run_s_sum += call_s;
-              summary.run_cpu_s_sum += cpu_s;
+              summary.run_s_sum += run->call_s;
+              summary.run_cpu_s_sum += run->cpu_s;
               if (o.on_progress)
                 o.on_progress(StudyProgress{summary.resumed + summary.ran, summary.total, summary.resumed,
                                             seconds_since(t0)});

@@ -4,7 +4,7 @@
 // shard, how many runs), runs.csv and traces.csv (study/results.hpp) and,
 // once every run of the folder's shard is done, ioh/ (study/ioh.hpp), with
 // the rows then sorted by run id. A study with "solutions": true also gets
-// solutions/RUN_ID.json (SPEC §3, plus run_id, problem and config) and
+// solutions/RUN_ID.json (docs/FORMATS.md, plus run_id, problem and config) and
 // scenarios/PROBLEM.json. Runs go in parallel on TBB, each
 // single-threaded so their wall times are comparable; each finished run's
 // rows are appended with one write per file under a lock, so a kill loses

@@ -1,4 +1,4 @@
-// A study (SPEC §5): which scenarios, which optimizer configurations, what
+// A study (docs/FORMATS.md): which scenarios, which optimizer configurations, what
 // budget and how many repetitions; read from a study file, checked whole
 // before anything runs, and unrolled into a fixed list of runs. Run i is
 // always the same (problem, configuration, seed) for the same study file:
@@ -76,7 +76,7 @@ struct Study {
   int repetitions = 1;
   std::uint64_t first_seed = 1;  // repetition r runs with seed first_seed + r
   Checkpoints checkpoints;
-  // Also write each run's solution file (SPEC §3) and each scenario, for
+  // Also write each run's solution file (docs/FORMATS.md) and each scenario, for
   // figures that need the trajectories (the report's speed changes).
   bool save_solutions = false;
 };

@@ -1,19 +1,63 @@
-// Helpers the study test programs share (test_study, test_study_mpi): a
-// file's bytes, a result file read back, and two result files compared row
-// for row with the wall-time columns aside.
+// Helpers the study test programs share (test_study, test_study_suite,
+// test_study_mpi): a folder of its own per test, a study run into it, what a
+// refused study says, a file's bytes, a result file read back, and two
+// result files compared row for row with the wall-time columns aside.
 #pragma once
 
+#include "core/error.hpp"
 #include "study/csv.hpp"
 #include "study/results.hpp"
+#include "study/runner.hpp"
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
 namespace deconflict::test {
+
+// A fresh folder dir_ for each test, named after it, removed after it.
+class StudyFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("deconflict-" + std::string(info->test_suite_name()) + "-" + std::to_string(::getpid()) + "-" +
+            info->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  // Runs study into dir_/out on two jobs.
+  StudyRunSummary run_into(const Study& study, const std::string& out, Shard shard = {},
+                           std::function<bool()> stop = nullptr) const {
+    StudyRunOptions o;
+    o.out = (dir_ / out).string();
+    o.jobs = 2;
+    o.shard = shard;
+    o.stop_requested = std::move(stop);
+    return run_study(study, o);
+  }
+
+  std::filesystem::path dir_;
+};
+
+// What read() refuses a study with, or "(accepted)".
+template <class Read>
+std::string refusal_of(Read&& read) {
+  try {
+    read();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
 
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

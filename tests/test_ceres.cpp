@@ -5,6 +5,7 @@
 #include "core/json_io.hpp"
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
+#include "optimizers/ceres_internal.hpp"
 #include "optimizers/ceres_polish.hpp"
 #include "optimizers/optimizer.hpp"
 #include "problems/catalog.hpp"
@@ -49,7 +50,7 @@ void expect_same_decode(const Problem& problem, int draws, std::uint64_t seed) {
   for (int k = 0; k < draws; ++k) {
     const std::vector<double> x = random_x(problem.bounds(), state);
     const Solution expected = problem.encoding().decode(x);
-    const std::optional<Solution> got = ceres_decode(problem, x);
+    const std::optional<Solution> got = detail::ceres_decode(problem, x);
     ASSERT_TRUE(got.has_value());
     EXPECT_TRUE(same_plan(*got, expected, 1e-9)) << problem.encoding().name() << " draw " << k;
     if (!on_time(problem.scenario(), expected)) ++late;
@@ -92,7 +93,7 @@ TEST(CeresDecode, ASkippedFreeWaypointIsSkippedToo) {
   x[2] = start.z();
   const Solution expected = problem.encoding().decode(x);
   ASSERT_EQ(expected.trajectories[0].size(), 2u);  // start and end only
-  const std::optional<Solution> got = ceres_decode(problem, x);
+  const std::optional<Solution> got = detail::ceres_decode(problem, x);
   ASSERT_TRUE(got.has_value());
   EXPECT_TRUE(same_plan(*got, expected, 1e-9));
 }

@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 #include "cli_support.hpp"
+#include "detectors/catalog.hpp"
+#include "generators/families.hpp"
+#include "optimizers/registry.hpp"
+#include "problems/catalog.hpp"
+#include "seeders/catalog.hpp"
 #include <nlohmann/json.hpp>
 
 #include <csignal>
@@ -11,8 +16,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <string>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -118,12 +125,83 @@ TEST_F(Cli, CtrlCWritesTheBestSolutionSoFar) {
   EXPECT_LT(sol["wall_s"].get<double>(), 10.0);
 }
 
+// `list` output parsed: section title -> its components' lines (a name and
+// its doc at indent 2, each parameter's name and default at indent 6).
+struct ListedComponent {
+  std::string name;
+  std::string doc;
+  std::vector<std::pair<std::string, std::string>> params;  // name, default as printed
+};
+
+std::vector<std::pair<std::string, std::vector<ListedComponent>>> parse_list(const std::string& out) {
+  std::vector<std::pair<std::string, std::vector<ListedComponent>>> sections;
+  std::istringstream lines(out);
+  std::string line;
+  const auto word_and_rest = [](const std::string& text) {
+    const std::size_t end = text.find(' ');
+    const std::size_t rest = text.find_first_not_of(' ', end);
+    return std::pair{text.substr(0, end), rest == std::string::npos ? "" : text.substr(rest)};
+  };
+  while (std::getline(lines, line)) {
+    if (line.empty() || line.starts_with("Set a parameter")) continue;
+    if (line[0] != ' ') {
+      sections.push_back({line, {}});
+    } else if (line.starts_with("      ") && !sections.empty() && !sections.back().second.empty()) {
+      const auto [name, rest] = word_and_rest(line.substr(6));
+      const auto [equals, after] = word_and_rest(rest);
+      EXPECT_EQ(equals, "=") << line;
+      sections.back().second.back().params.push_back({name, word_and_rest(after).first});
+    } else if (!sections.empty()) {
+      EXPECT_TRUE(line.starts_with("  ") && line[2] != ' ') << line;
+      const auto [name, doc] = word_and_rest(line.substr(2));
+      sections.back().second.push_back({name, doc, {}});
+    }
+  }
+  return sections;
+}
+
+std::string printed(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
 TEST_F(Cli, ListShowsEveryKindOfComponent) {
   const Result r = run("list");
   ASSERT_EQ(r.status, 0);
-  for (const char* name : {"pso", "none", "exact", "sampled", "waypoint-speed", "speed-only", "one-at-a-time",
-                           "two-velocity", "roundabout", "random", "circle", "head-on", "crossing", "phi_g"})
-    EXPECT_THAT(r.out, HasSubstr(name));
+  const std::vector<std::pair<std::string, std::vector<deconflict::ComponentInfo>>> expected = {
+      {"optimizers (solve --optimizer):", deconflict::optimizer_catalog()},
+      {"seeders (solve --seeder):", deconflict::seeder_catalog()},
+      {"encodings (solve --encoding):", deconflict::encoding_catalog()},
+      {"detectors (--detector):", deconflict::detector_catalog()},
+      {"scenario families (generate FAMILY, parameters with --set or --uavs/--size/--seed):",
+       deconflict::family_catalog()},
+  };
+  const auto sections = parse_list(r.out);
+  ASSERT_EQ(sections.size(), expected.size()) << r.out;
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    const auto& [title, listed] = sections[k];
+    EXPECT_EQ(title, expected[k].first);
+    ASSERT_EQ(listed.size(), expected[k].second.size()) << title;
+    for (std::size_t c = 0; c < listed.size(); ++c) {
+      const deconflict::ComponentInfo& info = expected[k].second[c];
+      EXPECT_EQ(listed[c].name, info.name) << title;
+      EXPECT_EQ(listed[c].doc, info.doc) << info.name;
+      ASSERT_EQ(listed[c].params.size(), info.params.size()) << info.name;
+      for (std::size_t p = 0; p < info.params.size(); ++p) {
+        EXPECT_EQ(listed[c].params[p].first, info.params[p].name) << info.name;
+        EXPECT_EQ(listed[c].params[p].second, printed(info.params[p].default_value)) << info.name;
+      }
+    }
+  }
+  // The components users ask for by name are there, each once.
+  std::multiset<std::string> names;
+  for (const auto& [title, listed] : sections)
+    for (const ListedComponent& c : listed) names.insert(title.substr(0, title.find(' ')) + "/" + c.name);
+  for (const char* name : {"optimizers/pso", "optimizers/none", "optimizers/ga", "optimizers/chain",
+                           "seeders/auto", "seeders/priority", "encodings/waypoint-speed", "encodings/speed-only",
+                           "detectors/exact", "detectors/sampled", "scenario/random", "scenario/circle"})
+    EXPECT_EQ(names.count(name), 1u) << name;
 }
 
 TEST_F(Cli, EvaluateOfTheNominalConflictIsInfeasible) {

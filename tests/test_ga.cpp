@@ -6,6 +6,7 @@
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
 #include "optimizers/ga.hpp"
+#include "optimizers/ga_internal.hpp"
 #include "optimizers/pso.hpp"
 #include "optimizers/random_search.hpp"
 #include "problems/catalog.hpp"
@@ -228,7 +229,7 @@ TEST(GaBreed, TheElitesComeFirstUnchangedInOrderOfCost) {
   const Population pop = line_population({5, 1, 4, 1, 3});
   std::mt19937_64 rng(7);
   std::vector<std::vector<double>> next;
-  ga.breed(pop.x, pop.cost, box(1, 0, 4), rng, next);
+  detail::ga_breed(ga.params(), pop.x, pop.cost, box(1, 0, 4), rng, next);
   ASSERT_EQ(next.size(), 5u);
   EXPECT_EQ(next[0], std::vector<double>{1.0});
   EXPECT_EQ(next[1], std::vector<double>{3.0});
@@ -250,7 +251,7 @@ TEST(GaBreed, LargerTournamentsChooseBetterParents) {
     p.tournament = tournament;
     std::mt19937_64 rng(11);
     std::vector<std::vector<double>> next;
-    Ga(p, 1).breed(pop.x, pop.cost, box(1, 0, 199), rng, next);
+    detail::ga_breed(Ga(p, 1).params(), pop.x, pop.cost, box(1, 0, 199), rng, next);
     double sum = 0.0;
     for (const auto& child : next) {
       EXPECT_EQ(child[0], std::round(child[0]));  // a copy of a parent
@@ -278,7 +279,7 @@ TEST(GaBreed, SbxChildrenAreSymmetricAboutTheirParents) {
   int crossed = 0;
   for (int round = 0; round < 50; ++round) {
     std::vector<std::vector<double>> next;
-    ga.breed(x, cost, box(8, -100, 100), rng, next);
+    detail::ga_breed(ga.params(), x, cost, box(8, -100, 100), rng, next);
     for (std::size_t d = 0; d < 8; ++d) {
       const double sum = next[0][d] + next[1][d];
       EXPECT_NEAR(sum, std::round(sum), 1e-12);
@@ -307,7 +308,7 @@ TEST(GaBreed, BlxChildrenStayInTheWidenedInterval) {
   int outside_parents = 0;
   for (int round = 0; round < 50; ++round) {
     std::vector<std::vector<double>> next;
-    ga.breed(x, {1.0, 1.0}, box(8, -100, 100), rng, next);
+    detail::ga_breed(ga.params(), x, {1.0, 1.0}, box(8, -100, 100), rng, next);
     for (const auto& child : next)
       for (const double g : child) {
         EXPECT_GE(g, -0.5);
@@ -337,7 +338,7 @@ Steps mutation_steps(GaParams p) {
   const std::vector<std::vector<double>> x(400, std::vector<double>(10, 0.0));
   std::mt19937_64 rng(5);
   std::vector<std::vector<double>> next;
-  Ga(p, 1).breed(x, std::vector<double>(400, 1.0), box(10, -10, 10), rng, next);
+  detail::ga_breed(Ga(p, 1).params(), x, std::vector<double>(400, 1.0), box(10, -10, 10), rng, next);
   double abs_sum = 0.0, sq_sum = 0.0;
   for (const auto& child : next)
     for (const double g : child) {
@@ -377,7 +378,7 @@ TEST(GaBreed, ChildrenAreClippedIntoTheBounds) {
   const std::vector<std::vector<double>> x(50, std::vector<double>(4, 10.0));
   std::mt19937_64 rng(9);
   std::vector<std::vector<double>> next;
-  Ga(p, 1).breed(x, std::vector<double>(50, 1.0), box(4, -10, 10), rng, next);
+  detail::ga_breed(Ga(p, 1).params(), x, std::vector<double>(50, 1.0), box(4, -10, 10), rng, next);
   int on_bound = 0;
   for (const auto& child : next)
     for (const double g : child) {
@@ -399,7 +400,7 @@ TEST(GaBreed, MutationProbabilityIsPerGene) {
   const std::vector<std::vector<double>> x(400, std::vector<double>(10, 0.0));
   std::mt19937_64 rng(5);
   std::vector<std::vector<double>> next;
-  Ga(p, 1).breed(x, std::vector<double>(400, 1.0), box(10, -10, 10), rng, next);
+  detail::ga_breed(Ga(p, 1).params(), x, std::vector<double>(400, 1.0), box(10, -10, 10), rng, next);
   int changed = 0;
   for (const auto& child : next)
     for (const double g : child) changed += g != 0.0 ? 1 : 0;

@@ -55,7 +55,7 @@ bool envelopes_touch(const Vec3& p, const Vec3& q, const Envelope& envelope, dou
   return false;
 }
 
-// SPEC §2 validity, plus what every family promises: two waypoints, leaving
+// docs/FORMATS.md validity, plus what every family promises: two waypoints, leaving
 // at 0, bounds 0.3-2 m/s, the envelope inside the workspace at both ends.
 void expect_valid(const Scenario& s, double size) {
   ASSERT_GT(s.size(), 0);
@@ -338,7 +338,7 @@ TEST(Generators, EveryFamilyDefaultIsValidAndConflicts) {
     const Scenario s = generate_scenario(family.name, options, 0);
     expect_valid(s, options.size);
     EXPECT_TRUE(has_conflict(s)) << family.name;
-    // The scenario reader's own SPEC §2 checks accept what we write.
+    // The scenario reader's own docs/FORMATS.md checks accept what we write.
     EXPECT_NO_THROW(scenario_from_json(scenario_to_json(s), family.name)) << family.name;
   }
 }

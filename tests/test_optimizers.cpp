@@ -14,7 +14,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <functional>
 #include <map>
+#include <memory>
+#include <random>
 #include <set>
 
 namespace deconflict {
@@ -35,24 +38,67 @@ std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
   return n;
 }
 
-TEST_P(EveryOptimizer, KeepsTheContractOnAGeneratedScenario) {
+// Optimizers whose search draws nothing at random: the same run whatever
+// the seed. Every other one must depend on its seed.
+const std::set<std::string> kSeedFree = {"none", "ceres", "nlopt:LN_COBYLA", "nlopt:LN_BOBYQA",
+                                         "nlopt:LN_NELDERMEAD", "nlopt:LN_SBPLX", "nlopt:GN_DIRECT",
+                                         "nlopt:GN_DIRECT_L", "nlopt:GN_DIRECT_L_NOSCAL"};
+
+bool same_run(const SolveResult& a, const SolveResult& b) {
+  return a.record.cost.total() == b.record.cost.total() && a.summary.evaluations == b.summary.evaluations &&
+         a.record.trace.size() == b.record.trace.size() &&
+         std::equal(a.record.trace.begin(), a.record.trace.end(), b.record.trace.begin(),
+                    [](const TraceEntry& x, const TraceEntry& y) {
+                      return x.cost == y.cost && x.evaluations == y.evaluations;
+                    });
+}
+
+// What `optimizer` breaks of the contract of optimizers/optimizer.hpp on a
+// generated scenario, one line each; empty when it keeps it. Under an
+// evaluation budget: a feasible solution no worse than its seed, on time
+// when the optimizer improved it, within the budget; at least one
+// evaluation of its own (but `none`); the same run for the same seed, and
+// (unless seed-free) another for another seed where the seed is late. Under an iteration budget:
+// no more iterations than it allows.
+std::vector<std::string> contract_violations(const std::string& optimizer) {
   const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 3}, {"seed", 4}}), 1);
+  std::vector<std::string> broken;
   SolveOptions o;
-  o.optimizer = GetParam();
+  o.optimizer = optimizer;
   o.budget.evaluations = 1500;
   o.seed = 9;
   const SolveResult a = solve(sc, o);
-  ASSERT_TRUE(a.summary.seed_cost.has_value());
-  EXPECT_TRUE(a.record.feasible);
-  EXPECT_TRUE(ExactDetector().report(sc, a.record.solution).empty());
-  EXPECT_LE(a.record.cost.total(), *a.summary.seed_cost);
-  EXPECT_LE(a.summary.evaluations, 1500);
-  if (a.record.extra["improved_by"] != a.summary.seed_origin) {
-    EXPECT_TRUE(a.record.on_time);
-  }
-  const SolveResult b = solve(sc, o);
-  EXPECT_EQ(a.record.cost.total(), b.record.cost.total());
-  EXPECT_EQ(a.summary.evaluations, b.summary.evaluations);
+  if (!a.summary.seed_cost) return {"no seed to compare with"};
+  if (!a.record.feasible || !ExactDetector().report(sc, a.record.solution).empty()) broken.push_back("not feasible");
+  if (a.record.cost.total() > *a.summary.seed_cost) broken.push_back("worse than its seed");
+  if (a.summary.evaluations > 1500) broken.push_back("over the evaluation budget");
+  if (a.record.extra["improved_by"] != a.summary.seed_origin && !a.record.on_time) broken.push_back("improved but late");
+  if (optimizer != "none" && a.summary.evaluations <= a.summary.seeds) broken.push_back("never evaluates");
+  // Where the best seed is late every optimizer that searches beats it, so
+  // what it draws shows in the run.
+  const Scenario late = generate_scenario("random", family_options("random", {{"uavs", 5}, {"seed", 1}}), 35);
+  const SolveResult on_late = solve(late, o);
+  if (!same_run(a, solve(sc, o)) || !same_run(on_late, solve(late, o)))
+    broken.push_back("not repeatable for the same seed");
+  SolveOptions other = o;
+  other.seed = 10;
+  if (!kSeedFree.contains(optimizer) && same_run(on_late, solve(late, other))) broken.push_back("ignores its seed");
+  SolveOptions iterations = o;
+  iterations.budget = Budget{};
+  iterations.budget.iterations = 20;
+  if (solve(sc, iterations).summary.iterations > 20) broken.push_back("over the iteration budget");
+  return broken;
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const std::string& line : lines) out += (out.empty() ? "" : "; ") + line;
+  return out;
+}
+
+TEST_P(EveryOptimizer, KeepsTheContractOnAGeneratedScenario) {
+  const std::vector<std::string> broken = contract_violations(GetParam());
+  EXPECT_TRUE(broken.empty()) << joined(broken);
 }
 
 TEST_P(EveryOptimizer, SolvesTheShippedExamples) {
@@ -97,6 +143,73 @@ TEST_P(EveryOptimizer, IsNoWorseThanRandomSearchWhereTheSeedIsLate) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryOptimizer, ::testing::ValuesIn(registered_names()), test_name);
+
+// Optimizers that break the contract on purpose, each in one way, to show
+// that contract_violations() sees it: registered for the test only.
+class Idle final : public Optimizer {  // returns without evaluating
+ public:
+  std::string name() const override { return "broken:idle"; }
+  void run(Run& /*run*/, const std::vector<Seed>& /*seeds*/) const override {}
+};
+
+// Random search drawing from `seed`; `unbounded` ignores done() and the
+// iteration budget, drawing 100 vectors whatever the budget.
+class Drawing final : public Optimizer {
+ public:
+  Drawing(std::string name, std::uint64_t seed, bool unbounded) : name_(std::move(name)), seed_(seed), unbounded_(unbounded) {}
+  std::string name() const override { return name_; }
+  void run(Run& run, const std::vector<Seed>& /*seeds*/) const override {
+    run.set_optimizer_name(name_);
+    const Bounds& b = run.problem().bounds();
+    std::mt19937_64 rng(seed_);
+    std::vector<double> x(b.size());
+    for (int k = 0; unbounded_ ? k < 100 : !run.done(); ++k) {
+      for (std::size_t d = 0; d < x.size(); ++d) x[d] = b.lower[d] + uniform01(rng) * (b.upper[d] - b.lower[d]);
+      run.evaluate(x);
+      run.end_iteration();
+    }
+  }
+
+ private:
+  std::string name_;
+  std::uint64_t seed_;
+  bool unbounded_;
+};
+
+OptimizerEntry broken_entry(const std::string& name, std::function<std::unique_ptr<Optimizer>(std::uint64_t)> make) {
+  return {{name, "deliberately broken (test only)", {}},
+          [make](const ParamValues&, std::uint64_t seed) { return make(seed); }};
+}
+
+TEST(ContractChecks, SeeEachWayABrokenOptimizerBreaksIt) {
+  const std::vector<std::pair<OptimizerEntry, std::string>> cases = {
+      {broken_entry("broken:idle", [](std::uint64_t) { return std::make_unique<Idle>(); }), "never evaluates"},
+      {broken_entry("broken:fixed-seed",
+                    [](std::uint64_t) { return std::make_unique<Drawing>("broken:fixed-seed", 1, false); }),
+       "ignores its seed"},
+      {broken_entry("broken:unrepeatable",
+                    [](std::uint64_t) {
+                      return std::make_unique<Drawing>("broken:unrepeatable", std::random_device{}(), false);
+                    }),
+       "not repeatable for the same seed"},
+      {broken_entry("broken:unbounded",
+                    [](std::uint64_t seed) { return std::make_unique<Drawing>("broken:unbounded", seed, true); }),
+       "over the iteration budget"},
+  };
+  for (const auto& [entry, expected] : cases) {
+    register_optimizer(entry);
+    const std::vector<std::string> broken = contract_violations(entry.info.name);
+    unregister_optimizer(entry.info.name);
+    EXPECT_NE(std::find(broken.begin(), broken.end(), expected), broken.end())
+        << entry.info.name << ": expected '" << expected << "', got: " << joined(broken);
+  }
+  // The same optimizer, not broken, keeps the contract.
+  register_optimizer(
+      broken_entry("sound", [](std::uint64_t seed) { return std::make_unique<Drawing>("sound", seed, false); }));
+  const std::vector<std::string> sound = contract_violations("sound");
+  unregister_optimizer("sound");
+  EXPECT_TRUE(sound.empty()) << joined(sound);
+}
 
 TEST(Registry, NamesAreUniqueAndDocumented) {
   std::set<std::string> seen;

@@ -14,6 +14,8 @@
 #include "seeders/two_velocity.hpp"
 #include "seeders/vertical.hpp"
 
+#include "tests/seed_checks.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -25,35 +27,7 @@ namespace {
 
 const ExactDetector kDetector;
 
-bool near(const Vec3& a, const Vec3& b) { return (a - b).norm() <= 1e-6; }
-
-// SPEC §1's invariants, checked directly.
-void expect_well_formed(const Scenario& scenario, const Solution& solution) {
-  ASSERT_EQ(solution.trajectories.size(), scenario.uavs.size());
-  for (std::size_t i = 0; i < scenario.uavs.size(); ++i) {
-    const UavSpec& u = scenario.uavs[i];
-    const std::vector<Point4D>& q = solution.trajectories[i].points();
-    SCOPED_TRACE(u.id);
-    ASSERT_GE(q.size(), 2u);
-    EXPECT_NEAR(q.front().t, u.start_time, 1e-9);
-    EXPECT_TRUE(near(q.front().p, u.waypoints.front()));
-    EXPECT_TRUE(near(q.back().p, u.waypoints.back()));
-    std::size_t k = 0;
-    for (std::size_t w = 1; w + 1 < u.waypoints.size(); ++w) {
-      while (k < q.size() && !near(q[k].p, u.waypoints[w])) ++k;
-      EXPECT_LT(k, q.size()) << "route waypoint " << w << " skipped";
-    }
-    for (std::size_t j = 0; j + 1 < q.size(); ++j) {
-      const double dt = q[j + 1].t - q[j].t;
-      ASSERT_GT(dt, 0.0);
-      const double d = (q[j + 1].p - q[j].p).norm();
-      if (d == 0.0) continue;
-      EXPECT_GE(d / dt, u.speed_min * (1 - 1e-9)) << "segment " << j;
-      EXPECT_LE(d / dt, u.speed_max * (1 + 1e-9)) << "segment " << j;
-    }
-    for (const Point4D& p : q) EXPECT_TRUE(scenario.workspace.contains(p.p, 1e-9)) << p.p.transpose();
-  }
-}
+using test::expect_well_formed;
 
 Scenario generated(const std::string& family, int uavs, double size, int index = 0, long long seed = 1) {
   FamilyOptions o = family_options(family, {{"uavs", uavs}, {"size", size}, {"seed", static_cast<double>(seed)}});

@@ -1,8 +1,8 @@
 // Seeders: every seed is conflict-free under the exact detector and well
-// formed by SPEC §1, checked here independently of core/cost.cpp (start and
+// formed by docs/FORMATS.md, checked here independently of core/cost.cpp (start and
 // end, route waypoints in order, strictly increasing times, speed bounds on
 // moving segments, workspace), on generated and hand-made scenarios.
-#include "seeders/auto_seeder.hpp"
+#include "seeders/auto_seeds.hpp"
 #include "seeders/catalog.hpp"
 #include "seeders/identity.hpp"
 #include "seeders/one_at_a_time.hpp"
@@ -16,11 +16,13 @@
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
 #include "problems/catalog.hpp"
+#include "tests/seed_checks.hpp"
 #include "tests/support.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -31,12 +33,14 @@
 namespace deconflict {
 namespace {
 
+using test::expect_well_formed;
+using test::near;
 using test::same_trajectory;
 
 const ExactDetector kDetector;
 
 // The quadrotor: boxes overlap horizontally within 1.0 m, vertically within
-// 0.45 m (SPEC §2).
+// 0.45 m (docs/FORMATS.md).
 UavSpec uav(const std::string& id, std::vector<Vec3> waypoints, double eta) {
   UavSpec u;
   u.id = id;
@@ -57,39 +61,6 @@ Scenario hand_made(const std::string& name, std::vector<UavSpec> uavs) {
 Scenario generated(const std::string& family, int uavs, int index) {
   FamilyOptions o = family_options(family, {{"uavs", uavs}});
   return generate_scenario(family, o, index);
-}
-
-bool near(const Vec3& a, const Vec3& b) { return (a - b).norm() <= 1e-6; }
-
-// Every invariant of SPEC §1 a solution must keep, checked directly.
-void expect_well_formed(const Scenario& scenario, const Solution& solution) {
-  ASSERT_EQ(solution.trajectories.size(), scenario.uavs.size());
-  for (std::size_t i = 0; i < scenario.uavs.size(); ++i) {
-    const UavSpec& u = scenario.uavs[i];
-    const std::vector<Point4D>& q = solution.trajectories[i].points();
-    SCOPED_TRACE(scenario.name + " " + u.id);
-    ASSERT_GE(q.size(), 2u);
-    EXPECT_NEAR(q.front().t, u.start_time, 1e-9);
-    EXPECT_TRUE(near(q.front().p, u.waypoints.front()));
-    EXPECT_TRUE(near(q.back().p, u.waypoints.back()));
-    // Each inner route waypoint is one of the points, in order.
-    std::size_t k = 0;
-    for (std::size_t w = 1; w + 1 < u.waypoints.size(); ++w) {
-      while (k < q.size() && !near(q[k].p, u.waypoints[w])) ++k;
-      EXPECT_LT(k, q.size()) << "route waypoint " << w << " skipped";
-    }
-    for (std::size_t j = 0; j + 1 < q.size(); ++j) {
-      const double dt = q[j + 1].t - q[j].t;
-      ASSERT_GT(dt, 0.0) << "times not increasing at point " << j;
-      const double d = (q[j + 1].p - q[j].p).norm();
-      if (d == 0.0) continue;  // a hover
-      EXPECT_GE(d / dt, u.speed_min * (1 - 1e-9)) << "segment " << j;
-      EXPECT_LE(d / dt, u.speed_max * (1 + 1e-9)) << "segment " << j;
-    }
-    for (const Point4D& p : q) {
-      EXPECT_TRUE(scenario.workspace.contains(p.p, 1e-9)) << p.p.transpose();
-    }
-  }
 }
 
 // A UAV outside the nominal conflicts may change only when it had to: put
@@ -139,11 +110,31 @@ ParamValues unchecked(const std::map<std::string, double>& values) {
 
 const Trajectory4D& traj(const Solution& s, int i) { return s.trajectories[static_cast<std::size_t>(i)]; }
 
+// Every seeder of the catalog but `auto`, which is all of them in turn.
 std::vector<std::unique_ptr<Seeder>> every_seeder() {
   std::vector<std::unique_ptr<Seeder>> out;
-  for (const ComponentInfo& info : seeder_catalog()) out.push_back(make_seeder(info.name));
+  for (const ComponentInfo& info : seeder_catalog())
+    if (info.name != "auto") out.push_back(make_seeder(info.name));
   return out;
 }
+
+// The plans of `auto`, each checked as checked_seed() checks a seeder's.
+std::vector<FoundPlan> checked_auto(const Scenario& scenario, std::string* note_out = nullptr) {
+  std::string note;
+  std::vector<FoundPlan> plans =
+      run_seeders("auto", scenario, kDetector, {}, std::chrono::steady_clock::now(), std::nullopt, note);
+  EXPECT_EQ(note.find('\n'), std::string::npos) << note;
+  for (const FoundPlan& plan : plans) {
+    SCOPED_TRACE("auto's " + plan.seeder + " on " + scenario.name + ": " + note);
+    EXPECT_TRUE(kDetector.report(scenario, plan.solution).empty());
+    expect_well_formed(scenario, plan.solution);
+    expect_only_needed_changes(scenario, plan.solution);
+  }
+  if (note_out != nullptr) *note_out = note;
+  return plans;
+}
+
+bool auto_seeds(const Scenario& scenario) { return !checked_auto(scenario).empty(); }
 
 // Two quadrotors swapping places along y = 5 at 1.5 m, 8 m in 8 s each.
 Scenario head_on_swap() {
@@ -168,7 +159,6 @@ TEST_P(RandomScenarios, EverySeedIsFeasibleAndTheAlwaysSeedersAlwaysSucceed) {
   const TwoVelocitySeeder two;
   const RoundaboutSeeder ring;
   const VerticalSeeder vertical;
-  const AutoSeeder best;
   const IdentitySeeder identity;
   int two_ok = 0;
   int ring_ok = 0;
@@ -178,7 +168,7 @@ TEST_P(RandomScenarios, EverySeedIsFeasibleAndTheAlwaysSeedersAlwaysSucceed) {
     // `random` keeps only scenarios whose nominal plan conflicts.
     EXPECT_FALSE(seeds(identity, s)) << s.name;
     EXPECT_TRUE(seeds(one, s)) << s.name << ": " << one.seed(s, kDetector).note;
-    EXPECT_TRUE(seeds(best, s)) << s.name << ": " << best.seed(s, kDetector).note;
+    EXPECT_TRUE(auto_seeds(s)) << s.name;
     two_ok += seeds(two, s) ? 1 : 0;
     ring_ok += seeds(ring, s) ? 1 : 0;
     vertical_ok += seeds(vertical, s) ? 1 : 0;
@@ -197,7 +187,7 @@ TEST(Seeders, AntipodalCircleOfEightIsSolvedOnTimeByTheRoundabout) {
   ASSERT_TRUE(r.solution) << r.note;
   // 8 m across at 1 m/s, bounds up to 2 m/s: the detour fits in the time.
   EXPECT_TRUE(on_time(s, *r.solution));
-  EXPECT_TRUE(seeds(AutoSeeder(), s));
+  EXPECT_TRUE(auto_seeds(s));
   // Every goal is another's start: taking turns needs the wait above the goal.
   const SeedResult turns = checked_seed(OneAtATimeSeeder(), s);
   ASSERT_TRUE(turns.solution) << turns.note;
@@ -214,11 +204,12 @@ TEST(Seeders, HeadOnAndCrossingFamilies) {
     const Scenario s = generated(family, 4, 0);
     for (const auto& seeder : every_seeder()) {
       const SeedResult r = checked_seed(*seeder, s);
-      const bool must = seeder->name() == "auto" || seeder->name() == "roundabout" || seeder->name() == "one-at-a-time";
+      const bool must = seeder->name() == "roundabout" || seeder->name() == "one-at-a-time";
       if (must) {
         EXPECT_TRUE(r.solution) << family << ": " << r.note;
       }
     }
+    EXPECT_TRUE(auto_seeds(s)) << family;
   }
   // Head-on partners share a line in opposite directions: no change of speed
   // along it can avoid the meeting.
@@ -232,7 +223,7 @@ TEST(Seeders, InFlightPresenceIsRespected) {
     Scenario s = generated(family, 4, 0);
     s.presence = Presence::in_flight;
     EXPECT_TRUE(seeds(OneAtATimeSeeder(), s)) << family;
-    EXPECT_TRUE(seeds(AutoSeeder(), s)) << family;
+    EXPECT_TRUE(auto_seeds(s)) << family;
   }
 }
 
@@ -598,30 +589,36 @@ TEST(Roundabout, SaysWhyWhenConflictsDoNotCluster) {
 
 // -------------------------------------------------------------------- auto
 
-TEST(Auto, PicksTheCheapestSeedAndNamesIt) {
+TEST(Auto, KeepsThePlanOfEverySeederItRunsInItsOrder) {
   std::vector<Scenario> cases{generated("crossing", 4, 0), generated("circle", 8, 0), routes_2(), leaves_first()};
   for (int k = 0; k < 6; ++k) cases.push_back(generated("random", 5, k));
-  const std::vector<std::unique_ptr<Seeder>> all = every_seeder();
-  std::set<std::string> winners;
+  std::set<std::string> kept;
   for (const Scenario& s : cases) {
-    double cheapest = std::numeric_limits<double>::infinity();
-    std::string cheapest_name;
-    for (const auto& seeder : all) {
-      if (seeder->name() == "auto") continue;
-      const SeedResult r = seeder->seed(s, kDetector);
-      if (r.solution && cost_of(s, *r.solution) < cheapest) {
-        cheapest = cost_of(s, *r.solution);
-        cheapest_name = seeder->name();
+    std::string note;
+    const std::vector<FoundPlan> plans = checked_auto(s, &note);
+    ASSERT_FALSE(plans.empty()) << s.name;
+    const std::vector<std::string>& order = auto_order(s.size());
+    std::size_t at = 0;
+    for (const FoundPlan& plan : plans) {
+      kept.insert(plan.seeder);
+      // In auto's order, and exactly the plan that seeder gives alone.
+      while (at < order.size() && order[at] != plan.seeder) ++at;
+      ASSERT_LT(at, order.size()) << plan.seeder << " out of order on " << s.name;
+      const SeedResult alone = make_seeder(plan.seeder)->seed(s, kDetector);
+      ASSERT_TRUE(alone.solution) << plan.seeder;
+      for (int i = 0; i < s.size(); ++i)
+        EXPECT_TRUE(same_trajectory(traj(plan.solution, i), traj(*alone.solution, i))) << plan.seeder << " " << s.name;
+    }
+    // A seeder that gives a plan alone is among the plans unless auto skipped it.
+    for (const std::string& name : order) {
+      const bool skipped = note.find(name + ": not run") != std::string::npos;
+      const bool found = std::any_of(plans.begin(), plans.end(), [&](const FoundPlan& p) { return p.seeder == name; });
+      if (!skipped) {
+        EXPECT_EQ(found, make_seeder(name)->seed(s, kDetector).solution.has_value()) << name << " on " << s.name;
       }
     }
-    const SeedResult a = checked_seed(AutoSeeder(), s);
-    ASSERT_TRUE(a.solution) << s.name;
-    EXPECT_DOUBLE_EQ(cost_of(s, *a.solution), cheapest) << s.name;
-    EXPECT_EQ(a.note.rfind("auto: " + cheapest_name + " ", 0), 0u) << a.note;
-    winners.insert(cheapest_name);
   }
-  // The cases are chosen so that the choice matters.
-  EXPECT_GE(winners.size(), 2u);
+  EXPECT_GE(kept.size(), 3u);  // the cases are chosen so that several seeders succeed
 }
 
 TEST(Auto, ConflictFreeScenarioGivesTheNominalPlan) {
@@ -632,6 +629,10 @@ TEST(Auto, ConflictFreeScenarioGivesTheNominalPlan) {
     ASSERT_TRUE(r.solution) << seeder->name();
     for (int i = 0; i < 2; ++i) EXPECT_TRUE(same_trajectory(traj(*r.solution, i), nominal_trajectory(s.uavs[i])));
   }
+  // The nominal plan is the cheapest there is: auto stops at it.
+  const std::vector<FoundPlan> plans = checked_auto(s);
+  ASSERT_EQ(plans.size(), 1u);
+  EXPECT_EQ(plans.front().seeder, "identity");
   EXPECT_FALSE(IdentitySeeder().seed(head_on_swap(), kDetector).solution);
 }
 
@@ -658,7 +659,9 @@ TEST(SeederCatalog, NamesParametersAndErrors) {
   for (const ComponentInfo& info : seeder_catalog()) {
     names.push_back(info.name);
     EXPECT_FALSE(info.doc.empty());
-    EXPECT_EQ(make_seeder(info.name)->name(), info.name);
+    if (info.name != "auto") {
+      EXPECT_EQ(make_seeder(info.name)->name(), info.name);
+    }
   }
   EXPECT_EQ(names, (std::vector<std::string>{"identity", "one-at-a-time", "two-velocity", "vertical", "roundabout",
                                             "priority", "auto"}));
@@ -679,7 +682,17 @@ TEST(SeederCatalog, NamesParametersAndErrors) {
   EXPECT_THROW(make_seeder("roundabout", unchecked({{"grid_s", 5}})), InputError);
   EXPECT_THROW(make_seeder("two-velocity", unchecked({{"grid_s", 0}})), InputError);
   EXPECT_THROW(make_seeder("two-velocity", unchecked({{"grid_u", 2.5}})), InputError);
-  EXPECT_NO_THROW(make_seeder("auto", unchecked({{"grid_s", 5}, {"ring_margin", 0.5}, {"lift_margin", 0.2}})));
+  // auto takes every seeder's parameters, but is no Seeder: run_seeders() runs it.
+  EXPECT_THROW(make_seeder("auto"), InputError);
+  std::string note;
+  EXPECT_FALSE(run_seeders("auto", routes_2(), kDetector, {{"grid_s", 5}, {"ring_margin", 0.5}, {"lift_margin", 0.2}},
+                           std::chrono::steady_clock::now(), std::nullopt, note)
+                   .empty());
+  EXPECT_THROW(run_seeders("auto", routes_2(), kDetector, {{"grid_z", 5}}, std::chrono::steady_clock::now(),
+                           std::nullopt, note),
+               InputError);
+  // Its description is the order run_seeders() follows.
+  EXPECT_NE(component_of(seeder_catalog(), "seeder", "auto").doc.find(joined_names(auto_order(5))), std::string::npos);
 }
 
 }  // namespace

@@ -55,16 +55,8 @@ json tiny_study() {
   })");
 }
 
-class StudyTest : public ::testing::Test {
+class StudyTest : public test::StudyFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("deconflict-study-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // Writes j as a study file and reads it back as the CLI would.
   Study study_of(const json& j, const std::string& file = "study.json") const {
     spit(dir_ / file, j.dump(2));
@@ -72,22 +64,11 @@ class StudyTest : public ::testing::Test {
   }
   StudyRunSummary run(const Study& study, const std::string& out, Shard shard = {},
                       std::function<bool()> stop = nullptr) const {
-    StudyRunOptions o;
-    o.out = (dir_ / out).string();
-    o.jobs = 2;
-    o.shard = shard;
-    o.stop_requested = std::move(stop);
-    return run_study(study, o);
+    return run_into(study, out, shard, std::move(stop));
   }
   std::string refusal(const json& j) const {
-    try {
-      study_of(j, "bad.json");
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "(accepted)";
+    return test::refusal_of([&] { study_of(j, "bad.json"); });
   }
-  fs::path dir_;
 };
 
 // --- the study file ---------------------------------------------------------

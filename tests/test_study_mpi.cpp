@@ -43,16 +43,8 @@ struct Launch {
   std::string out, err;
 };
 
-class StudyMpi : public ::testing::Test {
+class StudyMpi : public test::StudyFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("deconflict-mpi-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // mpirun with `contexts` (e.g. "-n 2 CLI ARGS"; CLI is replaced by the
   // program). As root Open MPI wants to be told; two ranks may share a core.
   Launch mpirun(std::string contexts) const {
@@ -72,7 +64,6 @@ class StudyMpi : public ::testing::Test {
     o.jobs = 2;
     ASSERT_TRUE(run_study(read_study(study_file), o).complete);
   }
-  fs::path dir_;
 };
 
 const std::string kSmoke = std::string(DECONFLICT_SOURCE_DIR) + "/examples/studies/smoke.json";

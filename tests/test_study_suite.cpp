@@ -41,33 +41,16 @@ json suite_study() {
   })");
 }
 
-class StudySuiteTest : public ::testing::Test {
+class StudySuiteTest : public test::StudyFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("deconflict-suite-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   Study study_of(const json& j) const { return study_from_json(j, (dir_ / "study.json").string()); }
   std::string refusal(const json& j) const {
-    try {
-      study_of(j);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "(accepted)";
+    return test::refusal_of([&] { study_of(j); });
   }
   std::string run(const Study& study) const {
-    StudyRunOptions o;
-    o.out = (dir_ / "out").string();
-    o.jobs = 2;
-    run_study(study, o);
-    return o.out;
+    run_into(study, "out");
+    return (dir_ / "out").string();
   }
-  fs::path dir_;
 };
 
 TEST_F(StudySuiteTest, ProblemsNameASuiteSubset) {

@@ -1,0 +1,112 @@
+#include "solver/near_index.hpp"
+
+namespace deconflict {
+
+namespace {
+
+Vec3 between(const Point4D& a, const Point4D& b, double t) {
+  if (!(b.t > a.t)) return a.p;
+  const double u = std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0);
+  return a.p + u * (b.p - a.p);
+}
+
+}  // namespace
+
+template <class F>
+void NearIndex::for_each_piece(const Trajectory4D& traj, F&& f) const {
+  const std::vector<Point4D>& pts = traj.points();
+  if (pts.empty()) return;
+  if (scenario_->presence == Presence::always) {
+    for (int k = 0; k <= slice_of(pts.front().t); ++k) f(k, pts.front().p, pts.front().p);
+    for (int k = slice_of(pts.back().t); k < slices_; ++k) f(k, pts.back().p, pts.back().p);
+  }
+  if (pts.size() == 1) f(slice_of(pts.front().t), pts.front().p, pts.front().p);
+  for (std::size_t j = 0; j + 1 < pts.size(); ++j) {
+    const Point4D& a = pts[j];
+    const Point4D& b = pts[j + 1];
+    for (int k = slice_of(a.t); k <= slice_of(b.t); ++k) {
+      const Vec3 p = between(a, b, std::max(a.t, slice_begin(k)));
+      const Vec3 q = between(a, b, std::min(b.t, slice_end(k)));
+      f(k, p.cwiseMin(q), p.cwiseMax(q));
+    }
+  }
+}
+
+template <class F>
+void NearIndex::for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f) const {
+  const Box& box = envelope.bounds();
+  const double slack = 1e-6 + margin;
+  for_each_piece(traj, [&](int k, const Vec3& lo, const Vec3& hi) {
+    const int ix0 = clamp_index((lo.x() + box.lo().x() - slack - x0_) / cell_, nx_);
+    const int ix1 = clamp_index((hi.x() + box.hi().x() + slack - x0_) / cell_, nx_);
+    const int iy0 = clamp_index((lo.y() + box.lo().y() - slack - y0_) / cell_, ny_);
+    const int iy1 = clamp_index((hi.y() + box.hi().y() + slack - y0_) / cell_, ny_);
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix) f(k, ix, iy);
+  });
+}
+
+NearIndex::NearIndex(const Scenario& scenario, const Solution& plan, double reach) : scenario_(&scenario) {
+  const Workspace& ws = scenario.workspace;
+  const auto n = static_cast<std::size_t>(scenario.size());
+  double footprint = 0.0;
+  double speed = 0.0;
+  int moving = 0;
+  for (const UavSpec& uav : scenario.uavs) {
+    const Vec3& half = uav.envelope.bounds().half_size;
+    footprint = std::max(footprint, 2.0 * std::max(half.x(), half.y()));
+    if (uav.nominal_speed() > 0.0) {
+      speed += uav.nominal_speed();
+      ++moving;
+    }
+  }
+  // A cell is about the area each UAV has, and never narrower than the
+  // reach of an obstacle query, so a query looks at a few cells only.
+  const double area = (ws.max.x() - ws.min.x()) * (ws.max.y() - ws.min.y());
+  cell_ = std::max({std::sqrt(area / static_cast<double>(std::max<std::size_t>(n, 1))),
+                    2.0 * (footprint + reach), 1e-3});
+  x0_ = ws.min.x();
+  y0_ = ws.min.y();
+  nx_ = cells_along(ws.max.x() - x0_, cell_);
+  ny_ = cells_along(ws.max.y() - y0_, cell_);
+  const Horizon h = horizon_of(plan);
+  if (h.end > h.begin) {
+    // A slice lasts about the time to cross a cell at the mean speed.
+    const double mean_speed = moving > 0 ? speed / moving : 1.0;
+    h0_ = h.begin;
+    slices_ = cells_along(h.end - h.begin, cell_ / std::max(mean_speed, 1e-3));
+    slice_ = (h.end - h.begin) / slices_;
+  }
+  keys_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) insert(static_cast<int>(i), plan.trajectories[i]);
+}
+
+void NearIndex::replace(int uav, const Trajectory4D& trajectory) {
+  for (const std::uint64_t key : keys_[static_cast<std::size_t>(uav)]) {
+    std::vector<int>& cell = cells_[key];
+    cell.erase(std::remove(cell.begin(), cell.end(), uav), cell.end());
+  }
+  insert(uav, trajectory);
+}
+
+void NearIndex::near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
+          std::vector<int>& out) const {
+  for_each_cell(trajectory, envelope, margin, [&](int k, int ix, int iy) {
+    for (int s = std::max(0, k - slop); s <= std::min(slices_ - 1, k + slop); ++s) {
+      const auto it = cells_.find(key(s, ix, iy));
+      if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
+    }
+  });
+}
+
+void NearIndex::insert(int uav, const Trajectory4D& trajectory) {
+  std::vector<std::uint64_t>& keys = keys_[static_cast<std::size_t>(uav)];
+  keys.clear();
+  for_each_cell(trajectory, scenario_->uavs[static_cast<std::size_t>(uav)].envelope, 0.0,
+                [&](int k, int ix, int iy) { keys.push_back(key(k, ix, iy)); });
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  for (const std::uint64_t k : keys) cells_[k].push_back(uav);
+}
+
+}  // namespace deconflict

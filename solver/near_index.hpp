@@ -1,0 +1,82 @@
+// Where every UAV of a whole plan is, coarsely and cheaply updated, for the
+// resolution by parts (solver/decompose.hpp): the horizontal box each UAV's
+// reference point covers during each time slice, hashed by (slice, x cell,
+// y cell). Two UAVs whose envelopes overlap at some instant have pieces in a
+// common cell of that instant's slice (times outside the layout's horizon
+// fall in its first or last slice), so a query with no margin and no slop
+// misses no conflict; margin and slop widen it.
+#pragma once
+
+#include "core/scenario.hpp"
+#include "core/solution.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+#include <vector>
+
+namespace deconflict {
+
+class NearIndex {
+ public:
+  // `reach`: the largest margin queries will use (m); a cell is never narrower.
+  NearIndex(const Scenario& scenario, const Solution& plan, double reach);
+
+  // UAV `uav` now flies `trajectory`.
+  void replace(int uav, const Trajectory4D& trajectory);
+
+  // Appends every UAV with a piece in a cell that some piece of `trajectory`
+  // (flown with `envelope`, grown by `margin` horizontally) covers, in the
+  // same slice or up to `slop` slices either side.
+  void near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
+            std::vector<int>& out) const;
+
+ private:
+  static int cells_along(double extent, double cell) {
+    const double n = std::ceil(extent / cell);
+    if (!(n >= 1.0)) return 1;
+    return static_cast<int>(std::min(n, 4096.0));
+  }
+  static int clamp_index(double f, int n) {
+    if (!(f > 0.0)) return 0;
+    if (f >= n - 1) return n - 1;
+    return static_cast<int>(f);
+  }
+  int slice_of(double t) const { return clamp_index((t - h0_) / slice_, slices_); }
+  // Slice k covers [begin, end]; the first and last reach out to infinity.
+  double slice_begin(int k) const { return k == 0 ? -std::numeric_limits<double>::infinity() : h0_ + k * slice_; }
+  double slice_end(int k) const {
+    return k + 1 >= slices_ ? std::numeric_limits<double>::infinity() : h0_ + (k + 1) * slice_;
+  }
+  std::uint64_t key(int k, int ix, int iy) const {
+    return (static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(ny_) + static_cast<std::uint64_t>(iy)) *
+               static_cast<std::uint64_t>(nx_) +
+           static_cast<std::uint64_t>(ix);
+  }
+
+  // Calls f(slice, lo, hi) with the box of the reference point's positions
+  // during (part of) each slice, the hovers of Presence::always included.
+  template <class F>
+  void for_each_piece(const Trajectory4D& traj, F&& f) const;
+
+  template <class F>
+  void for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f) const;
+
+  void insert(int uav, const Trajectory4D& trajectory);
+
+  const Scenario* scenario_;
+  double cell_ = 1.0;
+  double x0_ = 0.0;
+  double y0_ = 0.0;
+  int nx_ = 1;
+  int ny_ = 1;
+  double h0_ = 0.0;
+  double slice_ = 1.0;
+  int slices_ = 1;
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+  std::vector<std::vector<std::uint64_t>> keys_;  // per UAV, the cells it is in
+};
+
+}  // namespace deconflict

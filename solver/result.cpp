@@ -1,0 +1,76 @@
+#include "solver/result.hpp"
+
+#include "core/cost.hpp"
+#include "detectors/exact.hpp"
+
+
+namespace deconflict {
+
+std::string stop_message(StopReason reason, const Budget& budget) {
+  std::string text;
+  switch (reason) {
+    case StopReason::evaluations:
+      text = "the evaluation budget (";
+      text += std::to_string(budget.evaluations.value_or(0));
+      text += ") is spent";
+      return text;
+    case StopReason::iterations:
+      text = "the iteration budget (";
+      text += std::to_string(budget.iterations.value_or(0));
+      text += ") is spent";
+      return text;
+    case StopReason::time:
+      text = "the time budget (";
+      text += format_number(budget.time_s.value_or(0.0));
+      text += " s) is spent";
+      return text;
+    case StopReason::target:
+      text = "the target cost (";
+      text += format_number(budget.target_cost.value_or(0.0));
+      text += ") is reached";
+      return text;
+    case StopReason::stopped: return "stopped by the observer or a signal";
+    case StopReason::nothing_to_optimize: return "nothing to optimise: no UAV is a variable";
+    case StopReason::finished: return "the optimizer ended on its own (converged, or nothing more to try)";
+  }
+  return "";
+}
+
+SolveResult assemble_result(const Scenario& sc, const SolveOptions& o, SolveSummary summary, RunOutcome outcome,
+                            std::chrono::steady_clock::time_point t0) {
+  SolveResult result;
+  result.summary = std::move(summary);
+  SolveSummary& s = result.summary;
+  SolutionRecord& rec = result.record;
+  rec.solution = std::move(outcome.plan);
+  // The verdict is always the exact detector's, whichever one guided the search.
+  rec.conflicts = ExactDetector().report(sc, rec.solution);
+  rec.cost = evaluate_cost(sc, rec.solution, conflict_severity(rec.conflicts));
+  rec.feasible = rec.cost.collision == 0.0;
+  rec.on_time = on_time(sc, rec.solution);
+  rec.optimizer = o.optimizer;
+  rec.seeder = std::move(outcome.seeder);
+  rec.seed = static_cast<long long>(o.seed);
+  rec.trace = std::move(outcome.trace);
+
+  s.conflicts_after = conflicting_pairs(rec.conflicts);
+  s.evaluations = outcome.evaluations;
+  s.iterations = outcome.iterations;
+  s.first_feasible_s = outcome.first_feasible_s;
+  s.stop = outcome.stop;
+  s.stop_message = stop_message(s.stop, o.budget);
+
+  rec.extra["encoding"] = o.encoding;
+  rec.extra["detector"] = o.detector;
+  rec.extra["variables"] = s.variables;
+  rec.extra["evaluations"] = s.evaluations;
+  rec.extra["iterations"] = s.iterations;
+  rec.extra["seed_origin"] = s.seed_origin;
+  if (!s.seed_note.empty()) rec.extra["seeder_note"] = s.seed_note;
+  rec.extra["stop"] = {{"reason", stop_reason_name(s.stop)}, {"message", s.stop_message}};
+  s.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rec.extra["wall_s"] = s.total_s;
+  return result;
+}
+
+}  // namespace deconflict
