@@ -46,7 +46,7 @@ void run_seeder(benchmark::State& state, const std::string& seeder_name, const s
     } else {
       std::string note;
       const std::vector<deconflict::FoundPlan> plans = deconflict::run_seeders(
-          "auto", batch[k], detector, {}, std::chrono::steady_clock::now(), std::nullopt, note);
+          "auto", batch[k], detector, {}, std::chrono::steady_clock::now(), std::nullopt, {}, note);
       benchmark::DoNotOptimize(plans);
       found = !plans.empty();
     }

@@ -1,6 +1,7 @@
 #include "seeders/auto_seeds.hpp"
 
 #include "core/cost.hpp"
+#include "detectors/bounded.hpp"
 #include "seeders/catalog.hpp"
 
 namespace deconflict {
@@ -37,9 +38,7 @@ std::map<std::string, double> known_params(const std::string& seeder, const std:
 
 // Why `auto` skips seeder `name` now, or "" to run it.
 std::string reason_to_skip(const std::string& name, bool dense, const std::vector<FoundPlan>& found,
-                           bool have_on_time, bool past_deadline) {
-  // Past the time budget, a seed in hand is enough.
-  if (!found.empty() && past_deadline) return "time budget spent";
+                           bool have_on_time) {
   const bool optional = dense ? name == "two-velocity" || name == "one-at-a-time" : name == "priority";
   if (have_on_time && optional) return "an on-time seed is in hand";
   // One-at-a-time is always late, and slowest on large problems: on dense
@@ -55,7 +54,7 @@ const std::vector<std::string>& auto_order(int uavs) { return uavs >= kPriorityF
 std::vector<FoundPlan> run_seeders(const std::string& name, const Scenario& sc, const Detector& detector,
                                    const std::map<std::string, double>& params,
                                    std::chrono::steady_clock::time_point t0, std::optional<double> time_budget_s,
-                                   std::string& note) {
+                                   const std::function<bool()>& stop, std::string& note) {
   const bool automatic = name == "auto";
   params_of(seeder_catalog(), "seeder", name, params);  // unknown names and values refused before any work
   const std::vector<std::string> names = automatic ? auto_order(sc.size()) : std::vector<std::string>{name};
@@ -66,10 +65,17 @@ std::vector<FoundPlan> run_seeders(const std::string& name, const Scenario& sc, 
   std::vector<FoundPlan> found;
   const bool dense = sc.size() >= kPriorityFirstUavs;
   bool have_on_time = false;
+  // Every seeder's detector calls end at the budget: a seeder's work then
+  // stops within one call.
+  const BoundedDetector bounded(detector, deadline, stop);
   for (const std::string& seeder_name : names) {
+    // Past the time budget no further seeder starts, seed in hand or not.
+    if (deadline && std::chrono::steady_clock::now() >= *deadline && seeder_name != names.front()) {
+      note += (note.empty() ? "" : "; ") + seeder_name + ": not run (time budget spent)";
+      continue;
+    }
     if (automatic) {
-      const bool past_deadline = deadline && std::chrono::steady_clock::now() >= *deadline;
-      const std::string skip = reason_to_skip(seeder_name, dense, found, have_on_time, past_deadline);
+      const std::string skip = reason_to_skip(seeder_name, dense, found, have_on_time);
       if (!skip.empty()) {
         note += "; " + seeder_name + ": not run (" + skip + ")";
         continue;
@@ -79,7 +85,12 @@ std::vector<FoundPlan> run_seeders(const std::string& name, const Scenario& sc, 
         seeder_name,
         params_of(seeder_catalog(), "seeder", seeder_name, automatic ? known_params(seeder_name, params) : params),
         deadline);
-    SeedResult r = seeder->seed(sc, detector);
+    SeedResult r;
+    try {
+      r = seeder->seed(sc, bounded);
+    } catch (const BudgetSpent&) {
+      r.note = seeder_name + ": stopped at the time budget or by a stop";
+    }
     note += (note.empty() ? "" : "; ") + (r.solution ? seeder_name + ": ok" : r.note);
     if (r.solution) {
       have_on_time = have_on_time || on_time(sc, *r.solution);

@@ -10,6 +10,7 @@
 #include "detectors/detector.hpp"
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -33,12 +34,12 @@ struct FoundPlan {
 // Runs seeder `name` with `params`, or for "auto" every seeder of
 // auto_order() with the parameters each knows. Each plan is stamped with
 // the time since t0; `note` gets what each seeder did. A time budget (from
-// t0) is the planner's deadline, and once it has passed `auto` runs no
-// further seeder if it has a plan. InputError for an unknown seeder or
-// parameter.
+// t0) is the planner's deadline; every seeder's detector calls end at it or
+// at `stop` (when given), and past it no further seeder starts, plan in hand
+// or not. InputError for an unknown seeder or parameter.
 std::vector<FoundPlan> run_seeders(const std::string& name, const Scenario& scenario, const Detector& detector,
                                    const std::map<std::string, double>& params,
                                    std::chrono::steady_clock::time_point t0, std::optional<double> time_budget_s,
-                                   std::string& note);
+                                   const std::function<bool()>& stop, std::string& note);
 
 }  // namespace deconflict

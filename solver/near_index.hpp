@@ -34,6 +34,15 @@ class NearIndex {
             std::vector<int>& out) const;
 
  private:
+  // A UAV parked at a point over slices k0..k1 (the hovers of
+  // Presence::always): one entry per cell instead of one per slice, since a
+  // hover may span every slice of the horizon.
+  struct Hover {
+    int uav;
+    int k0;
+    int k1;
+  };
+
   static int cells_along(double extent, double cell) {
     const double n = std::ceil(extent / cell);
     if (!(n >= 1.0)) return 1;
@@ -56,8 +65,9 @@ class NearIndex {
            static_cast<std::uint64_t>(ix);
   }
 
-  // Calls f(slice, lo, hi) with the box of the reference point's positions
-  // during (part of) each slice, the hovers of Presence::always included.
+  // Calls f(k0, k1, lo, hi) with the box of the reference point's positions
+  // during slices k0..k1: one call per slice of flight, one per hover of
+  // Presence::always over all the slices it spans.
   template <class F>
   void for_each_piece(const Trajectory4D& traj, F&& f) const;
 
@@ -75,8 +85,10 @@ class NearIndex {
   double h0_ = 0.0;
   double slice_ = 1.0;
   int slices_ = 1;
-  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
-  std::vector<std::vector<std::uint64_t>> keys_;  // per UAV, the cells it is in
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;   // by (slice, cell): UAVs flying there
+  std::unordered_map<std::uint64_t, std::vector<Hover>> hovers_;  // by cell (slice 0): UAVs parked there
+  std::vector<std::vector<std::uint64_t>> keys_;        // per UAV, the (slice, cell) keys it is in
+  std::vector<std::vector<std::uint64_t>> hover_keys_;  // per UAV, the cells it is parked in
 };
 
 }  // namespace deconflict

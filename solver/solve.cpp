@@ -11,6 +11,7 @@
 #include "solver/result.hpp"
 
 #include <chrono>
+#include <functional>
 #include <memory>
 
 namespace deconflict {
@@ -39,7 +40,10 @@ std::vector<int> changed_uavs(const Solution& plan, const Solution& nominal) {
 std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const SolveOptions& o,
                              std::chrono::steady_clock::time_point t0, std::string& note) {
   std::vector<Seed> seeds;
-  for (FoundPlan& plan : run_seeders(o.seeder, sc, detector, params_for(o.params, o.seeder), t0, o.budget.time_s, note))
+  std::function<bool()> stop;
+  if (o.observer != nullptr) stop = [&o] { return o.observer->stop_requested(); };
+  for (FoundPlan& plan :
+       run_seeders(o.seeder, sc, detector, params_for(o.params, o.seeder), t0, o.budget.time_s, stop, note))
     seeds.push_back(Seed{std::move(plan.seeder), std::move(plan.solution), std::nullopt, plan.found_s});
   return seeds;
 }
@@ -78,14 +82,33 @@ void check_solve_options(const SolveOptions& o) {
   }
 }
 
-SolveResult solve(const Scenario& scenario, const SolveOptions& o) {
-  check_solve_options(o);
+Budget with_default_limits(Budget b) {
+  if (!b.time_s && !b.evaluations && !b.iterations) {
+    b.iterations = kDefaultIterations;
+    b.time_s = kDefaultTimeCap;
+  }
+  return b;
+}
+
+namespace {
+
+SolveOptions with_default_budget(SolveOptions o) {
+  o.budget = with_default_limits(o.budget);
+  return o;
+}
+
+}  // namespace
+
+SolveResult solve(const Scenario& scenario, const SolveOptions& options) {
+  check_solve_options(options);
+  const SolveOptions o = with_default_budget(options);
   // By parts, each part builds its own optimizer with its own seed.
   if (decomposes(o, scenario.size())) return solve_decomposed(scenario, o, nullptr);
   return solve(scenario, o, *make_optimizer(o.optimizer, o.params, o.seed));
 }
 
-SolveResult solve(const Scenario& scenario, const SolveOptions& o, const Optimizer& optimizer) {
+SolveResult solve(const Scenario& scenario, const SolveOptions& options, const Optimizer& optimizer) {
+  const SolveOptions o = with_default_budget(options);
   if (decomposes(o, scenario.size())) return solve_decomposed(scenario, o, &optimizer);
   const auto t0 = std::chrono::steady_clock::now();
   auto sc = std::make_shared<const Scenario>(scenario);

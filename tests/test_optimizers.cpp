@@ -58,7 +58,7 @@ bool same_run(const SolveResult& a, const SolveResult& b) {
 // evaluation budget: a feasible solution no worse than its seed, on time
 // when the optimizer improved it, within the budget; at least one
 // evaluation of its own (but `none`); the same run for the same seed, and
-// (unless seed-free) another for another seed where the seed is late. Under an iteration budget:
+// (unless seed-free) another for another seed somewhere the seed is late. Under an iteration budget:
 // no more iterations than it allows.
 std::vector<std::string> contract_violations(const std::string& optimizer) {
   const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 3}, {"seed", 4}}), 1);
@@ -75,14 +75,20 @@ std::vector<std::string> contract_violations(const std::string& optimizer) {
   if (a.record.extra["improved_by"] != a.summary.seed_origin && !a.record.on_time) broken.push_back("improved but late");
   if (optimizer != "none" && a.summary.evaluations <= a.summary.seeds) broken.push_back("never evaluates");
   // Where the best seed is late every optimizer that searches beats it, so
-  // what it draws shows in the run.
-  const Scenario late = generate_scenario("random", family_options("random", {{"uavs", 5}, {"seed", 1}}), 35);
-  const SolveResult on_late = solve(late, o);
-  if (!same_run(a, solve(sc, o)) || !same_run(on_late, solve(late, o)))
+  // what it draws shows in the run: on one of these three scenarios another
+  // seed gives another run (a search may end at the same optimum on one).
+  const auto late = [](int index) {
+    return generate_scenario("random", family_options("random", {{"uavs", 5}, {"seed", 1}}), index);
+  };
+  const SolveResult on_late = solve(late(35), o);
+  if (!same_run(a, solve(sc, o)) || !same_run(on_late, solve(late(35), o)))
     broken.push_back("not repeatable for the same seed");
   SolveOptions other = o;
   other.seed = 10;
-  if (!kSeedFree.contains(optimizer) && same_run(on_late, solve(late, other))) broken.push_back("ignores its seed");
+  bool seed_shows = kSeedFree.contains(optimizer) || !same_run(on_late, solve(late(35), other));
+  for (const int index : {108, 142})
+    seed_shows = seed_shows || !same_run(solve(late(index), o), solve(late(index), other));
+  if (!seed_shows) broken.push_back("ignores its seed");
   SolveOptions iterations = o;
   iterations.budget = Budget{};
   iterations.budget.iterations = 20;

@@ -122,7 +122,7 @@ std::vector<std::unique_ptr<Seeder>> every_seeder() {
 std::vector<FoundPlan> checked_auto(const Scenario& scenario, std::string* note_out = nullptr) {
   std::string note;
   std::vector<FoundPlan> plans =
-      run_seeders("auto", scenario, kDetector, {}, std::chrono::steady_clock::now(), std::nullopt, note);
+      run_seeders("auto", scenario, kDetector, {}, std::chrono::steady_clock::now(), std::nullopt, {}, note);
   EXPECT_EQ(note.find('\n'), std::string::npos) << note;
   for (const FoundPlan& plan : plans) {
     SCOPED_TRACE("auto's " + plan.seeder + " on " + scenario.name + ": " + note);
@@ -686,10 +686,10 @@ TEST(SeederCatalog, NamesParametersAndErrors) {
   EXPECT_THROW(make_seeder("auto"), InputError);
   std::string note;
   EXPECT_FALSE(run_seeders("auto", routes_2(), kDetector, {{"grid_s", 5}, {"ring_margin", 0.5}, {"lift_margin", 0.2}},
-                           std::chrono::steady_clock::now(), std::nullopt, note)
+                           std::chrono::steady_clock::now(), std::nullopt, {}, note)
                    .empty());
   EXPECT_THROW(run_seeders("auto", routes_2(), kDetector, {{"grid_z", 5}}, std::chrono::steady_clock::now(),
-                           std::nullopt, note),
+                           std::nullopt, {}, note),
                InputError);
   // Its description is the order run_seeders() follows.
   EXPECT_NE(component_of(seeder_catalog(), "seeder", "auto").doc.find(joined_names(auto_order(5))), std::string::npos);
