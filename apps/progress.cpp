@@ -78,6 +78,7 @@ void print_solve_summary(std::ostream& out, const Scenario& sc, const SolveResul
       << ", collision " << fixed(r.cost.collision, 3) << ")\n";
   out << "  " << (r.feasible ? "feasible" : "NOT feasible") << ", " << (r.on_time ? "on time" : "late") << ", "
       << s.evaluations << " evaluations, " << s.iterations << " iterations, " << fixed(s.total_s, 3) << " s\n";
+  out << "  stop    " << stop_reason_name(s.stop) << ": " << s.stop_message << "\n";
   out << "  wrote " << path << "\n";
 }
 
@@ -101,6 +102,7 @@ nlohmann::json solve_summary_json(const Scenario& sc, const SolveResult& result,
                       {"out", path}};
   j["seed_cost"] = s.seed_cost ? nlohmann::json(*s.seed_cost) : nlohmann::json();
   j["breakdown"] = {{"length", r.cost.length}, {"speed", r.cost.speed}, {"eta", r.cost.eta}, {"collision", r.cost.collision}};
+  j["stop"] = {{"reason", stop_reason_name(s.stop)}, {"message", s.stop_message}};
   return j;
 }
 

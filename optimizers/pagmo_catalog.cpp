@@ -205,7 +205,7 @@ std::vector<OptimizerEntry> with_pagmo_entries(std::vector<OptimizerEntry> entri
   return entries;
 }
 
-std::size_t evaluate_through_pagmo(Run& run, std::span<const std::vector<double>> xs) {
+std::size_t detail::evaluate_through_pagmo(Run& run, std::span<const std::vector<double>> xs) {
   return module_function<PagmoEvaluateFunction>("pagmo", kPagmoEvaluateSymbol)(run, xs);
 }
 

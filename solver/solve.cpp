@@ -2,13 +2,14 @@
 
 #include "core/cost.hpp"
 #include "core/error.hpp"
-#include "detectors/bounded.hpp"
 #include "detectors/catalog.hpp"
 #include "detectors/exact.hpp"
 #include "optimizers/registry.hpp"
 #include "problems/catalog.hpp"
+#include "seeders/auto_seeds.hpp"
 #include "seeders/catalog.hpp"
 #include "solver/decompose.hpp"
+#include "solver/result.hpp"
 
 #include <chrono>
 #include <functional>
@@ -17,12 +18,6 @@
 namespace deconflict {
 
 namespace {
-
-const std::map<std::string, double>& params_for(const SolveOptions& o, const std::string& component) {
-  static const std::map<std::string, double> kNone;
-  const auto it = o.params.find(component);
-  return it == o.params.end() ? kNone : it->second;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -41,85 +36,16 @@ std::vector<int> changed_uavs(const Solution& plan, const Solution& nominal) {
   return changed;
 }
 
-// The seeders `auto` tries, fastest first so that the first feasible plan
-// comes early: every success becomes a seed (and a special particle).
-// Below kPriorityFirstUavs UAVs (the paper's cases) the prioritized planner
-// comes last and runs only when no seed so far is on time, so wherever the
-// others give an on-time seed the seeds are theirs alone. From
-// kPriorityFirstUavs on it goes first, then vertical (cruise levels for
-// crossing flows) and roundabout (circles); two-velocity's greedy passes
-// and one-at-a-time's turns cost much on hundreds of UAVs (and fail where
-// the planner is needed), so two-velocity runs only while no seed is on
-// time, one-at-a-time only while there is no seed at all.
-const std::vector<std::string> kAutoOrder = {"identity", "one-at-a-time", "vertical", "roundabout",
-                                              "two-velocity", "priority"};
-const std::vector<std::string> kAutoOrderDense = {"identity", "priority", "vertical", "roundabout", "two-velocity",
-                                                   "one-at-a-time"};
-constexpr int kPriorityFirstUavs = 13;
-
-// Only the parameters of `auto` that this candidate knows.
-std::map<std::string, double> known_params(const std::string& seeder, const std::map<std::string, double>& all) {
-  std::map<std::string, double> known;
-  for (const ComponentInfo& info : seeder_catalog())
-    if (info.name == seeder)
-      for (const ParamSpec& p : info.params)
-        if (const auto it = all.find(p.name); it != all.end()) known.insert(*it);
-  return known;
-}
-
 }  // namespace
 
 std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const SolveOptions& o,
                              std::chrono::steady_clock::time_point t0, std::string& note) {
-  const bool automatic = o.seeder == "auto";
-  const std::vector<std::string>& order = sc.size() >= kPriorityFirstUavs ? kAutoOrderDense : kAutoOrder;
-  const std::vector<std::string> names = automatic ? order : std::vector<std::string>{o.seeder};
-  std::optional<std::chrono::steady_clock::time_point> deadline;
-  if (o.budget.time_s)
-    deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>(*o.budget.time_s));
   std::vector<Seed> seeds;
-  const bool dense = sc.size() >= kPriorityFirstUavs;
-  bool have_on_time = false;
-  // Every seeder's detector calls end at the budget: a seeder's work then
-  // stops within one call.
   std::function<bool()> stop;
   if (o.observer != nullptr) stop = [&o] { return o.observer->stop_requested(); };
-  const BoundedDetector bounded(detector, deadline, stop);
-  for (const std::string& name : names) {
-    // Past the time budget no further seeder starts, seed in hand or not.
-    if (deadline && std::chrono::steady_clock::now() >= *deadline && name != names.front()) {
-      note += (note.empty() ? "" : "; ") + name + ": not run (time budget spent)";
-      continue;
-    }
-    const bool optional = dense ? name == "two-velocity" || name == "one-at-a-time" : name == "priority";
-    if (automatic && have_on_time && optional) {
-      note += "; " + name + ": not run (an on-time seed is in hand)";
-      continue;
-    }
-    // One-at-a-time is always late, and slowest on large problems: on dense
-    // ones any seed in hand (the planner's, late for a few UAVs) is better.
-    if (automatic && dense && name == "one-at-a-time" && !seeds.empty()) {
-      note += "; " + name + ": not run (a seed is in hand)";
-      continue;
-    }
-    const std::map<std::string, double> given = params_for(o, o.seeder);
-    const auto seeder = make_seeder(
-        name, params_of(seeder_catalog(), "seeder", name, automatic ? known_params(name, given) : given), deadline);
-    SeedResult r;
-    try {
-      r = seeder->seed(sc, bounded);
-    } catch (const BudgetSpent&) {
-      r.note = name + ": stopped at the time budget or by a stop";
-    }
-    note += (note.empty() ? "" : "; ") + (r.solution ? name + ": ok" : r.note);
-    if (r.solution) {
-      have_on_time = have_on_time || on_time(sc, *r.solution);
-      seeds.push_back(Seed{name, std::move(*r.solution), std::nullopt, seconds_since(t0)});
-    }
-    // The nominal plan is the cheapest plan there is: nothing else can beat it.
-    if (automatic && name == "identity" && !seeds.empty()) break;
-  }
+  for (FoundPlan& plan :
+       run_seeders(o.seeder, sc, detector, params_for(o.params, o.seeder), t0, o.budget.time_s, stop, note))
+    seeds.push_back(Seed{std::move(plan.seeder), std::move(plan.solution), std::nullopt, plan.found_s});
   return seeds;
 }
 
@@ -144,9 +70,9 @@ void check_solve_options(const SolveOptions& o) {
   // Building every component checks its name and parameters; nothing runs.
   const std::vector<std::string> stages = optimizer_stages(o.optimizer);
   make_optimizer(o.optimizer, o.params, o.seed);
-  params_of(seeder_catalog(), "seeder", o.seeder, params_for(o, o.seeder));
-  params_of(encoding_catalog(), "encoding", o.encoding, params_for(o, o.encoding));
-  params_of(detector_catalog(), "detector", o.detector, params_for(o, o.detector));
+  params_of(seeder_catalog(), "seeder", o.seeder, params_for(o.params, o.seeder));
+  params_of(encoding_catalog(), "encoding", o.encoding, params_for(o.params, o.encoding));
+  params_of(detector_catalog(), "detector", o.detector, params_for(o.params, o.detector));
   for (const auto& [component, values] : o.params) {
     bool used = component == o.seeder || component == o.encoding || component == o.detector ||
                 (component == "chain" && stages.size() > 1);
@@ -186,7 +112,7 @@ PreparedProblem prepare_problem(const Scenario& scenario, const SolveOptions& o,
                                 std::chrono::steady_clock::time_point t0) {
   auto sc = std::make_shared<const Scenario>(scenario);
   std::shared_ptr<const Detector> detector =
-      make_detector(o.detector, params_of(detector_catalog(), "detector", o.detector, params_for(o, o.detector)));
+      make_detector(o.detector, params_of(detector_catalog(), "detector", o.detector, params_for(o.params, o.detector)));
   Solution nominal = nominal_plan(*sc);
   std::vector<Conflict> nominal_conflicts = detector->report(*sc, nominal);
   std::string note;
@@ -195,7 +121,7 @@ PreparedProblem prepare_problem(const Scenario& scenario, const SolveOptions& o,
 
   ProblemSpec spec;
   spec.encoding = o.encoding;
-  spec.params = params_for(o, o.encoding);
+  spec.params = params_for(o.params, o.encoding);
   spec.all_uavs = o.all_uavs;
   for (const Seed& s : seeds) {
     const std::vector<int> moved = changed_uavs(s.solution, nominal);
@@ -242,29 +168,19 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& options, const O
   }
   optimizer.run(run, seeds);
 
-  // Neither a seed nor a single evaluation: the nominal plan is reported.
-  result.record = checked_record(sc, run.has_best() ? run.best().solution : prepared.nominal);
-  SolutionRecord& rec = result.record;
-  rec.optimizer = o.optimizer;
-  rec.seeder = seeds.empty() ? "" : o.seeder;
-  rec.seed = static_cast<long long>(o.seed);
-  rec.trace = run.trace();
-  rec.extra["encoding"] = o.encoding;
-  rec.extra["detector"] = o.detector;
-  rec.extra["variables"] = summary.variables;
-  rec.extra["evaluations"] = run.evaluations();
-  rec.extra["iterations"] = run.iterations();
-  rec.extra["improved_by"] = run.has_best() ? run.best().origin : "";
-  rec.extra["seed_origin"] = summary.seed_origin;
-  if (!summary.seed_note.empty()) rec.extra["seeder_note"] = summary.seed_note;
-
-  summary.conflicts_after = conflicting_pairs(rec.conflicts);
-  summary.evaluations = run.evaluations();
-  summary.iterations = run.iterations();
-  summary.first_feasible_s = run.first_feasible_s();
-  summary.total_s = seconds_since(t0);
-  rec.extra["wall_s"] = summary.total_s;
-  return result;
+  RunOutcome outcome;
+  // Neither a seed nor a single evaluation: report the nominal plan.
+  outcome.plan = run.has_best() ? run.best().solution : prepared.nominal;
+  outcome.trace = run.trace();
+  outcome.evaluations = run.evaluations();
+  outcome.iterations = run.iterations();
+  outcome.first_feasible_s = run.first_feasible_s();
+  outcome.stop = summary.variables == 0 ? StopReason::nothing_to_optimize : run.stop_reason();
+  outcome.seeder = seeds.empty() ? "" : o.seeder;
+  const std::string improved_by = run.has_best() ? run.best().origin : "";
+  SolveResult assembled = assemble_result(sc, o, std::move(summary), std::move(outcome), t0);
+  assembled.record.extra["improved_by"] = improved_by;
+  return assembled;
 }
 
 }  // namespace deconflict
