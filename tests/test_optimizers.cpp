@@ -81,8 +81,9 @@ std::vector<std::string> contract_violations(const std::string& optimizer) {
     return generate_scenario("random", family_options("random", {{"uavs", 5}, {"seed", 1}}), index);
   };
   const SolveResult on_late = solve(late(35), o);
-  if (!same_run(a, solve(sc, o)) || !same_run(on_late, solve(late(35), o)))
-    broken.push_back("not repeatable for the same seed");
+  bool repeats = same_run(a, solve(sc, o)) && same_run(on_late, solve(late(35), o));
+  for (const int index : {108, 142}) repeats = repeats && same_run(solve(late(index), o), solve(late(index), o));
+  if (!repeats) broken.push_back("not repeatable for the same seed");
   SolveOptions other = o;
   other.seed = 10;
   bool seed_shows = kSeedFree.contains(optimizer) || !same_run(on_late, solve(late(35), other));
