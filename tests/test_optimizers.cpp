@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cctype>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -159,18 +160,19 @@ class Idle final : public Optimizer {  // returns without evaluating
   void run(Run& /*run*/, const std::vector<Seed>& /*seeds*/) const override {}
 };
 
-// Random search drawing from `seed`; `unbounded` ignores done() and the
-// iteration budget, drawing 100 vectors whatever the budget.
+// Random search drawing from `seed`, at most `draws` vectors; `unbounded`
+// ignores done() and the iteration budget and draws all `draws` vectors.
 class Drawing final : public Optimizer {
  public:
-  Drawing(std::string name, std::uint64_t seed, bool unbounded) : name_(std::move(name)), seed_(seed), unbounded_(unbounded) {}
+  Drawing(std::string name, std::uint64_t seed, long long draws, bool unbounded)
+      : name_(std::move(name)), seed_(seed), draws_(draws), unbounded_(unbounded) {}
   std::string name() const override { return name_; }
   void run(Run& run, const std::vector<Seed>& /*seeds*/) const override {
     run.set_optimizer_name(name_);
     const Bounds& b = run.problem().bounds();
     std::mt19937_64 rng(seed_);
     std::vector<double> x(b.size());
-    for (int k = 0; unbounded_ ? k < 100 : !run.done(); ++k) {
+    for (long long k = 0; k < draws_ && (unbounded_ || !run.done()); ++k) {
       for (std::size_t d = 0; d < x.size(); ++d) x[d] = b.lower[d] + uniform01(rng) * (b.upper[d] - b.lower[d]);
       run.evaluate(x);
       run.end_iteration();
@@ -180,8 +182,11 @@ class Drawing final : public Optimizer {
  private:
   std::string name_;
   std::uint64_t seed_;
+  long long draws_;
   bool unbounded_;
 };
+
+constexpr long long kUntilDone = std::numeric_limits<long long>::max();
 
 OptimizerEntry broken_entry(const std::string& name, std::function<std::unique_ptr<Optimizer>(std::uint64_t)> make) {
   return {{name, "deliberately broken (test only)", {}},
@@ -192,15 +197,19 @@ TEST(ContractChecks, SeeEachWayABrokenOptimizerBreaksIt) {
   const std::vector<std::pair<OptimizerEntry, std::string>> cases = {
       {broken_entry("broken:idle", [](std::uint64_t) { return std::make_unique<Idle>(); }), "never evaluates"},
       {broken_entry("broken:fixed-seed",
-                    [](std::uint64_t) { return std::make_unique<Drawing>("broken:fixed-seed", 1, false); }),
+                    [](std::uint64_t) { return std::make_unique<Drawing>("broken:fixed-seed", 1, kUntilDone, false); }),
        "ignores its seed"},
       {broken_entry("broken:unrepeatable",
+                    // Its run length is drawn afresh each run, as a run cut by
+                    // the wall clock would be: whether its draws ever beat the
+                    // seed or not, two runs differ in their evaluations.
                     [](std::uint64_t) {
-                      return std::make_unique<Drawing>("broken:unrepeatable", std::random_device{}(), false);
+                      std::random_device device;
+                      return std::make_unique<Drawing>("broken:unrepeatable", device(), 200 + device() % 1000, false);
                     }),
        "not repeatable for the same seed"},
       {broken_entry("broken:unbounded",
-                    [](std::uint64_t seed) { return std::make_unique<Drawing>("broken:unbounded", seed, true); }),
+                    [](std::uint64_t seed) { return std::make_unique<Drawing>("broken:unbounded", seed, 100, true); }),
        "over the iteration budget"},
   };
   for (const auto& [entry, expected] : cases) {
@@ -212,7 +221,7 @@ TEST(ContractChecks, SeeEachWayABrokenOptimizerBreaksIt) {
   }
   // The same optimizer, not broken, keeps the contract.
   register_optimizer(
-      broken_entry("sound", [](std::uint64_t seed) { return std::make_unique<Drawing>("sound", seed, false); }));
+      broken_entry("sound", [](std::uint64_t seed) { return std::make_unique<Drawing>("sound", seed, kUntilDone, false); }));
   const std::vector<std::string> sound = contract_violations("sound");
   unregister_optimizer("sound");
   EXPECT_TRUE(sound.empty()) << joined(sound);
