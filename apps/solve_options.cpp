@@ -57,6 +57,10 @@ void add_solve_options(CLI::App& cmd, SolveOptions& s) {
                      std::to_string(kDecomposeMinUavs) + " UAVs on), on or off")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
+  cmd.add_option("--lns-parts", s.lns_parts_from,
+                 "by parts: parts of at least this many UAVs are optimised by lns instead (0: never)")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
 }
 
 void add_budget_options(CLI::App& cmd, std::optional<double>& time_s, std::optional<long long>& evaluations,

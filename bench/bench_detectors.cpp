@@ -13,9 +13,11 @@
 // through several such inputs, so a figure is an average, not one lucky draw.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <random>
 #include <set>
 #include <utility>
@@ -25,6 +27,8 @@
 #include "detectors/broad_phase.hpp"
 #include "detectors/exact.hpp"
 #include "detectors/sampled.hpp"
+#include "problems/catalog.hpp"
+#include "problems/incremental.hpp"
 
 #include <tbb/global_control.h>
 
@@ -198,6 +202,67 @@ void detect_on_side(benchmark::State& state, const D& detector) {
 void BM_DetectionMissionExact(benchmark::State& state) { detect_on_side(state, ExactDetector()); }
 void BM_DetectionMissionSampled(benchmark::State& state) { detect_on_side(state, SampledDetector(0.1)); }
 
+// Incremental evaluation (problems/incremental.hpp): the cost of a plan in
+// which `uavs` random UAVs (arg 1) fly a detour through a point up to 2 m off
+// their mid-flight, against the rest held fixed, with the plan index built
+// once beforehand (per incumbent, as large-neighbourhood search uses it);
+// compare with BM_DetectionEvaluateExact, the full evaluation. Counter:
+// conflict_share, the neighbourhoods whose plan has a conflict.
+void BM_DetectionIncrementalExact(benchmark::State& state) {
+  const tbb::global_control one = threads_at_most(1);
+  const std::vector<Input>& set = inputs(static_cast<int>(state.range(0)));
+  const auto size = static_cast<std::size_t>(state.range(1));
+  struct Case {
+    std::unique_ptr<Problem> problem;
+    std::unique_ptr<IncrementalEvaluator> evaluator;
+    std::vector<std::vector<Trajectory4D>> trajectories;
+    std::vector<std::vector<TrajectoryChange>> changes;
+  };
+  std::vector<Case> cases(set.size());
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> off(-2.0, 2.0);
+  for (std::size_t c = 0; c < set.size(); ++c) {
+    Case& k = cases[c];
+    k.problem = std::make_unique<Problem>(make_problem(std::make_shared<const Scenario>(set[c].scenario),
+                                                       std::make_shared<ExactDetector>(), ProblemSpec{}));
+    k.evaluator = std::make_unique<IncrementalEvaluator>(*k.problem, set[c].solution);
+    const int n = set[c].scenario.size();
+    k.trajectories.resize(64);
+    k.changes.resize(64);
+    for (std::size_t m = 0; m < 64; ++m) {
+      std::vector<int> uavs;
+      while (uavs.size() < size) {
+        const int i = static_cast<int>(rng() % static_cast<std::uint64_t>(n));
+        if (std::find(uavs.begin(), uavs.end(), i) == uavs.end()) uavs.push_back(i);
+      }
+      for (const int i : uavs) {
+        const Trajectory4D& t = set[c].solution.trajectories[static_cast<std::size_t>(i)];
+        Trajectory4D detour;
+        detour.push_back(t.start_time(), t.start());
+        const double tm = 0.5 * (t.start_time() + t.end_time());
+        detour.push_back(tm, t.position_at(tm) + Vec3(off(rng), off(rng), 0.0));
+        for (std::size_t j = 1; j < t.size(); ++j)
+          if (t.points()[j].t > tm) detour.push_back(t.points()[j].t, t.points()[j].p);
+        k.trajectories[m].push_back(std::move(detour));
+      }
+      for (std::size_t j = 0; j < uavs.size(); ++j) k.changes[m].push_back({uavs[j], &k.trajectories[m][j]});
+    }
+  }
+  std::size_t c = 0;
+  std::size_t m = 0;
+  long long conflicting = 0;
+  for (auto _ : state) {
+    const Evaluation e = cases[c].evaluator->evaluate(cases[c].changes[m]);
+    conflicting += e.feasible ? 0 : 1;
+    benchmark::DoNotOptimize(e.cost);
+    if (++m == 64) {
+      m = 0;
+      c = (c + 1) % cases.size();
+    }
+  }
+  state.counters["conflict_share"] = static_cast<double>(conflicting) / static_cast<double>(state.iterations());
+}
+
 void BM_DetectionAnyConflictExact(benchmark::State& state) {
   const std::vector<Input>& set = inputs(static_cast<int>(state.range(0)));
   const ExactDetector exact;
@@ -292,6 +357,12 @@ BENCHMARK(deconflict::BM_DetectionMissionExact)
 BENCHMARK(deconflict::BM_DetectionMissionSampled)
     ->ArgName("side")
     ->ArgsProduct({{10, 20, 40, 80}})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(deconflict::BM_DetectionIncrementalExact)
+    ->ArgNames({"uavs", "changed"})
+    ->Args({1000, 5})
+    ->Args({1000, 1})
+    ->Args({50, 5})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(deconflict::BM_DetectionAnyConflictExact)->ArgName("uavs")->Arg(5)->Arg(50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(deconflict::BM_DetectionReportExact)

@@ -51,29 +51,39 @@ double malformations(const UavSpec& uav, const Trajectory4D& traj) {
 
 }  // namespace
 
+Violations trajectory_violations(const Scenario& scenario, std::size_t i, const Trajectory4D& traj) {
+  Violations v;
+  const UavSpec& uav = scenario.uavs[i];
+  v.malformed = malformations(uav, traj);
+  if (traj.size() < 2 || !traj.times_increasing()) return v;
+  for (std::size_t j = 0; j < traj.segment_count(); ++j) {
+    // Decoding arithmetic can leave a hover's ends 1e-12 m apart; that is no
+    // flight; docs/FORMATS.md states the same threshold.
+    if (traj.segment_length(j) <= kHoverLength) continue;
+    const double u = traj.segment_speed(j);
+    // A relative slack of kSpeedSlack forgives rounding at a bound, never more.
+    if (u < uav.speed_min * (1.0 - kSpeedSlack)) v.speed_excess += uav.speed_min - u;
+    if (u > uav.speed_max * (1.0 + kSpeedSlack)) v.speed_excess += u - uav.speed_max;
+  }
+  for (const Point4D& q : traj.points()) v.workspace_excess += scenario.workspace.outside_distance(q.p);
+  return v;
+}
+
+void add_violations(Violations& total, const Violations& part) {
+  total.conflict_severity += part.conflict_severity;
+  total.speed_excess += part.speed_excess;
+  total.workspace_excess += part.workspace_excess;
+  total.malformed += part.malformed;
+}
+
 Violations kinematic_violations(const Scenario& scenario, const Solution& solution) {
   Violations v;
   if (solution.trajectories.size() != scenario.uavs.size()) {
     v.malformed += 1.0;
     return v;
   }
-  for (std::size_t i = 0; i < scenario.uavs.size(); ++i) {
-    const UavSpec& uav = scenario.uavs[i];
-    const Trajectory4D& traj = solution.trajectories[i];
-    const double broken = malformations(uav, traj);
-    v.malformed += broken;
-    if (traj.size() < 2 || !traj.times_increasing()) continue;
-    for (std::size_t j = 0; j < traj.segment_count(); ++j) {
-      // Decoding arithmetic can leave a hover's ends 1e-12 m apart; that is no
-      // flight; docs/FORMATS.md states the same threshold.
-      if (traj.segment_length(j) <= kHoverLength) continue;
-      const double u = traj.segment_speed(j);
-      // A relative slack of kSpeedSlack forgives rounding at a bound, never more.
-      if (u < uav.speed_min * (1.0 - kSpeedSlack)) v.speed_excess += uav.speed_min - u;
-      if (u > uav.speed_max * (1.0 + kSpeedSlack)) v.speed_excess += u - uav.speed_max;
-    }
-    for (const Point4D& q : traj.points()) v.workspace_excess += scenario.workspace.outside_distance(q.p);
-  }
+  for (std::size_t i = 0; i < scenario.uavs.size(); ++i)
+    add_violations(v, trajectory_violations(scenario, i, solution.trajectories[i]));
   return v;
 }
 
@@ -87,14 +97,22 @@ CostBreakdown evaluate_cost(const Scenario& scenario, const Solution& solution, 
   CostBreakdown c;
   const std::size_t n = std::min(scenario.uavs.size(), solution.trajectories.size());
   for (std::size_t i = 0; i < n; ++i) {
-    const Trajectory4D& traj = solution.trajectories[i];
-    if (traj.size() < 2 || !traj.times_increasing()) continue;
-    const UavSpec& uav = scenario.uavs[i];
-    c.length += traj.length();
-    c.speed += scenario.cost.k * speed_change_squared(uav, traj);
-    c.eta += scenario.cost.eta_weight * std::abs(traj.end_time() - uav.eta);
+    const CostBreakdown own = trajectory_cost(scenario, i, solution.trajectories[i]);
+    c.length += own.length;
+    c.speed += own.speed;
+    c.eta += own.eta;
   }
   c.collision = collision_penalty(v);
+  return c;
+}
+
+CostBreakdown trajectory_cost(const Scenario& scenario, std::size_t i, const Trajectory4D& traj) {
+  CostBreakdown c;
+  if (traj.size() < 2 || !traj.times_increasing()) return c;
+  const UavSpec& uav = scenario.uavs[i];
+  c.length = traj.length();
+  c.speed = scenario.cost.k * speed_change_squared(uav, traj);
+  c.eta = scenario.cost.eta_weight * std::abs(traj.end_time() - uav.eta);
   return c;
 }
 

@@ -55,6 +55,10 @@ double speed_change_squared(const UavSpec& uav, const Trajectory4D& traj);
 
 // The violations of a solution apart from conflicts (those need a detector).
 Violations kinematic_violations(const Scenario& scenario, const Solution& solution);
+// UAV i's share of them when it flies traj (kinematic_violations sums these).
+Violations trajectory_violations(const Scenario& scenario, std::size_t i, const Trajectory4D& traj);
+// total += part, term by term.
+void add_violations(Violations& total, const Violations& part);
 
 // ω_c for the given violations.
 double collision_penalty(const Violations& v);
@@ -62,6 +66,9 @@ double collision_penalty(const Violations& v);
 // All four terms; the conflict severity comes from a detector.
 CostBreakdown evaluate_cost(const Scenario& scenario, const Solution& solution, double conflict_severity);
 CostBreakdown evaluate_cost(const Scenario& scenario, const Solution& solution, const Violations& v);
+// UAV i's share of the length, speed and lateness terms when it flies traj
+// (collision 0); evaluate_cost sums these.
+CostBreakdown trajectory_cost(const Scenario& scenario, std::size_t i, const Trajectory4D& traj);
 
 // Every UAV arrives at its eta within kOnTimeTolerance.
 bool on_time(const Scenario& scenario, const Solution& solution);

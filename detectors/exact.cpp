@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "detectors/exact_pair.hpp"
 #include "detectors/pairs.hpp"
 
 #include <tbb/parallel_for.h>
@@ -234,11 +235,11 @@ bool box_pair_piece(const Vec3& d0, const RelativeMotion& m, const Vec3& h, doub
 // search); on each sub-interval tests the envelopes' bounding boxes, then
 // every box pair. Returns true when Sink stops at a first conflict found.
 template <class Sink>
-bool walk_pair(const PairContext& context, int a, int b, TimeSpan span, Piece* pieces, Sink& sink) {
-  const auto ua = static_cast<std::size_t>(a);
-  const auto ub = static_cast<std::size_t>(b);
-  const Envelope& ea = context.scenario.uavs[ua].envelope;
-  const Envelope& eb = context.scenario.uavs[ub].envelope;
+bool walk_flights(const detail::Flight& fa, const detail::Flight& fb, TimeSpan span, Piece* pieces, Sink& sink) {
+  const int a = fa.index;
+  const int b = fb.index;
+  const Envelope& ea = *fa.envelope;
+  const Envelope& eb = *fb.envelope;
   // With one box each the bounds test is the box test; the boxes are used
   // as given (bounds() is recomputed and may differ from them by rounding).
   const bool single = ea.boxes().size() == 1 && eb.boxes().size() == 1;
@@ -254,8 +255,8 @@ bool walk_pair(const PairContext& context, int a, int b, TimeSpan span, Piece* p
   const double slack = 2.0 * detail::kPrefilterSlack + 16.0 * std::numeric_limits<double>::epsilon() * magnitude;
   const Vec3 bounds_half = outer_a.half_size + outer_b.half_size + Vec3::Constant(single ? 0.0 : slack);
 
-  Cursor ca(context.solution.trajectories[ua], context.velocities.of(ua));
-  Cursor cb(context.solution.trajectories[ub], context.velocities.of(ub));
+  Cursor ca(*fa.trajectory, fa.velocity);
+  Cursor cb(*fb.trajectory, fb.velocity);
   IntervalUnion merged;
   const auto emit = [&](const Piece& m) { sink.conflict(a, b, m); };
 
@@ -288,6 +289,15 @@ bool walk_pair(const PairContext& context, int a, int b, TimeSpan span, Piece* p
   }
   merged.finish(emit);
   return false;
+}
+
+template <class Sink>
+bool walk_pair(const PairContext& context, int a, int b, TimeSpan span, Piece* pieces, Sink& sink) {
+  const auto flight = [&](int i) {
+    const auto u = static_cast<std::size_t>(i);
+    return detail::Flight{i, &context.solution.trajectories[u], context.velocities.of(u), &context.scenario.uavs[u].envelope};
+  };
+  return walk_flights(flight(a), flight(b), span, pieces, sink);
 }
 
 // Pieces of one sub-interval: at most one per box pair. Sixteen on the stack
@@ -350,6 +360,22 @@ std::vector<Conflict> parallel_report(const Scenario& scenario, const Solution& 
 }
 
 }  // namespace
+
+namespace detail {
+
+void exact_pair_report(const Flight& a, const Flight& b, TimeSpan span, std::vector<Conflict>& out) {
+  PieceBuffer pieces(a.envelope->boxes().size() * b.envelope->boxes().size());
+  ReportSink sink{&out};
+  walk_flights(a, b, span, pieces.begin(), sink);
+}
+
+bool exact_pair_conflicts(const Flight& a, const Flight& b, TimeSpan span) {
+  PieceBuffer pieces(a.envelope->boxes().size() * b.envelope->boxes().size());
+  AnySink sink;
+  return walk_flights(a, b, span, pieces.begin(), sink);
+}
+
+}  // namespace detail
 
 ExactDetector::ExactDetector(int broad_phase_min_uavs) : broad_phase_min_uavs_(broad_phase_min_uavs) {}
 

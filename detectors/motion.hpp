@@ -135,6 +135,14 @@ class InlineBuffer {
   std::size_t size_ = 0;
 };
 
+// The velocity from a to b; zero for a segment without positive duration,
+// which no cursor uses. Every walk computes it this way, so that two
+// detectors agree to the last bit.
+inline Vec3 segment_velocity(const Point4D& a, const Point4D& b) {
+  const double dt = b.t - a.t;
+  return dt > 0.0 ? Vec3((b.p - a.p) * (1.0 / dt)) : Vec3::Zero();
+}
+
 // The velocity of every segment of the first n trajectories, worked out once
 // per call (on the stack for small inputs) so that cursors never divide. A
 // segment without positive duration, which no cursor uses, gets zero.
@@ -146,8 +154,7 @@ class Velocities {
       offset_[i] = k;
       const std::vector<Point4D>& points = solution.trajectories[i].points();
       for (std::size_t j = 0; j + 1 < points.size(); ++j) {
-        const double dt = points[j + 1].t - points[j].t;
-        velocity_[k++] = dt > 0.0 ? Vec3((points[j + 1].p - points[j].p) * (1.0 / dt)) : Vec3::Zero();
+        velocity_[k++] = segment_velocity(points[j], points[j + 1]);
       }
     }
     offset_[n] = k;

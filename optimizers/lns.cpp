@@ -2,11 +2,15 @@
 
 #include "core/cost.hpp"
 #include "seeders/priority_planner.hpp"
+#include "problems/incremental.hpp"
 #include "seeders/seed_tools.hpp"
+
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <iterator>
 #include <limits>
 #include <random>
 
@@ -33,14 +37,21 @@ double approach(const Trajectory4D& a, const Trajectory4D& b, const std::vector<
   return best;
 }
 
-// `centre` and the size − 1 variables nearest to it.
-std::vector<int> around(const Solution& plan, const std::vector<int>& variables, int centre, std::size_t size) {
+// `centre` and the size − 1 variables nearest to it: among those the index
+// finds in the cells the centre flies through when there are enough of
+// them (`near`, ascending), else among all.
+std::vector<int> around(const Solution& plan, const std::vector<int>& variables, int centre, std::size_t size,
+                        const std::vector<int>* near) {
   const Horizon h = horizon_of(plan);
   std::vector<double> times;
   for (int k = 0; k < kSamples; ++k) times.push_back(h.begin + (h.end - h.begin) * (k + 0.5) / kSamples);
   const Trajectory4D& c = plan.trajectories[static_cast<std::size_t>(centre)];
+  std::vector<int> pool;
+  if (near != nullptr)
+    std::set_intersection(near->begin(), near->end(), variables.begin(), variables.end(), std::back_inserter(pool));
+  const std::vector<int>& from = pool.size() + 1 >= size ? pool : variables;
   std::vector<std::pair<double, int>> by_distance;
-  for (const int j : variables)
+  for (const int j : from)
     if (j != centre) by_distance.emplace_back(approach(c, plan.trajectories[static_cast<std::size_t>(j)], times), j);
   const std::size_t keep = std::min(by_distance.size(), size - 1);
   std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(keep), by_distance.end());
@@ -56,8 +67,25 @@ double excess(const Scenario& sc, int i, const Trajectory4D& traj) {
          sc.cost.eta_weight * std::abs(traj.end_time() - u.eta);
 }
 
-std::vector<int> neighbourhood(Kind kind, const Scenario& sc, const Solution& plan, const std::vector<int>& variables,
+// What a repair is judged against: the incumbent, with its plan index and
+// incremental evaluation when the problem's detector allows them.
+struct Current {
+  const Solution* plan;
+  const IncrementalEvaluator* fast;  // null: evaluated in full
+  const std::vector<Conflict>* conflicts;  // the plan's, when known
+
+  const PlanIndex* index() const { return fast != nullptr ? &fast->index() : nullptr; }
+};
+
+std::vector<int> near_of(const Current& in, int centre, std::vector<int>& buffer) {
+  if (in.index() == nullptr) return {};
+  buffer = in.index()->near(centre);
+  return buffer;
+}
+
+std::vector<int> neighbourhood(Kind kind, const Scenario& sc, const Current& in, const std::vector<int>& variables,
                                std::size_t size, Engine& rng) {
+  const Solution& plan = *in.plan;
   if (kind == kRandom) {
     std::vector<int> pool = variables;
     std::vector<int> out;
@@ -76,20 +104,32 @@ std::vector<int> neighbourhood(Kind kind, const Scenario& sc, const Solution& pl
     std::partial_sort(by_excess.begin(), by_excess.begin() + static_cast<std::ptrdiff_t>(pool), by_excess.end());
     centre = by_excess[draw(rng, pool)].second;
   }
-  return around(plan, variables, centre, size);
+  std::vector<int> near;
+  near_of(in, centre, near);
+  return around(plan, variables, centre, size, in.index() != nullptr ? &near : nullptr);
 }
 
 // A neighbourhood among the UAVs of the incumbent's conflicts: one of them
 // with its nearest variables.
-std::vector<int> conflict_neighbourhood(const Run& run, const std::vector<int>& variables, std::size_t size,
-                                        Engine& rng) {
-  const Problem& p = run.problem();
-  const std::vector<int> in_conflict = conflicting_uavs(p.detector().report(p.scenario(), run.best().solution));
+std::vector<int> conflict_neighbourhood(const Problem& p, const Current& in, const std::vector<int>& variables,
+                                        std::size_t size, Engine& rng) {
+  const std::vector<int> in_conflict = conflicting_uavs(in.conflicts != nullptr ? *in.conflicts
+                                                                                 : p.detector().report(p.scenario(), *in.plan));
   std::vector<int> movable;
   for (const int i : in_conflict)
     if (std::binary_search(variables.begin(), variables.end(), i)) movable.push_back(i);
   if (movable.empty()) return {};
-  return around(run.best().solution, variables, movable[draw(rng, movable.size())], size);
+  const int centre = movable[draw(rng, movable.size())];
+  std::vector<int> near;
+  near_of(in, centre, near);
+  return around(*in.plan, variables, centre, size, in.index() != nullptr ? &near : nullptr);
+}
+
+bool overlaps(const std::vector<int>& freed, const std::vector<std::vector<int>>& taken) {
+  for (const std::vector<int>& t : taken)
+    for (const int i : freed)
+      if (std::find(t.begin(), t.end(), i) != t.end()) return true;
+  return false;
 }
 
 PriorityOptions planner_options(const Run& run) {
@@ -106,18 +146,67 @@ PriorityOptions planner_options(const Run& run) {
 
 std::vector<ParamSpec> LnsParams::specs() {
   const LnsParams d;
-  return {{"size", static_cast<double>(d.size), 1, 1000, "UAVs freed and placed again per repair", true}};
+  return {{"size", static_cast<double>(d.size), 1, 1000, "UAVs freed and placed again per repair", true},
+          {"batch", static_cast<double>(d.batch), 1, 64,
+           "disjoint neighbourhoods repaired at once per iteration (in parallel on TBB), accepted in turn", true}};
 }
 
 LnsParams LnsParams::from(const ParamValues& v) {
   LnsParams p;
   p.size = static_cast<int>(v.get_int("size"));
+  p.batch = static_cast<int>(v.get_int("batch"));
   return p;
 }
 
 Lns::Lns(LnsParams params, std::uint64_t seed) : params_(params), seed_(seed) {
-  const ParamValues checked(LnsParams::specs(), {{"size", params_.size}}, "lns");
+  const ParamValues checked(LnsParams::specs(), {{"size", params_.size}, {"batch", params_.batch}}, "lns");
 }
+
+namespace {
+
+// One iteration's repairs: disjoint neighbourhoods, each with the kind it
+// was drawn by.
+struct Repairs {
+  std::vector<std::vector<int>> freed;
+  std::vector<Kind> kinds;
+};
+
+Kind draw_kind(const std::array<double, kKinds>& weight, Engine& rng) {
+  const double total = weight[kRandom] + weight[kWorst] + weight[kSpatial];
+  double pick = uniform01(rng) * total;
+  for (std::size_t k = 0; k < kKinds; ++k) {
+    if (pick < weight[k]) return static_cast<Kind>(k);
+    pick -= weight[k];
+  }
+  return kSpatial;
+}
+
+// Up to `batch` disjoint neighbourhoods (a few draws each to miss the
+// others), each in a random order.
+Repairs draw_repairs(const Problem& problem, const Current& in, const std::vector<int>& variables, std::size_t size,
+                     std::size_t batch, const std::array<double, kKinds>& weight, bool feasible, Engine& rng) {
+  constexpr int kAttempts = 4;
+  Repairs r;
+  for (std::size_t b = 0; b < batch; ++b) {
+    for (int attempt = 0; attempt < kAttempts; ++attempt) {
+      std::vector<int> freed;
+      Kind kind = kRandom;
+      if (!feasible) freed = conflict_neighbourhood(problem, in, variables, size, rng);
+      if (freed.empty()) {
+        kind = draw_kind(weight, rng);
+        freed = neighbourhood(kind, problem.scenario(), in, variables, size, rng);
+      }
+      if (overlaps(freed, r.freed)) continue;
+      std::shuffle(freed.begin(), freed.end(), rng);
+      r.freed.push_back(std::move(freed));
+      r.kinds.push_back(kind);
+      break;
+    }
+  }
+  return r;
+}
+
+}  // namespace
 
 void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the run*/) const {
   run.set_optimizer_name(name());
@@ -143,29 +232,56 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
   long long orders = 1;
   for (std::size_t k = 2; k <= size && orders < 24; ++k) orders *= static_cast<long long>(k);
   const bool whole = size == variables.size();
+  const std::size_t batch = whole ? 1 : static_cast<std::size_t>(params_.batch);
+  // The incremental evaluation follows the incumbent: built from the first
+  // one, moved by every repair accepted.
+  std::optional<IncrementalEvaluator> fast;
+  if (run.has_best() && IncrementalEvaluator::supports(problem)) fast.emplace(problem, run.best().solution);
   while (!run.done() && run.has_best() && !(whole && stalled >= std::min<long long>(orders, 24))) {
     const double before = run.best().evaluation.cost;
-    std::vector<int> freed;
-    Kind kind = kRandom;
-    if (!run.best().evaluation.feasible) freed = conflict_neighbourhood(run, variables, size, rng);
-    if (freed.empty()) {
-      const double total = weight[kRandom] + weight[kWorst] + weight[kSpatial];
-      double pick = uniform01(rng) * total;
-      for (std::size_t k = 0; k < kKinds; ++k) {
-        kind = static_cast<Kind>(k);
-        if (pick < weight[k]) break;
-        pick -= weight[k];
-      }
-      freed = neighbourhood(kind, sc, run.best().solution, variables, size, rng);
+    const Current in{fast ? &fast->plan() : &run.best().solution, fast ? &*fast : nullptr,
+                       fast ? &fast->index().conflicts() : nullptr};
+    const Repairs repairs =
+        draw_repairs(problem, in, variables, size, batch, weight, run.best().evaluation.feasible, rng);
+    const PriorityOptions options = planner_options(run);
+    std::vector<std::optional<Solution>> plans(repairs.freed.size());
+    const auto repair = [&](std::size_t b) {
+      plans[b] = replan_uavs(sc, problem.detector(), *in.plan, repairs.freed[b], options, in.index());
+    };
+    if (plans.size() == 1) repair(0);
+    else tbb::parallel_for(std::size_t{0}, plans.size(), repair);
+    // Accepted in turn, each judged against the incumbent the earlier ones
+    // left (they were planned around the others' old trajectories).
+    for (std::size_t b = 0; b < plans.size(); ++b) {
+      const double was = run.best().evaluation.cost;
+      if (plans[b]) accept(run, fast, repairs.freed[b], *plans[b]);
+      const bool improved = run.best().evaluation.cost < was;
+      weight[repairs.kinds[b]] =
+          std::max(kFloor, (1.0 - kReaction) * weight[repairs.kinds[b]] + kReaction * (improved ? 1.0 : 0.0));
     }
-    std::shuffle(freed.begin(), freed.end(), rng);
-    std::optional<Solution> plan = replan_uavs(sc, problem.detector(), run.best().solution, freed, planner_options(run));
-    if (plan) run.offer(Seed{name(), std::move(*plan), std::nullopt, std::nullopt});
-    const bool improved = run.best().evaluation.cost < before;
-    stalled = improved ? 0 : stalled + 1;
-    weight[kind] = std::max(kFloor, (1.0 - kReaction) * weight[kind] + kReaction * (improved ? 1.0 : 0.0));
+    stalled = run.best().evaluation.cost < before ? 0 : stalled + 1;
     run.end_iteration();
   }
+}
+
+void Lns::accept(Run& run, std::optional<IncrementalEvaluator>& fast, const std::vector<int>& freed,
+                 const Solution& repaired) const {
+  if (!fast) {
+    Solution next = run.best().solution;
+    for (const int i : freed)
+      next.trajectories[static_cast<std::size_t>(i)] = repaired.trajectories[static_cast<std::size_t>(i)];
+    run.offer(Seed{name(), std::move(next), std::nullopt, std::nullopt});
+    return;
+  }
+  std::vector<TrajectoryChange> changes;
+  for (const int i : freed) changes.push_back({i, &repaired.trajectories[static_cast<std::size_t>(i)]});
+  const Evaluation e = fast->evaluate(changes);
+  const bool taken = run.offer_evaluated(e, [&] {
+    Solution next = fast->plan();
+    for (const TrajectoryChange& c : changes) next.trajectories[static_cast<std::size_t>(c.uav)] = *c.trajectory;
+    return Seed{name(), std::move(next), std::nullopt, std::nullopt};
+  });
+  if (taken) fast->apply(changes);
 }
 
 OptimizerEntry lns_entry() {

@@ -16,21 +16,35 @@
 // is drawn from the UAVs in them (repair to conflict-free first); without
 // an incumbent the first repair places every variable from the nominal plan.
 //
+// Each iteration draws `batch` disjoint neighbourhoods and repairs them at
+// once (in parallel on TBB), against the same incumbent; the repaired plans
+// are then judged in turn, each against the incumbent the earlier ones
+// left, and kept when the whole plan costs less. With the exact detector
+// the repairs look the fixed UAVs up in an index of the incumbent and are
+// judged by incremental evaluation (problems/incremental.hpp), so an
+// iteration costs what the freed UAVs' surroundings cost, not what the
+// plan's size does.
+//
 // When the neighbourhood holds every variable, repairs differ only in their
-// order, and the search ends once as many as there are orders (at most 24)
-// in a row brought nothing. One iteration is one repair; one evaluation is one plan offered to the
-// run (the repair's own detector tests are not counted as evaluations, so
-// compare it with others at equal time, not at equal evaluations). Single
-// threaded and driven by its own seed: the same seed and iteration budget
-// give the same result on any number of threads.
+// order (one per iteration), and the search ends once as many as there are
+// orders (at most 24) in a row brought nothing. One evaluation is one
+// repaired plan judged (the repair's own detector tests are not counted as
+// evaluations, so compare it with others at equal time, not at equal
+// evaluations). Driven by its own seed, with draws and acceptance in a fixed
+// order: the same seed and iteration budget give the same result on any
+// number of threads.
 #pragma once
 
 #include "optimizers/registry.hpp"
+#include "problems/incremental.hpp"
+
+#include <optional>
 
 namespace deconflict {
 
 struct LnsParams {
-  int size = 4;  // UAVs freed per repair
+  int size = 4;   // UAVs freed per repair
+  int batch = 2;  // disjoint neighbourhoods repaired at once per iteration
 
   static std::vector<ParamSpec> specs();
   static LnsParams from(const ParamValues& values);
@@ -44,6 +58,11 @@ class Lns final : public Optimizer {
   const LnsParams& params() const { return params_; }
 
  private:
+  // Offers the incumbent with the freed UAVs flying as in `repaired`,
+  // evaluated incrementally when `fast` is there (and moved along if taken).
+  void accept(Run& run, std::optional<IncrementalEvaluator>& fast, const std::vector<int>& freed,
+              const Solution& repaired) const;
+
   LnsParams params_;
   std::uint64_t seed_;
 };

@@ -84,6 +84,15 @@ void Run::offer(const Seed& seed) {
   if (e.cost < best_.evaluation.cost) improve(e, seed.solution, seed.x, seed.origin, seed.found_s);
 }
 
+bool Run::offer_evaluated(const Evaluation& evaluation, const std::function<Seed()>& make) {
+  if (has_best() && evaluations_left() <= 0) return false;
+  ++evaluations_;
+  if (!(evaluation.cost < best_.evaluation.cost)) return false;
+  Seed seed = make();
+  improve(evaluation, std::move(seed.solution), std::move(seed.x), std::move(seed.origin), seed.found_s);
+  return true;
+}
+
 void Run::consider(const Evaluation& e, std::span<const double> x) {
   if (!(e.cost < best_.evaluation.cost)) return;
   improve(e, problem_.encoding().decode(x), std::vector<double>(x.begin(), x.end()), optimizer_name_);

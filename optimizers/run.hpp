@@ -10,6 +10,7 @@
 #include "problems/problem.hpp"
 
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -95,6 +96,11 @@ class Run {
   // when it is the best so far. The first seed is taken even with no
   // evaluation left, later ones only within the budget.
   void offer(const Seed& seed);
+  // The same for a plan the caller has evaluated itself (incrementally,
+  // problems/incremental.hpp; `evaluation` must be what problem().evaluate
+  // gives for it): one evaluation, and `make` builds the seed only when it
+  // becomes the incumbent. Whether it did.
+  bool offer_evaluated(const Evaluation& evaluation, const std::function<Seed()>& make);
   // One evaluation of x, or nothing when the evaluation budget is spent.
   std::optional<Evaluation> evaluate(std::span<const double> x);
   // Evaluates the first min(xs.size(), evaluations left) vectors into out

@@ -273,11 +273,20 @@ void late_candidates(const Scenario& scenario, int i, const std::vector<Path>& p
   }
 }
 
-// The arc-length interval of UAV i's route, flown nominally, in which it
-// meets the UAVs placed so far (their indices in `placed`), if it does.
-std::optional<std::pair<double, double>> conflict_arc(const Scenario& scenario, const Detector& detector,
-                                                      const Solution& plan, const std::vector<int>& placed, int i,
-                                                      const Trajectory4D& nominal) {
+// The arc-length interval of the UAV's route, flown nominally, between the
+// instants first and last (none when first > last).
+std::optional<std::pair<double, double>> arc_between(const UavSpec& uav, double first, double last) {
+  if (!(first <= last)) return std::nullopt;
+  const double v = uav.nominal_speed();
+  const double length = uav.route_length();
+  const auto arc = [&](double t) { return std::clamp((t - uav.start_time) * v, 0.0, length); };
+  return std::make_pair(arc(first), arc(last));
+}
+
+// The first and last instants at which UAV i, flying `nominal`, meets the
+// UAVs of `placed` (their trajectories in plan), folded into [first, last].
+void meeting_times(const Scenario& scenario, const Detector& detector, const Solution& plan,
+                   const std::vector<int>& placed, int i, const Trajectory4D& nominal, double& first, double& last) {
   std::vector<int> members = placed;
   members.push_back(i);
   const Scenario sub = sub_scenario(scenario, members);
@@ -286,18 +295,10 @@ std::optional<std::pair<double, double>> conflict_arc(const Scenario& scenario, 
   flown.trajectories.push_back(nominal);
   std::vector<char> active(members.size(), 0);
   active.back() = 1;
-  double first = kInfinity;
-  double last = -kInfinity;
   for (const Conflict& c : detector.report_active(sub, flown, active)) {
     first = std::min(first, c.t_begin);
     last = std::max(last, c.t_end);
   }
-  if (!(first <= last)) return std::nullopt;
-  const UavSpec& uav = uav_at(scenario, i);
-  const double v = uav.nominal_speed();
-  const double length = uav.route_length();
-  const auto arc = [&](double t) { return std::clamp((t - uav.start_time) * v, 0.0, length); };
-  return std::make_pair(arc(first), arc(last));
 }
 
 std::vector<int> sorted(std::vector<int> v) {
@@ -373,10 +374,13 @@ class Planner {
       : sc_(scenario), detector_(detector), o_(options), nominal_(nominal_plan(scenario)), base_(nominal_) {}
 
   // The UAVs of `uavs` planned again in that order against every other UAV
-  // of `plan`, which keep their trajectories.
-  std::optional<Solution> replan(const Solution& plan, const std::vector<int>& uavs) {
+  // of `plan`, which keep their trajectories; those looked up in `index`
+  // (of `plan`) when there is one.
+  std::optional<Solution> replan(const Solution& plan, const std::vector<int>& uavs, const PlanIndex* index) {
     base_ = plan;
-    fixed_ = fixed_uavs(sc_, sorted(uavs));
+    freed_ = sorted(uavs);
+    index_ = index;
+    fixed_ = fixed_uavs(sc_, freed_);
     const Pass result = run_pass(uavs, false);
     if (!result.plan) return std::nullopt;
     return improved(*result.plan, uavs);
@@ -460,8 +464,7 @@ class Planner {
         return pass;
       }
       const int i = queue[k];
-      PairwiseChecker checker(sc_, detector_, i);
-      for (const int j : placed) checker.add_other(j, plan.trajectories[static_cast<std::size_t>(j)]);
+      PairwiseChecker checker = checker_for(plan, i, placed);
       if (sequential)
         for (std::size_t later = k + 1; later < queue.size(); ++later) {
           const UavSpec& u = uav_at(sc_, queue[later]);
@@ -474,7 +477,7 @@ class Planner {
         placed.push_back(i);
         continue;
       }
-      const std::optional<std::pair<double, double>> conflict = conflict_arc(sc_, detector_, plan, placed, i, nominal);
+      const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, placed, i, nominal);
       std::optional<Trajectory4D> chosen = place(i, checker, conflict, all_arrived, pass);
       if (pass.out_of_time) return pass;
       if (!chosen && !sequential && bumps_left > 0) {
@@ -618,13 +621,45 @@ class Planner {
 
   // A checker for UAV i against every other UAV of plan (their indices in `others`).
   PairwiseChecker checker_against_all(const Solution& plan, int i, std::vector<int>& others) const {
-    PairwiseChecker checker(sc_, detector_, i);
     for (int j = 0; j < sc_.size(); ++j)
-      if (j != i) {
-        others.push_back(j);
-        checker.add_other(j, plan.trajectories[static_cast<std::size_t>(j)]);
-      }
+      if (j != i) others.push_back(j);
+    return checker_for(plan, i, others);
+  }
+
+  bool is_freed(int j) const { return std::binary_search(freed_.begin(), freed_.end(), j); }
+
+  // A checker for UAV i against the UAVs of `placed` (their trajectories in
+  // plan): with an index, the UAVs not freed are its plan's, looked up
+  // there, and only the freed ones are held one by one.
+  PairwiseChecker checker_for(const Solution& plan, int i, const std::vector<int>& placed) const {
+    PairwiseChecker checker = index_ != nullptr ? PairwiseChecker(sc_, detector_, i, index_, &freed_)
+                                                : PairwiseChecker(sc_, detector_, i);
+    for (const int j : placed)
+      if (j != i && (index_ == nullptr || is_freed(j))) checker.add_other(j, plan.trajectories[static_cast<std::size_t>(j)]);
     return checker;
+  }
+
+  // The arc-length interval of UAV i's route, flown nominally, in which it
+  // meets the UAVs of `placed` (their trajectories in plan), if it does.
+  std::optional<std::pair<double, double>> conflict_arc(const Solution& plan, const std::vector<int>& placed, int i,
+                                                        const Trajectory4D& nominal) const {
+    double first = kInfinity;
+    double last = -kInfinity;
+    if (index_ == nullptr) {
+      meeting_times(sc_, detector_, plan, placed, i, nominal, first, last);
+      return arc_between(uav_at(sc_, i), first, last);
+    }
+    std::vector<int> freed_placed;
+    for (const int j : placed)
+      if (j != i && is_freed(j)) freed_placed.push_back(j);
+    if (!freed_placed.empty()) meeting_times(sc_, detector_, plan, freed_placed, i, nominal, first, last);
+    const TrajectoryChange change{i, &nominal};
+    for (const Conflict& c : index_->conflicts_with({&change, 1})) {
+      if ((c.a != i && c.b != i) || is_freed(c.a == i ? c.b : c.a)) continue;
+      first = std::min(first, c.t_begin);
+      last = std::max(last, c.t_end);
+    }
+    return arc_between(uav_at(sc_, i), first, last);
   }
 
   // Late UAV i on time where it displaces a few others, which are planned
@@ -634,7 +669,7 @@ class Planner {
     std::vector<int> others;
     PairwiseChecker checker = checker_against_all(plan, i, others);
     const std::optional<std::pair<double, double>> conflict =
-        conflict_arc(sc_, detector_, plan, others, i, nominal_.trajectories[ui]);
+        conflict_arc(plan, others, i, nominal_.trajectories[ui]);
     std::vector<int> victims;
     const std::vector<int> none(static_cast<std::size_t>(sc_.size()), 0);
     std::optional<Trajectory4D> on_time = bumping(i, checker, conflict, -kInfinity, none, victims, true);
@@ -662,7 +697,7 @@ class Planner {
     for (const int j : others) all_arrived = std::max(all_arrived, plan.trajectories[static_cast<std::size_t>(j)].end_time());
     Pass pass;
     const std::optional<std::pair<double, double>> conflict =
-        conflict_arc(sc_, detector_, plan, others, i, nominal_.trajectories[static_cast<std::size_t>(i)]);
+        conflict_arc(plan, others, i, nominal_.trajectories[static_cast<std::size_t>(i)]);
     return place(i, checker, conflict, all_arrived, pass);
   }
 
@@ -701,6 +736,8 @@ class Planner {
   const Solution nominal_;
   Solution base_;  // what the UAVs not being placed fly
   std::vector<int> fixed_;
+  std::vector<int> freed_;             // a repair's UAVs, ascending
+  const PlanIndex* index_ = nullptr;  // a repair's index of base_
   double far_ = 1.0;  // after every plan this seeder can make: the end of a parked start
 };
 
@@ -709,8 +746,9 @@ class Planner {
 PriorityPlannerSeeder::PriorityPlannerSeeder(PriorityOptions options) : options_(options) {}
 
 std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& detector, const Solution& plan,
-                                    const std::vector<int>& uavs, const PriorityOptions& options) {
-  return Planner(scenario, detector, options).replan(plan, uavs);
+                                    const std::vector<int>& uavs, const PriorityOptions& options,
+                                    const PlanIndex* index) {
+  return Planner(scenario, detector, options).replan(plan, uavs, index);
 }
 
 SeedResult PriorityPlannerSeeder::seed(const Scenario& scenario, const Detector& detector) const {

@@ -44,6 +44,7 @@
 // search with a note saying so.
 #pragma once
 
+#include "detectors/plan_index.hpp"
 #include "seeders/seeder.hpp"
 
 #include <chrono>
@@ -81,8 +82,12 @@ class PriorityPlannerSeeder : public Seeder {
 // plan held fixed on its trajectory, each taking its cheapest clear
 // candidate (displacing others of `uavs` where none is clear), late ones
 // then repaired as in a seed. The new plan, or nothing when one of them
-// finds no place (or the deadline passed).
+// finds no place (or the deadline passed). With `index` (of `plan`, the
+// detector the exact one) the UAVs held fixed are looked up in it near each
+// candidate instead of tested one by one: the same plan, in time that grows
+// with the traffic near the freed UAVs rather than with the plan's size.
 std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& detector, const Solution& plan,
-                                    const std::vector<int>& uavs, const PriorityOptions& options = {});
+                                    const std::vector<int>& uavs, const PriorityOptions& options = {},
+                                    const PlanIndex* index = nullptr);
 
 }  // namespace deconflict

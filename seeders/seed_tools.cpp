@@ -96,6 +96,10 @@ bool pair_conflict(const Scenario& scenario, const Detector& detector, int i, co
 PairwiseChecker::PairwiseChecker(const Scenario& scenario, const Detector& detector, int subject)
     : scenario_(&scenario), detector_(&detector), subject_(subject) {}
 
+PairwiseChecker::PairwiseChecker(const Scenario& scenario, const Detector& detector, int subject,
+                                 const PlanIndex* index, const std::vector<int>* ignored)
+    : scenario_(&scenario), detector_(&detector), subject_(subject), index_(index), ignored_(ignored) {}
+
 void PairwiseChecker::add_other(int index, const Trajectory4D& trajectory) {
   Pair pair;
   pair.other = index;
@@ -116,6 +120,13 @@ bool PairwiseChecker::clear(const Trajectory4D& candidate) {
       return false;
     }
   }
+  if (index_ != nullptr) {
+    const std::vector<int> met = index_->blockers(subject_, candidate, *ignored_, 0);
+    if (!met.empty()) {
+      last_blocker_ = met.front();
+      return false;
+    }
+  }
   last_blocker_ = -1;
   return true;
 }
@@ -126,7 +137,11 @@ std::vector<int> PairwiseChecker::blockers(const Trajectory4D& candidate, std::s
     pair.solution.trajectories[1] = candidate;
     if (!detector_->any_conflict(pair.scenario, pair.solution)) continue;
     found.push_back(pair.other);
-    if (found.size() > limit) break;
+    if (found.size() > limit) return found;
+  }
+  if (index_ != nullptr) {
+    const std::vector<int> met = index_->blockers(subject_, candidate, *ignored_, limit - found.size());
+    found.insert(found.end(), met.begin(), met.end());
   }
   return found;
 }

@@ -8,6 +8,7 @@
 #include "core/scenario.hpp"
 #include "core/solution.hpp"
 #include "detectors/detector.hpp"
+#include "detectors/plan_index.hpp"
 #include "seeders/seeder.hpp"
 
 #include <algorithm>
@@ -85,6 +86,12 @@ Scenario sub_scenario(const Scenario& scenario, const std::vector<int>& indices)
 class PairwiseChecker {
  public:
   PairwiseChecker(const Scenario& scenario, const Detector& detector, int subject);
+  // Also against every UAV of `index`'s plan but the subject and those in
+  // `ignored` (sorted), found near the candidate by the index, not one by
+  // one (a repair among many fixed UAVs; the detector must be the exact one).
+  // `index` and `ignored` must outlive the checker.
+  PairwiseChecker(const Scenario& scenario, const Detector& detector, int subject, const PlanIndex* index,
+                  const std::vector<int>* ignored);
 
   void add_other(int index, const Trajectory4D& trajectory);
   // True when the candidate conflicts with none of the others.
@@ -106,6 +113,8 @@ class PairwiseChecker {
   const Detector* detector_;
   int subject_;
   std::vector<Pair> pairs_;
+  const PlanIndex* index_ = nullptr;
+  const std::vector<int>* ignored_ = nullptr;
   int last_blocker_ = -1;
 };
 

@@ -5,7 +5,7 @@
 #include "detectors/catalog.hpp"
 #include "detectors/exact.hpp"
 #include "optimizers/registry.hpp"
-#include "solver/near_index.hpp"
+#include "detectors/near_index.hpp"
 #include "solver/result.hpp"
 #include "solver/sub_problem.hpp"
 
@@ -315,6 +315,13 @@ class Decomposition {
     out.note += "; alone: " + note;
   }
 
+  // A part of lns_parts_from UAVs or more goes to large-neighbourhood
+  // search: one optimizer over all its variables does not move there.
+  std::string optimizer_for(const Part& part) const {
+    const bool big = o_.lns_parts_from > 0 && part.members.size() >= static_cast<std::size_t>(o_.lns_parts_from);
+    return big && o_.optimizer != "none" ? "lns" : o_.optimizer;
+  }
+
   PartRun optimize_part(const Part& part, const std::vector<int>& obstacles, const Budget& budget,
                         int attempt) const {
     PartRun out;
@@ -338,7 +345,7 @@ class Decomposition {
 
     std::unique_ptr<Optimizer> built;
     if (shared_ == nullptr)
-      built = make_optimizer(o_.optimizer, o_.params, part_seed(o_.seed, part.members.front(), attempt));
+      built = make_optimizer(optimizer_for(part), o_.params, part_seed(o_.seed, part.members.front(), attempt));
     const Optimizer& optimizer = shared_ != nullptr ? *shared_ : *built;
     StopObserver stop(stop_, deadline_, o_.observer);
     Run run(problem, budget, &stop, false);

@@ -20,6 +20,9 @@
 
 namespace deconflict {
 
+// Resolution by parts hands parts of at least this many UAVs to lns.
+inline constexpr int kLnsPartsFrom = 16;
+
 struct SolveOptions {
   std::string optimizer = "pso";
   std::string seeder = "auto";
@@ -38,6 +41,9 @@ struct SolveOptions {
   // "auto": by parts (the conflict graph's components, in parallel) from
   // kDecomposeMinUavs UAVs on, monolithic below; "on"; "off".
   std::string decompose = "auto";
+  // By parts: a part of at least this many UAVs is optimised by lns instead
+  // of `optimizer` (0: never).
+  int lns_parts_from = kLnsPartsFrom;
 };
 
 // The default budget, the paper's run: 100 iterations, capped in time.

@@ -8,12 +8,15 @@
 #include "generators/families.hpp"
 #include "optimizers/registry.hpp"
 #include "problems/catalog.hpp"
+#include "seeders/priority_planner.hpp"
 #include "solver/solve.hpp"
+#include "support.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <memory>
+#include <optional>
 
 namespace deconflict {
 namespace {
@@ -76,6 +79,56 @@ TEST(Lns, SameSeedSameResultOnOneThreadAndOnTwo) {
   }
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
   EXPECT_EQ(solve(s, o).record.cost.total(), one);
+}
+
+// Dense side-to-side traffic, solved as one problem so that LNS sees all
+// of it (above the broad phase's threshold).
+Scenario dense60() {
+  return generate_scenario("random", family_options("random", {{"uavs", 60}, {"size", 40}, {"seed", 2}}), 0);
+}
+
+TEST(Lns, ParallelRepairsOfDisjointNeighbourhoodsDoNotDependOnTheThreads) {
+  const Scenario s = dense60();
+  SolveOptions o = lns_for(25);
+  o.decompose = "off";
+  o.params["lns"]["batch"] = 4;
+  std::optional<SolveResult> one;
+  {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = solve(s, o);
+  }
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+  const SolveResult two = solve(s, o);
+  EXPECT_TRUE(test::same_trajectories(one->record.solution, two.record.solution));
+  EXPECT_EQ(one->record.cost.total(), two.record.cost.total());
+  EXPECT_EQ(one->summary.evaluations, two.summary.evaluations);
+  // Four repairs judged per iteration (the seeds' evaluations aside), and
+  // the search got somewhere.
+  EXPECT_GT(one->summary.evaluations, 25 * 3);
+  ASSERT_TRUE(one->summary.seed_cost.has_value());
+  EXPECT_LT(one->record.cost.total(), *one->summary.seed_cost);
+  EXPECT_TRUE(ExactDetector().report(s, one->record.solution).empty());
+}
+
+TEST(Lns, TheIndexedRepairPlacesAsTheRepairThatTestsEveryUav) {
+  // The planner looking fixed UAVs up in the plan index must choose what it
+  // chooses testing each of them: the same plan, to the bit.
+  const Scenario s = dense60();
+  const SeedResult seed = PriorityPlannerSeeder().seed(s, ExactDetector());
+  ASSERT_TRUE(seed.solution.has_value());
+  const PlanIndex index(s, *seed.solution);
+  const ExactDetector exact;
+  int changed = 0;
+  for (int first = 0; first + 4 <= s.size(); first += 7) {
+    const std::vector<int> uavs{first, first + 1, first + 2, first + 3};
+    const std::optional<Solution> plain = replan_uavs(s, exact, *seed.solution, uavs);
+    const std::optional<Solution> indexed = replan_uavs(s, exact, *seed.solution, uavs, {}, &index);
+    ASSERT_EQ(plain.has_value(), indexed.has_value());
+    if (!plain) continue;
+    EXPECT_TRUE(test::same_trajectories(*plain, *indexed)) << "UAVs from " << first;
+    if (!test::same_trajectories(*plain, *seed.solution)) ++changed;
+  }
+  EXPECT_GT(changed, 0);
 }
 
 }  // namespace

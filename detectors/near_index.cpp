@@ -1,4 +1,4 @@
-#include "solver/near_index.hpp"
+#include "detectors/near_index.hpp"
 
 namespace deconflict {
 

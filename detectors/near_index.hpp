@@ -1,5 +1,6 @@
 // Where every UAV of a whole plan is, coarsely and cheaply updated, for the
-// resolution by parts (solver/decompose.hpp): the horizontal box each UAV's
+// resolution by parts (solver/decompose.hpp) and the plan index
+// (detectors/plan_index.hpp): the horizontal box each UAV's
 // reference point covers during each time slice, hashed by (slice, x cell,
 // y cell). Two UAVs whose envelopes overlap at some instant have pieces in a
 // common cell of that instant's slice (times outside the layout's horizon

@@ -1,0 +1,121 @@
+// An index of one plan's trajectories for judging changes to a few of its
+// UAVs against all the others held fixed, in time that grows with the
+// changed UAVs, the UAVs that fly near them and the plan's own conflicts,
+// not with the plan's size: large-neighbourhood search judges thousands of
+// such changes per incumbent. It holds every UAV's segment velocities and
+// swept box, a space-time grid of the trajectories (detectors/near_index.hpp)
+// and the plan's conflicts (one exact report, when it is built), so a
+// change is tested only on the pairs it touches: the changed UAVs among
+// themselves and against the fixed UAVs the grid finds near them. Under
+// Presence::always a change can also move the plan's horizon, which
+// lengthens or shortens the time two fixed UAVs stand at overlapping starts
+// or goals; those few pairs are kept in a list and tested again then.
+//
+// The answers are those of the exact detector on the changed plan, conflict
+// for conflict. apply() makes a change the indexed plan, in time that grows
+// with the change (and the plan's conflicts). The queries are const and
+// touch no shared state, so threads may share one index.
+#pragma once
+
+#include "core/conflict.hpp"
+#include "core/scenario.hpp"
+#include "core/solution.hpp"
+#include "detectors/motion.hpp"
+#include "detectors/near_index.hpp"
+
+#include <cstddef>
+#include <span>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace deconflict {
+
+// UAV `uav` of the plan flies `trajectory` instead (not owned).
+struct TrajectoryChange {
+  int uav = 0;
+  const Trajectory4D* trajectory = nullptr;
+};
+
+class PlanIndex {
+ public:
+  // One trajectory per UAV of `scenario`, which must outlive the index.
+  // Costs one exact report of the whole plan.
+  PlanIndex(const Scenario& scenario, Solution plan);
+
+  const Solution& plan() const { return plan_; }
+  // The plan's conflicts: ExactDetector().report(scenario, plan()).
+  const std::vector<Conflict>& conflicts() const { return conflicts_; }
+
+  // ExactDetector().report(scenario, the plan with `changes`), element by
+  // element. Each UAV at most once in `changes`.
+  std::vector<Conflict> conflicts_with(std::span<const TrajectoryChange> changes) const;
+
+  // The UAVs of the plan, none of them `uav` nor in `ignored`, that
+  // `trajectory` flown by `uav` conflicts with, each pair judged on its own
+  // (as the two-UAV scenario of the pair, over the pair's own horizon: what
+  // a seeder's pairwise check asks), in increasing index order; stops after
+  // more than `limit` are found.
+  std::vector<int> blockers(int uav, const Trajectory4D& trajectory, std::span<const int> ignored,
+                            std::size_t limit) const;
+
+  // The other UAVs that fly through the grid cells `uav` flies through
+  // (each cell about the area each UAV has, and some time), ascending.
+  std::vector<int> near(int uav) const;
+
+  // The plan becomes the plan with `changes`.
+  void apply(std::span<const TrajectoryChange> changes);
+
+ private:
+  // A UAV as a pair test sees it.
+  struct Flying {
+    const Trajectory4D* trajectory;
+    const Vec3* velocity;
+    detail::Aabb swept;
+  };
+  // Where each UAV stands at its start and at its goal, on a grid of the
+  // envelopes' size, to find pairs that stand overlapping (Presence::always).
+  class StandGrid {
+   public:
+    StandGrid() = default;
+    explicit StandGrid(double cell) : cell_(cell) {}
+    void insert(int uav, const detail::Aabb& box);
+    void erase(int uav, const detail::Aabb& box);
+    // Appends the UAVs whose boxes share a cell with `box`.
+    void near(const detail::Aabb& box, std::vector<int>& out) const;
+
+   private:
+    template <class F>
+    void for_each_cell(const detail::Aabb& box, F&& f) const;
+    double cell_ = 1.0;
+    std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+  };
+
+  Flying flying(int uav) const;
+  // The plan's horizon without the UAVs in `changed` (sorted), and with
+  // their new trajectories.
+  Horizon horizon_with(std::span<const TrajectoryChange> changes, const std::vector<int>& changed) const;
+  detail::Aabb stand_box(int uav, const Vec3& at) const;
+  // The other UAVs that stand overlapping uav at its start (goal).
+  std::vector<int> standing_partners(int uav, bool goal) const;
+  void index_uav(int uav);
+  void unindex_uav(int uav);
+
+  const Scenario* scenario_;
+  Solution plan_;
+  std::vector<std::vector<Vec3>> velocity_;
+  std::vector<detail::Aabb> swept_;
+  NearIndex near_;
+  std::vector<Conflict> conflicts_;
+  std::vector<std::pair<double, int>> starts_;  // (start time, UAV), ascending
+  std::vector<std::pair<double, int>> ends_;    // (end time, UAV), ascending
+  Horizon horizon_;
+  // Presence::always only: pairs (a < b) standing overlapping at their
+  // starts, at their goals.
+  StandGrid start_grid_;
+  StandGrid goal_grid_;
+  std::vector<std::pair<int, int>> start_clashes_;
+  std::vector<std::pair<int, int>> goal_clashes_;
+};
+
+}  // namespace deconflict
