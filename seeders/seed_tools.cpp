@@ -121,14 +121,28 @@ bool PairwiseChecker::clear(const Trajectory4D& candidate) {
     }
   }
   if (index_ != nullptr) {
-    const std::vector<int> met = index_->blockers(subject_, candidate, *ignored_, 0);
+    const std::vector<int> met = index_->blockers(subject_, candidate, looked_past(), 0);
     if (!met.empty()) {
+      // Held from now on, first: the next candidate is most likely blocked by it too.
+      hold(met.front());
       last_blocker_ = met.front();
       return false;
     }
   }
   last_blocker_ = -1;
   return true;
+}
+
+std::vector<int> PairwiseChecker::looked_past() const {
+  std::vector<int> out = *ignored_;
+  out.insert(out.end(), held_.begin(), held_.end());
+  return out;
+}
+
+void PairwiseChecker::hold(int other) {
+  add_other(other, index_->plan().trajectories[static_cast<std::size_t>(other)]);
+  std::rotate(pairs_.begin(), pairs_.end() - 1, pairs_.end());
+  held_.push_back(other);
 }
 
 std::vector<int> PairwiseChecker::blockers(const Trajectory4D& candidate, std::size_t limit) {
@@ -140,7 +154,7 @@ std::vector<int> PairwiseChecker::blockers(const Trajectory4D& candidate, std::s
     if (found.size() > limit) return found;
   }
   if (index_ != nullptr) {
-    const std::vector<int> met = index_->blockers(subject_, candidate, *ignored_, limit - found.size());
+    const std::vector<int> met = index_->blockers(subject_, candidate, looked_past(), limit - found.size());
     found.insert(found.end(), met.begin(), met.end());
   }
   return found;

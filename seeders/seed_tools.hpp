@@ -113,8 +113,14 @@ class PairwiseChecker {
   const Detector* detector_;
   int subject_;
   std::vector<Pair> pairs_;
+  // The UAVs the index is not asked about: the ignored ones and those an
+  // index answer made held pairs (hold()).
+  std::vector<int> looked_past() const;
+  void hold(int other);
+
   const PlanIndex* index_ = nullptr;
   const std::vector<int>* ignored_ = nullptr;
+  std::vector<int> held_;
   int last_blocker_ = -1;
 };
 

@@ -113,22 +113,22 @@ TEST(Lns, ParallelRepairsOfDisjointNeighbourhoodsDoNotDependOnTheThreads) {
 TEST(Lns, TheIndexedRepairPlacesAsTheRepairThatTestsEveryUav) {
   // The planner looking fixed UAVs up in the plan index must choose what it
   // chooses testing each of them: the same plan, to the bit.
+  // Repairs of the nominal plan, whose UAVs meet everywhere.
   const Scenario s = dense60();
-  const SeedResult seed = PriorityPlannerSeeder().seed(s, ExactDetector());
-  ASSERT_TRUE(seed.solution.has_value());
-  const PlanIndex index(s, *seed.solution);
+  const Solution nominal = nominal_plan(s);
+  const PlanIndex index(s, nominal);
   const ExactDetector exact;
   int changed = 0;
   for (int first = 0; first + 4 <= s.size(); first += 7) {
     const std::vector<int> uavs{first, first + 1, first + 2, first + 3};
-    const std::optional<Solution> plain = replan_uavs(s, exact, *seed.solution, uavs);
-    const std::optional<Solution> indexed = replan_uavs(s, exact, *seed.solution, uavs, {}, &index);
+    const std::optional<Solution> plain = replan_uavs(s, exact, nominal, uavs);
+    const std::optional<Solution> indexed = replan_uavs(s, exact, nominal, uavs, {}, &index);
     ASSERT_EQ(plain.has_value(), indexed.has_value());
     if (!plain) continue;
     EXPECT_TRUE(test::same_trajectories(*plain, *indexed)) << "UAVs from " << first;
-    if (!test::same_trajectories(*plain, *seed.solution)) ++changed;
+    if (!test::same_trajectories(*plain, nominal)) ++changed;
   }
-  EXPECT_GT(changed, 0);
+  EXPECT_GT(changed, 2);
 }
 
 }  // namespace
