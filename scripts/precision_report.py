@@ -142,6 +142,17 @@ def table(header, rows):
     return out + [""]
 
 
+# The relative tolerance of `deconflict suite refresh-best` (study/best_known.cpp):
+# a cost read back from runs.csv and one recomputed from its solution file
+# differ by rounding only.
+REFRESH_TOLERANCE = 1e-9
+
+
+def beats_table(cost, table_cost):
+    """Whether `cost` improves on the table's, as refresh-best decides it."""
+    return cost < table_cost - REFRESH_TOLERANCE * max(1.0, abs(table_cost))
+
+
 class Precision:
     """Builds the section's lines and figures from the report's runs (with
     their traces) and checkpoints."""
@@ -163,12 +174,17 @@ class Precision:
             for c, f in zip(r.t_cost, r.t_feasible):
                 if f:
                     best[r.problem] = min(best.get(r.problem, math.inf), c)
-        self.from_table = 0
+        # A study's cost within rounding of the table's is the table's (as
+        # `deconflict suite refresh-best` sees it), not an improvement.
+        self.from_table, self.beaten = 0, 0
         for p in list(best):
-            if p in self.table_best and self.table_best[p] <= best[p]:
+            if p not in self.table_best:
+                continue
+            if beats_table(best[p], self.table_best[p]):
+                self.beaten += 1
+            else:
                 best[p] = self.table_best[p]
                 self.from_table += 1
-        self.beaten = sum(1 for p, b in best.items() if p in self.table_best and b < self.table_best[p])
         return best
 
     def measure(self):

@@ -138,5 +138,33 @@ class IohExport(unittest.TestCase):
                                                            "best": {"evals": 3, "y": 0.01, "x": []}})
 
 
+class BestKnown(unittest.TestCase):
+    """The report's best known per problem: the table's unless a run beats
+    it by more than refresh-best's rounding tolerance."""
+
+    class Run:
+        def __init__(self, problem, cost):
+            self.problem, self.cost, self.feasible = problem, cost, True
+            self.t_cost, self.t_feasible = [], []
+
+    def best_known(self, runs, table):
+        import precision_report as pr
+        p = pr.Precision.__new__(pr.Precision)
+        p.runs, p.table_best = runs, table
+        return p, p.best_known()
+
+    def test_a_tie_within_rounding_is_the_tables(self):
+        p, best = self.best_known([self.Run("a", 100.0 * (1 - 1e-12)), self.Run("b", 50.0)],
+                                  {"a": 100.0, "b": 50.0})
+        self.assertEqual((p.beaten, p.from_table), (0, 2))
+        self.assertEqual(best, {"a": 100.0, "b": 50.0})
+
+    def test_a_real_improvement_beats_the_table(self):
+        p, best = self.best_known([self.Run("a", 99.0), self.Run("b", 51.0), self.Run("c", 7.0)],
+                                  {"a": 100.0, "b": 50.0})
+        self.assertEqual((p.beaten, p.from_table), (1, 1))
+        self.assertEqual(best, {"a": 99.0, "b": 50.0, "c": 7.0})
+
+
 if __name__ == "__main__":
     unittest.main()
