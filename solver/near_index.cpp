@@ -77,21 +77,65 @@ NearIndex::NearIndex(const Scenario& scenario, const Solution& plan, double reac
     slices_ = cells_along(h.end - h.begin, cell_ / std::max(mean_speed, 1e-3));
     slice_ = (h.end - h.begin) / slices_;
   }
+  moved_.assign(n, 0);
   keys_.resize(n);
   hover_keys_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) insert(static_cast<int>(i), plan.trajectories[i]);
+  build(plan);
+}
+
+void NearIndex::build(const Solution& plan) {
+  std::vector<std::pair<std::uint64_t, int>> pieces;
+  std::vector<std::pair<std::uint64_t, Hover>> hovers;
+  for (std::size_t i = 0; i < plan.trajectories.size(); ++i) {
+    const int uav = static_cast<int>(i);
+    hovers.clear();
+    for_each_cell(plan.trajectories[i], scenario_->uavs[i].envelope, 0.0, [&](int k0, int k1, int ix, int iy) {
+      if (k0 == k1)
+        pieces.emplace_back(key(k0, ix, iy), uav);
+      else
+        hovers.emplace_back(key(0, ix, iy), Hover{uav, k0, k1});
+    });
+    insert_hovers(uav, hovers);
+  }
+  std::sort(pieces.begin(), pieces.end());
+  pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
+  base_uavs_.reserve(pieces.size());
+  const std::uint64_t per_slice = static_cast<std::uint64_t>(nx_) * static_cast<std::uint64_t>(ny_);
+  slice_first_.assign(static_cast<std::size_t>(slices_) + 1, 0);
+  for (const auto& [k, uav] : pieces) {
+    if (base_keys_.empty() || base_keys_.back() != k) {
+      base_keys_.push_back(k);
+      base_begin_.push_back(base_uavs_.size());
+      ++slice_first_[static_cast<std::size_t>(k / per_slice) + 1];
+    }
+    base_uavs_.push_back(uav);
+  }
+  base_begin_.push_back(base_uavs_.size());
+  for (std::size_t k = 1; k < slice_first_.size(); ++k) slice_first_[k] += slice_first_[k - 1];
+}
+
+void NearIndex::append_base(std::uint64_t k, int slice, std::vector<int>& out) const {
+  const auto first = base_keys_.begin() + static_cast<std::ptrdiff_t>(slice_first_[static_cast<std::size_t>(slice)]);
+  const auto last = base_keys_.begin() + static_cast<std::ptrdiff_t>(slice_first_[static_cast<std::size_t>(slice) + 1]);
+  const auto it = std::lower_bound(first, last, k);
+  if (it == last || *it != k) return;
+  const auto j = static_cast<std::size_t>(it - base_keys_.begin());
+  for (std::size_t e = base_begin_[j]; e < base_begin_[j + 1]; ++e)
+    if (!moved_[static_cast<std::size_t>(base_uavs_[e])]) out.push_back(base_uavs_[e]);
 }
 
 void NearIndex::replace(int uav, const Trajectory4D& trajectory) {
-  for (const std::uint64_t key : keys_[static_cast<std::size_t>(uav)]) {
+  const auto u = static_cast<std::size_t>(uav);
+  for (const std::uint64_t key : keys_[u]) {
     std::vector<int>& cell = cells_[key];
     cell.erase(std::remove(cell.begin(), cell.end(), uav), cell.end());
   }
-  for (const std::uint64_t key : hover_keys_[static_cast<std::size_t>(uav)]) {
+  for (const std::uint64_t key : hover_keys_[u]) {
     std::vector<Hover>& cell = hovers_[key];
     cell.erase(std::remove_if(cell.begin(), cell.end(), [uav](const Hover& h) { return h.uav == uav; }), cell.end());
   }
-  insert(uav, trajectory);
+  moved_[u] = 1;
+  insert_moved(uav, trajectory);
 }
 
 void NearIndex::near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
@@ -100,7 +144,10 @@ void NearIndex::near(const Trajectory4D& trajectory, const Envelope& envelope, d
     const int from = std::max(0, k0 - slop);
     const int to = std::min(slices_ - 1, k1 + slop);
     for (int s = from; s <= to; ++s) {
-      const auto it = cells_.find(key(s, ix, iy));
+      const std::uint64_t k = key(s, ix, iy);
+      append_base(k, s, out);
+      if (cells_.empty()) continue;
+      const auto it = cells_.find(k);
       if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
     }
     const auto it = hovers_.find(key(0, ix, iy));
@@ -110,11 +157,9 @@ void NearIndex::near(const Trajectory4D& trajectory, const Envelope& envelope, d
   });
 }
 
-void NearIndex::insert(int uav, const Trajectory4D& trajectory) {
+void NearIndex::insert_moved(int uav, const Trajectory4D& trajectory) {
   std::vector<std::uint64_t>& keys = keys_[static_cast<std::size_t>(uav)];
-  std::vector<std::uint64_t>& hover_keys = hover_keys_[static_cast<std::size_t>(uav)];
   keys.clear();
-  hover_keys.clear();
   std::vector<std::pair<std::uint64_t, Hover>> hovers;
   for_each_cell(trajectory, scenario_->uavs[static_cast<std::size_t>(uav)].envelope, 0.0,
                 [&](int k0, int k1, int ix, int iy) {
@@ -126,6 +171,12 @@ void NearIndex::insert(int uav, const Trajectory4D& trajectory) {
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   for (const std::uint64_t k : keys) cells_[k].push_back(uav);
+  insert_hovers(uav, hovers);
+}
+
+void NearIndex::insert_hovers(int uav, const std::vector<std::pair<std::uint64_t, Hover>>& hovers) {
+  std::vector<std::uint64_t>& hover_keys = hover_keys_[static_cast<std::size_t>(uav)];
+  hover_keys.clear();
   for (const auto& [k, h] : hovers) {
     hovers_[k].push_back(h);
     hover_keys.push_back(k);

@@ -74,7 +74,16 @@ class NearIndex {
   template <class F>
   void for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f) const;
 
-  void insert(int uav, const Trajectory4D& trajectory);
+  // The plan's pieces, sorted once: per (slice, cell) key, the UAVs flying
+  // there. A flat layout, since a dense plan has tens of millions of pieces
+  // and a node and a vector each made building and freeing the index the
+  // larger part of a run.
+  void build(const Solution& plan);
+  // Appends the UAVs of the base layout under `key` that have not moved since.
+  void append_base(std::uint64_t key, int slice, std::vector<int>& out) const;
+  // Puts `uav`'s pieces into the overlay of moved UAVs.
+  void insert_moved(int uav, const Trajectory4D& trajectory);
+  void insert_hovers(int uav, const std::vector<std::pair<std::uint64_t, Hover>>& hovers);
 
   const Scenario* scenario_;
   double cell_ = 1.0;
@@ -85,9 +94,14 @@ class NearIndex {
   double h0_ = 0.0;
   double slice_ = 1.0;
   int slices_ = 1;
-  std::unordered_map<std::uint64_t, std::vector<int>> cells_;   // by (slice, cell): UAVs flying there
+  std::vector<std::uint64_t> base_keys_;   // sorted, unique: the (slice, cell) keys of the plan given
+  std::vector<std::size_t> base_begin_;    // base_keys_[j]'s UAVs are base_uavs_[base_begin_[j], base_begin_[j + 1])
+  std::vector<int> base_uavs_;
+  std::vector<std::size_t> slice_first_;   // slice k's keys are base_keys_[slice_first_[k], slice_first_[k + 1])
+  std::vector<char> moved_;                // per UAV: its base pieces are stale, its pieces are in cells_
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;   // by (slice, cell): moved UAVs flying there
   std::unordered_map<std::uint64_t, std::vector<Hover>> hovers_;  // by cell (slice 0): UAVs parked there
-  std::vector<std::vector<std::uint64_t>> keys_;        // per UAV, the (slice, cell) keys it is in
+  std::vector<std::vector<std::uint64_t>> keys_;        // per moved UAV, the (slice, cell) keys it is in
   std::vector<std::vector<std::uint64_t>> hover_keys_;  // per UAV, the cells it is parked in
 };
 
