@@ -20,6 +20,7 @@
 #include <memory>
 #include <numeric>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -118,8 +119,7 @@ class Decomposition {
         t0_(Clock::now()),
         base_(make_detector(o_.detector,
                             params_of(detector_catalog(), "detector", o_.detector, params_for(o_.params, o_.detector)))),
-        plan_(nominal_plan(sc_)),
-        index_(sc_, plan_, kObstacleMargin) {
+        plan_(nominal_plan(sc_)) {
     if (o_.budget.time_s) deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
                                                 std::chrono::duration<double>(*o_.budget.time_s));
     owner_.assign(static_cast<std::size_t>(sc_.size()), -1);
@@ -130,7 +130,8 @@ class Decomposition {
   }
 
   SolveResult run() {
-    const std::vector<Conflict> nominal_conflicts = exact_.report(sc_, plan_);
+    nominal_conflicts_ = exact_.report(sc_, plan_);
+    const std::vector<Conflict>& nominal_conflicts = nominal_conflicts_;
     for (const std::vector<int>& members : conflict_components(sc_.size(), nominal_conflicts)) {
       for (const int i : members) owner_[static_cast<std::size_t>(i)] = static_cast<int>(parts_.size());
       Part part;
@@ -190,12 +191,17 @@ class Decomposition {
     return list;
   }
 
+  const NearIndex& index() const {
+    if (!index_) throw std::logic_error("the near-index is used before any part was seeded");
+    return *index_;
+  }
+
   // The obstacles of part p: UAVs near its current trajectories, and those
   // earlier plans met.
   std::vector<int> obstacles_of(const Part& part) const {
     std::vector<int> near = part.extra;
     for (const int i : part.members)
-      index_.near(plan_.trajectories[static_cast<std::size_t>(i)], sc_.uavs[static_cast<std::size_t>(i)].envelope,
+      index().near(plan_.trajectories[static_cast<std::size_t>(i)], sc_.uavs[static_cast<std::size_t>(i)].envelope,
                   kObstacleMargin, kObstacleSlop, near);
     near = sorted_unique(std::move(near));
     near.erase(std::remove_if(near.begin(), near.end(), [&](int j) { return contains(part.members, j); }), near.end());
@@ -206,7 +212,7 @@ class Decomposition {
   std::vector<int> near_plan(const Part& part, const OwnPlan& plan) const {
     std::vector<int> near;
     for (std::size_t k = 0; k < plan.size(); ++k)
-      index_.near(plan[k], sc_.uavs[static_cast<std::size_t>(part.members[k])].envelope, kObstacleMargin,
+      index().near(plan[k], sc_.uavs[static_cast<std::size_t>(part.members[k])].envelope, kObstacleMargin,
                   kObstacleSlop, near);
     return sorted_unique(std::move(near));
   }
@@ -218,7 +224,7 @@ class Decomposition {
   std::vector<Conflict> misfits(const std::vector<int>& members, const OwnPlan& plan) const {
     std::vector<int> others;
     for (std::size_t k = 0; k < plan.size(); ++k)
-      index_.near(plan[k], sc_.uavs[static_cast<std::size_t>(members[k])].envelope, 0.0, 0, others);
+      index().near(plan[k], sc_.uavs[static_cast<std::size_t>(members[k])].envelope, 0.0, 0, others);
     others = sorted_unique(std::move(others));
     others.erase(std::remove_if(others.begin(), others.end(), [&](int j) { return contains(members, j); }),
                  others.end());
@@ -377,7 +383,8 @@ class Decomposition {
     for (std::size_t k = 0; k < plan.size(); ++k) {
       const int i = part.members[k];
       plan_.trajectories[static_cast<std::size_t>(i)] = plan[k];
-      index_.replace(i, plan[k]);
+      ++changes_;
+      if (index_) index_->replace(i, plan[k]);
       terms_[static_cast<std::size_t>(i)] = own_cost(i, plan[k]);
       const char late = std::abs(plan[k].end_time() - sc_.uavs[static_cast<std::size_t>(i)].eta) > kOnTimeTolerance;
       late_count_ += late - late_[static_cast<std::size_t>(i)];
@@ -517,6 +524,7 @@ class Decomposition {
       ++rounds_;
       for (std::size_t w = 0; w < todo.size(); w += kPartsPerWave) {
         if (stopped()) return;
+        if (!index_) index_.emplace(sc_, plan_, kObstacleMargin);
         std::vector<int> wave;
         for (std::size_t k = w; k < std::min(todo.size(), w + kPartsPerWave); ++k) {
           const Part& part = parts_[static_cast<std::size_t>(todo[k])];
@@ -884,7 +892,8 @@ class Decomposition {
     e.evaluations = evaluations_;
     e.iteration = waves_;
     if (full) {
-      const CostBreakdown cost = evaluate_cost(sc_, plan_, exact_.severity(sc_, plan_));
+      const double severity = changes_ == 0 ? conflict_severity(nominal_conflicts_) : exact_.severity(sc_, plan_);
+      const CostBreakdown cost = evaluate_cost(sc_, plan_, severity);
       e.cost = cost.total();
       e.feasible = cost.collision == 0.0;
       feasible_ = e.feasible;
@@ -950,6 +959,7 @@ class Decomposition {
     outcome.first_feasible_s = first_feasible_s_;
     outcome.stop = stop_reason(parts);
     outcome.seeder = o_.seeder;
+    if (changes_ == 0) outcome.conflicts = nominal_conflicts;
     SolveResult result = assemble_result(sc_, o_, std::move(summary), std::move(outcome), t0_);
     nlohmann::json& extra = result.record.extra;
     extra["decompose"] = true;
@@ -988,7 +998,14 @@ class Decomposition {
   std::shared_ptr<const Detector> base_;
   ExactDetector exact_;
   Solution plan_;
-  NearIndex index_;
+  // Built when the first part is seeded, from the nominal plan: a budget
+  // spent by the nominal detection never pays for it.
+  std::optional<NearIndex> index_;
+  // The exact report of the nominal plan, which is the whole plan's as long
+  // as no part's plan was accepted (changes_ == 0): a dense input whose
+  // budget ends before any part is seeded is detected once, not three times.
+  std::vector<Conflict> nominal_conflicts_;
+  long long changes_ = 0;  // trajectories of plan_ replaced
   std::vector<Part> parts_;
   std::vector<int> owner_;    // part of each UAV, -1 for none
   std::vector<double> terms_;  // each UAV's own cost in plan_

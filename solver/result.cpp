@@ -44,7 +44,7 @@ SolveResult assemble_result(const Scenario& sc, const SolveOptions& o, SolveSumm
   SolutionRecord& rec = result.record;
   rec.solution = std::move(outcome.plan);
   // The verdict is always the exact detector's, whichever one guided the search.
-  rec.conflicts = ExactDetector().report(sc, rec.solution);
+  rec.conflicts = outcome.conflicts ? std::move(*outcome.conflicts) : ExactDetector().report(sc, rec.solution);
   rec.cost = evaluate_cost(sc, rec.solution, conflict_severity(rec.conflicts));
   rec.feasible = rec.cost.collision == 0.0;
   rec.on_time = on_time(sc, rec.solution);

@@ -21,6 +21,9 @@ struct RunOutcome {
   std::optional<double> first_feasible_s;
   StopReason stop = StopReason::finished;
   std::string seeder;  // the record's seeder: empty when no seed was found
+  // The exact detector's report of `plan`, when the caller has it already;
+  // otherwise assemble_result() detects it.
+  std::optional<std::vector<Conflict>> conflicts;
 };
 
 // The sentence for a stop reason under a budget: "the evaluation budget
