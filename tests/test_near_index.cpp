@@ -1,10 +1,10 @@
-// The near-index of resolution by parts (solver/near_index.hpp): a query
+// The near-index of resolution by parts (detectors/near_index.hpp): a query
 // with no margin and no slop finds every UAV in conflict with the one asked
 // about, before and after UAVs are moved, and after a move it answers as an
 // index built afresh on the new plan does (nothing stale of the old places).
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
-#include "solver/near_index.hpp"
+#include "detectors/near_index.hpp"
 
 #include <gtest/gtest.h>
 
