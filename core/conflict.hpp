@@ -15,6 +15,9 @@ struct Conflict {
   double penetration = 0.0;  // worst overlap depth over the interval (m): min over axes
 
   double duration() const { return t_end - t_begin; }
+  // Its share of conflict_severity(); 1 s is added to the duration so that a
+  // deep but brief overlap still weighs.
+  double severity() const { return penetration * (1.0 + duration()); }
 };
 
 // How bad a set of conflicts is, for the penalty's slope: deeper and longer

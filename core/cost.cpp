@@ -7,8 +7,7 @@ namespace deconflict {
 
 double conflict_severity(const std::vector<Conflict>& conflicts) {
   double total = 0.0;
-  // 1 s added to the duration so that a deep but brief overlap still weighs.
-  for (const Conflict& c : conflicts) total += c.penetration * (1.0 + c.duration());
+  for (const Conflict& c : conflicts) total += c.severity();
   return total;
 }
 

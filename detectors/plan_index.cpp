@@ -81,7 +81,7 @@ PlanIndex::PlanIndex(const Scenario& scenario, Solution plan)
     : scenario_(&scenario), plan_(std::move(plan)), near_(scenario, plan_, 0.0) {
   const std::size_t n = scenario.uavs.size();
   if (plan_.trajectories.size() != n) throw std::invalid_argument("PlanIndex: one trajectory per UAV is needed");
-  conflicts_ = ExactDetector().report(scenario, plan_);
+  set_conflicts(ExactDetector().report(scenario, plan_));
   velocity_.resize(n);
   swept_.resize(n);
   double widest = 1e-3;
@@ -176,7 +176,7 @@ Horizon PlanIndex::horizon_with(std::span<const TrajectoryChange> changes, const
   return h;
 }
 
-std::vector<Conflict> PlanIndex::conflicts_with(std::span<const TrajectoryChange> changes) const {
+PlanIndex::Delta PlanIndex::delta(std::span<const TrajectoryChange> changes) const {
   const Scenario& sc = *scenario_;
   std::vector<int> changed;
   for (const TrajectoryChange& c : changes) changed.push_back(c.uav);
@@ -195,7 +195,7 @@ std::vector<Conflict> PlanIndex::conflicts_with(std::span<const TrajectoryChange
     moved[k] = Flying{&t, velocity[k].data(), t.empty() || e.empty() ? Aabb{} : detail::swept_bounds(t, e)};
   }
 
-  std::vector<Conflict> out;
+  Delta out;
   const auto test = [&](int a, const Flying& fa, int b, const Flying& fb) {
     if (a > b) return;  // each pair once, as (a < b)
     const Envelope& ea = sc.uavs[static_cast<std::size_t>(a)].envelope;
@@ -204,7 +204,8 @@ std::vector<Conflict> PlanIndex::conflicts_with(std::span<const TrajectoryChange
     if (!fa.swept.overlaps(fb.swept)) return;
     const detail::TimeSpan span = detail::pair_span(*fa.trajectory, *fb.trajectory, sc.presence, h);
     if (span.empty()) return;
-    detail::exact_pair_report({a, fa.trajectory, fa.velocity, &ea}, {b, fb.trajectory, fb.velocity, &eb}, span, out);
+    detail::exact_pair_report({a, fa.trajectory, fa.velocity, &ea}, {b, fb.trajectory, fb.velocity, &eb}, span,
+                              out.tested);
   };
 
   // Fixed pairs standing overlapping at their starts (goals) have
@@ -220,11 +221,17 @@ std::vector<Conflict> PlanIndex::conflicts_with(std::span<const TrajectoryChange
     std::sort(again.begin(), again.end());
     again.erase(std::unique(again.begin(), again.end()), again.end());
   }
-  for (const Conflict& c : conflicts_)
-    if (!in(changed, c.a) && !in(changed, c.b) &&
-        !std::binary_search(again.begin(), again.end(), std::make_pair(c.a, c.b)))
-      out.push_back(c);
-  for (const auto& [a, b] : again) test(a, flying(a), b, flying(b));
+  for (const int i : changed) {
+    const std::vector<std::size_t>& mine = conflicts_of_[static_cast<std::size_t>(i)];
+    out.dropped.insert(out.dropped.end(), mine.begin(), mine.end());
+  }
+  for (const auto& [a, b] : again) {
+    for (const std::size_t c : conflicts_of_[static_cast<std::size_t>(a)])
+      if (conflicts_[c].a == a && conflicts_[c].b == b) out.dropped.push_back(c);
+    test(a, flying(a), b, flying(b));
+  }
+  std::sort(out.dropped.begin(), out.dropped.end());
+  out.dropped.erase(std::unique(out.dropped.begin(), out.dropped.end()), out.dropped.end());
 
   std::vector<int> near;
   for (std::size_t k = 0; k < changes.size(); ++k) {
@@ -244,8 +251,63 @@ std::vector<Conflict> PlanIndex::conflicts_with(std::span<const TrajectoryChange
       else test(j, flying(j), i, moved[k]);
     }
   }
+  return out;
+}
+
+std::vector<Conflict> PlanIndex::conflicts_with(std::span<const TrajectoryChange> changes) const {
+  Delta d = delta(changes);
+  std::vector<Conflict> out = std::move(d.tested);
+  std::size_t next = 0;  // into d.dropped
+  for (std::size_t c = 0; c < conflicts_.size(); ++c) {
+    if (next < d.dropped.size() && d.dropped[next] == c) {
+      ++next;
+      continue;
+    }
+    out.push_back(conflicts_[c]);
+  }
   std::sort(out.begin(), out.end(), report_order);
   return out;
+}
+
+double PlanIndex::severity_with(std::span<const TrajectoryChange> changes) const {
+  const Delta d = delta(changes);
+  double kept = 0.0;
+  if (d.dropped.size() < conflicts_.size()) {
+    double dropped = 0.0;
+    for (const std::size_t c : d.dropped) dropped += conflicts_[c].severity();
+    kept = severity_ - dropped;
+    // Cancellation can leave the difference at or below zero, or far off,
+    // when what stays is tiny beside what went: sum it then.
+    if (!(kept > 1e-9 * severity_)) {
+      kept = 0.0;
+      std::size_t next = 0;
+      for (std::size_t c = 0; c < conflicts_.size(); ++c) {
+        if (next < d.dropped.size() && d.dropped[next] == c) ++next;
+        else kept += conflicts_[c].severity();
+      }
+    }
+  }
+  return kept + conflict_severity(d.tested);
+}
+
+std::vector<Conflict> PlanIndex::changed_conflicts(std::span<const TrajectoryChange> changes) const {
+  std::vector<Conflict> out = delta(changes).tested;
+  std::erase_if(out, [&](const Conflict& c) {
+    return std::none_of(changes.begin(), changes.end(),
+                        [&](const TrajectoryChange& ch) { return ch.uav == c.a || ch.uav == c.b; });
+  });
+  std::sort(out.begin(), out.end(), report_order);
+  return out;
+}
+
+void PlanIndex::set_conflicts(std::vector<Conflict> conflicts) {
+  conflicts_ = std::move(conflicts);
+  severity_ = conflict_severity(conflicts_);
+  conflicts_of_.assign(plan_.trajectories.size(), {});
+  for (std::size_t c = 0; c < conflicts_.size(); ++c) {
+    conflicts_of_[static_cast<std::size_t>(conflicts_[c].a)].push_back(c);
+    conflicts_of_[static_cast<std::size_t>(conflicts_[c].b)].push_back(c);
+  }
 }
 
 std::vector<int> PlanIndex::blockers(int uav, const Trajectory4D& trajectory, std::span<const int> ignored,
@@ -303,7 +365,7 @@ void PlanIndex::apply(std::span<const TrajectoryChange> changes) {
     near_.replace(c.uav, plan_.trajectories[u]);
     index_uav(c.uav);
   }
-  conflicts_ = std::move(next);
+  set_conflicts(std::move(next));
   horizon_ = starts_.empty() ? Horizon{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}
                             : Horizon{starts_.front().first, ends_.back().first};
   if (scenario_->presence != Presence::always) return;

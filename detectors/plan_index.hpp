@@ -50,6 +50,14 @@ class PlanIndex {
   // ExactDetector().report(scenario, the plan with `changes`), element by
   // element. Each UAV at most once in `changes`.
   std::vector<Conflict> conflicts_with(std::span<const TrajectoryChange> changes) const;
+  // conflict_severity(conflicts_with(changes)) up to the rounding of the
+  // sum (exactly 0 without conflicts), in time that grows with the changed
+  // UAVs' surroundings and conflicts only: the plan's other conflicts enter
+  // through their total.
+  double severity_with(std::span<const TrajectoryChange> changes) const;
+  // The conflicts of conflicts_with(changes) that a changed UAV takes part
+  // in, in report order.
+  std::vector<Conflict> changed_conflicts(std::span<const TrajectoryChange> changes) const;
 
   // The UAVs of the plan, none of them `uav` nor in `ignored`, that
   // `trajectory` flown by `uav` conflicts with, each pair judged on its own
@@ -91,6 +99,17 @@ class PlanIndex {
     std::unordered_map<std::uint64_t, std::vector<int>> cells_;
   };
 
+  // How a change alters the plan's conflicts: the pairs it touches (the
+  // changed UAVs' and, under Presence::always, fixed pairs whose standing
+  // time follows the horizon) tested afresh.
+  struct Delta {
+    std::vector<Conflict> tested;     // their conflicts now, unsorted
+    std::vector<std::size_t> dropped;  // their conflicts before: indices into conflicts_, ascending
+  };
+  Delta delta(std::span<const TrajectoryChange> changes) const;
+  // conflicts_ becomes `conflicts`, with what is derived from it.
+  void set_conflicts(std::vector<Conflict> conflicts);
+
   Flying flying(int uav) const;
   // The plan's horizon without the UAVs in `changed` (sorted), and with
   // their new trajectories.
@@ -107,6 +126,8 @@ class PlanIndex {
   std::vector<detail::Aabb> swept_;
   NearIndex near_;
   std::vector<Conflict> conflicts_;
+  std::vector<std::vector<std::size_t>> conflicts_of_;  // per UAV: indices into conflicts_
+  double severity_ = 0.0;                               // conflict_severity(conflicts_)
   std::vector<std::pair<double, int>> starts_;  // (start time, UAV), ascending
   std::vector<std::pair<double, int>> ends_;    // (end time, UAV), ascending
   Horizon horizon_;

@@ -55,7 +55,7 @@ Evaluation IncrementalEvaluator::evaluate(std::span<const TrajectoryChange> chan
     add_violations(v, after.violations);
   }
   // As Problem::evaluate: a malformed plan has no geometry to check.
-  if (v.malformed == 0.0) v.conflict_severity = conflict_severity(index_.conflicts_with(changes));
+  if (v.malformed == 0.0) v.conflict_severity = index_.severity_with(changes);
   c.collision = collision_penalty(v);
   Evaluation e;
   e.breakdown = c;

@@ -654,7 +654,7 @@ class Planner {
       if (j != i && is_freed(j)) freed_placed.push_back(j);
     if (!freed_placed.empty()) meeting_times(sc_, detector_, plan, freed_placed, i, nominal, first, last);
     const TrajectoryChange change{i, &nominal};
-    for (const Conflict& c : index_->conflicts_with({&change, 1})) {
+    for (const Conflict& c : index_->changed_conflicts({&change, 1})) {
       if ((c.a != i && c.b != i) || is_freed(c.a == i ? c.b : c.a)) continue;
       first = std::min(first, c.t_begin);
       last = std::max(last, c.t_end);

@@ -291,10 +291,12 @@ TEST(Decompose, APartLeftLateIsMadeOnTimeUavByUavAndWithWhatBlocksIt) {
   // whose seeds do not fit grow into one part of 25 UAVs, seeded by
   // one-at-a-time (taking turns, so late; `auto` would give the planner's
   // on-time seed); PSO cannot undo that for 25 UAVs at once, but UAV by UAV
-  // (with the UAVs in their way) it can.
+  // (with the UAVs in their way) it can. (lns, which big parts get by
+  // default, makes the joint run on time: see the next test.)
   const Scenario sc = dense_forty();
   SolveOptions o = by_parts(30);
   o.seeder = "one-at-a-time";
+  o.lns_parts_from = 0;
   const SolveResult r = solve(sc, o);
   expect_resolved(sc, r);
   bool late_joint_run = false;
@@ -307,6 +309,20 @@ TEST(Decompose, APartLeftLateIsMadeOnTimeUavByUavAndWithWhatBlocksIt) {
   EXPECT_TRUE(late_joint_run);
   EXPECT_GE(singles, 10);
   EXPECT_LT(r.record.cost.total(), 0.1 * *r.summary.seed_cost);  // the seed is tens of thousands late
+}
+
+TEST(Decompose, ABigPartGoesToLnsWhichMakesItOnTimeAtOnce) {
+  const Scenario sc = dense_forty();
+  SolveOptions o = by_parts(30);
+  o.seeder = "one-at-a-time";
+  const SolveResult r = solve(sc, o);
+  expect_resolved(sc, r);
+  bool joint_run_accepted = false;
+  for (const auto& entry : r.record.extra.at("components"))
+    if (entry.at("phase") == "optimize" && entry.at("uavs").size() >= 20)
+      joint_run_accepted = joint_run_accepted || entry.at("accepted").get<bool>();
+  EXPECT_TRUE(joint_run_accepted);
+  EXPECT_LT(r.record.cost.total(), 0.1 * *r.summary.seed_cost);
 }
 
 TEST(Decompose, ANominalPlanWithoutConflictIsReturnedAsItIs) {

@@ -124,6 +124,15 @@ Tally check_random_changes(const Scenario& scenario, int rounds, unsigned seed) 
 
     const std::vector<Conflict> want = exact.report(*sc, changed);
     expect_same_conflicts(evaluator.index().conflicts_with(changes), want);
+    const double severity = evaluator.index().severity_with(changes);
+    EXPECT_NEAR(severity, conflict_severity(want), 1e-9 * std::max(1.0, conflict_severity(want)));
+    EXPECT_EQ(severity == 0.0, want.empty());
+    std::vector<Conflict> theirs = want;
+    std::erase_if(theirs, [&](const Conflict& c) {
+      return std::find(uavs.begin(), uavs.end(), c.a) == uavs.end() &&
+             std::find(uavs.begin(), uavs.end(), c.b) == uavs.end();
+    });
+    expect_same_conflicts(evaluator.index().changed_conflicts(changes), theirs);
     const Evaluation full = problem.evaluate(changed);
     const Evaluation fast = evaluator.evaluate(changes);
     EXPECT_EQ(fast.feasible, full.feasible);
