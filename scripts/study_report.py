@@ -184,7 +184,7 @@ class Run:
     """One row of runs.csv with its trace."""
     __slots__ = ("key", "run_id", "problem", "uavs", "optimizer", "config", "label", "seed", "cost", "feasible", "on_time",
                  "evaluations", "wall_s", "first_feasible_s", "cpu_s", "t_evals", "t_wall", "t_cost", "t_feasible", "t_iteration", "norm",
-                 "norm_final", "gap",
+                 "norm_final", "gap", "hits",
                  # scripts/precision_report.py's
                  "protocol", "family", "p_gap_trace", "p_final", "p_hits_e", "p_hits_t", "p_raw",
                  "p_raw_final")
@@ -357,6 +357,7 @@ def normalise(np, runs):
             r.norm = np.minimum.accumulate(np.where(np.array(r.t_feasible, dtype=bool), v, 1.0))
         else:
             r.norm = np.ones(len(r.t_cost))
+        r.hits = {}  # hit_evaluations' cache: of this norm
         if r.feasible and math.isfinite(r.cost) and math.isfinite(best):
             r.norm_final = 0.0 if span <= 0 else min(1.0, max(0.0, (r.cost - best) / span))
             r.gap = 100.0 * (r.cost - best) / abs(best) if best != 0 else r.cost - best
@@ -375,6 +376,21 @@ def first_hit(np, r, target):
     if k >= r.norm.size:
         return INF, INF
     return r.t_evals[k], r.t_wall[k]
+
+
+def hit_evaluations(np, r, targets):
+    """The evaluations of first_hit for each of `targets` (a tuple), in one
+    search per run, kept on the run: the ECDF's tables and figure ask for
+    every (run, target) pair."""
+    cache = r.hits
+    if targets not in cache:
+        if r.norm.size == 0:
+            cache[targets] = np.full(len(targets), INF)
+        else:
+            k = np.searchsorted(-r.norm, -np.asarray(targets, dtype=float), side="left")
+            evals = np.append(np.asarray(r.t_evals, dtype=float), INF)
+            cache[targets] = evals[np.minimum(k, r.norm.size)]
+    return cache[targets]
 
 
 def percentiles(np, values, qs=(25, 50, 75)):
@@ -459,9 +475,8 @@ def ecdf_auc(np, runs, targets, budget):
     total, area = 0, 0.0
     span = math.log10(budget) if budget > 1 else 0.0
     for r in runs:
-        for t in targets:
+        for he in hit_evaluations(np, r, tuple(targets)):
             total += 1
-            he, _ = first_hit(np, r, t)
             if he <= budget:
                 area += 1.0 if span == 0 else (span - math.log10(max(he, 1.0))) / span
     return area / total if total else math.nan
@@ -1031,7 +1046,7 @@ class Report:
         xs = self.eval_grid()
         self.start_curves("evaluations", "fraction of (run, target) pairs", xlog=True, step=True)
         for g in self.curve_groups:
-            hits = np.array([first_hit(np, r, t)[0] for r in g.runs for t in ECDF_TARGETS])
+            hits = np.concatenate([hit_evaluations(np, r, tuple(ECDF_TARGETS)) for r in g.runs])
             frac = np.searchsorted(np.sort(hits), xs, side="right") / hits.size
             self.record(g.uavs, g.label, xs, frac)
             axes[g.uavs].step(xs, frac, where="post", color=self.colour[g.label], linewidth=1.6,
