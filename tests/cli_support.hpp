@@ -3,32 +3,17 @@
 // stdout and stderr captured, and the examples' paths. Header only.
 #pragma once
 
+#include "tests/shell_support.hpp"
+
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace deconflict::test {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-inline std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class Cli : public ::testing::Test {
  protected:
@@ -43,13 +28,7 @@ class Cli : public ::testing::Test {
 
   Result run(const std::string& args) const { return run_with("", args); }
   // The same with the shell's variable assignments `env` ("NAME=VALUE ...") before the command.
-  Result run_with(const std::string& env, const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = env + " '" + DECONFLICT_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
-                            err.string() + "' </dev/null";
-    const int raw = std::system(cmd.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-  }
+  Result run_with(const std::string& env, const std::string& args) const { return run_cli(dir_, env, args); }
   std::string example(const std::string& name) const {
     return std::string(DECONFLICT_SOURCE_DIR) + "/examples/scenarios/" + name;
   }

@@ -8,6 +8,7 @@
 #include "study/csv.hpp"
 #include "study/results.hpp"
 #include "study/runner.hpp"
+#include "tests/shell_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -57,13 +58,6 @@ std::string refusal_of(Read&& read) {
     return e.what();
   }
   return "(accepted)";
-}
-
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // A result file, which must have no torn or invalid line.

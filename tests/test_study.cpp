@@ -495,22 +495,11 @@ TEST_F(StudyTest, AFolderOfAnotherStudyOrShardIsRefused) {
 
 // --- the command line ----------------------------------------------------------
 
-struct Cli {
-  int status = -1;
-  std::string out, err;
-};
-
-Cli cli(const fs::path& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + DECONFLICT_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "' </dev/null";
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-}
+test::Result cli(const fs::path& dir, const std::string& args) { return test::run_cli(dir, "", args); }
 
 TEST_F(StudyTest, CliRunsTheSmokeStudyAndRefusesBadFilesWithStatus2) {
   const std::string smoke = std::string(DECONFLICT_SOURCE_DIR) + "/examples/studies/smoke.json";
-  const Cli ok = cli(dir_, "study run '" + smoke + "' --out '" + (dir_ / "smoke").string() + "' --jobs 2");
+  const test::Result ok = cli(dir_, "study run '" + smoke + "' --out '" + (dir_ / "smoke").string() + "' --jobs 2");
   ASSERT_EQ(ok.status, 0) << ok.err;
   EXPECT_THAT(ok.out, HasSubstr("8 of 8 runs done"));
   EXPECT_EQ(table_of(dir_ / "smoke/runs.csv").rows.size(), 8u);
@@ -518,15 +507,15 @@ TEST_F(StudyTest, CliRunsTheSmokeStudyAndRefusesBadFilesWithStatus2) {
   json bad = tiny_study();
   bad["optimizers"][0]["params"]["swarm"] = -4;
   spit(dir_ / "bad.json", bad.dump());
-  const Cli refused = cli(dir_, "study run '" + (dir_ / "bad.json").string() + "' --out '" + (dir_ / "x").string() + "'");
+  const test::Result refused = cli(dir_, "study run '" + (dir_ / "bad.json").string() + "' --out '" + (dir_ / "x").string() + "'");
   EXPECT_EQ(refused.status, 2);
   EXPECT_EQ(count_of(refused.err, "\n"), 1) << refused.err;
   EXPECT_THAT(refused.err, HasSubstr("bad.json: optimizers[0]"));
   EXPECT_FALSE(fs::exists(dir_ / "x"));  // nothing written
 
-  const Cli shard = cli(dir_, "study run '" + smoke + "' --shard 4/3");
+  const test::Result shard = cli(dir_, "study run '" + smoke + "' --shard 4/3");
   EXPECT_EQ(shard.status, 2);
-  const Cli merge = cli(dir_, "study merge '" + (dir_ / "nowhere").string() + "' --out '" + (dir_ / "m").string() + "'");
+  const test::Result merge = cli(dir_, "study merge '" + (dir_ / "nowhere").string() + "' --out '" + (dir_ / "m").string() + "'");
   EXPECT_EQ(merge.status, 2);
 }
 

@@ -271,22 +271,11 @@ TEST_F(StudySuiteTest, BestKnownEntriesAreReproducible) {
 
 namespace {
 
-struct Cli {
-  int status = -1;
-  std::string out, err;
-};
-
-Cli cli(const fs::path& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + DECONFLICT_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "' </dev/null";
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, test::slurp(out), test::slurp(err)};
-}
+test::Result cli(const fs::path& dir, const std::string& args) { return test::run_cli(dir, "", args); }
 
 TEST_F(StudySuiteTest, CliWritesTheSameFilesTwiceAndRefusesBadNames) {
   for (const char* out : {"a", "b"}) {
-    const Cli ok = cli(dir_, "suite generate deconflict-v1 --family loops --family head-on --uavs 6 --uavs 10 --out '" +
+    const test::Result ok = cli(dir_, "suite generate deconflict-v1 --family loops --family head-on --uavs 6 --uavs 10 --out '" +
                                  (dir_ / out).string() + "'");
     ASSERT_EQ(ok.status, 0) << ok.err;
   }
@@ -300,13 +289,13 @@ TEST_F(StudySuiteTest, CliWritesTheSameFilesTwiceAndRefusesBadNames) {
   // The files are scenarios the reader accepts, named after the instance.
   EXPECT_EQ(read_scenario((dir_ / "a" / "loops-10u-i2.json").string()).name, "loops-10u-i2");
 
-  const Cli bad = cli(dir_, "suite generate deconflict-v1 --family spiral --out '" + (dir_ / "c").string() + "'");
+  const test::Result bad = cli(dir_, "suite generate deconflict-v1 --family spiral --out '" + (dir_ / "c").string() + "'");
   EXPECT_EQ(bad.status, 2);
   EXPECT_THAT(bad.err, HasSubstr("no family 'spiral'"));
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1);
   EXPECT_FALSE(fs::exists(dir_ / "c"));
 
-  const Cli list = cli(dir_, "suite list --json");
+  const test::Result list = cli(dir_, "suite list --json");
   ASSERT_EQ(list.status, 0);
   EXPECT_EQ(json::parse(list.out)[0]["instances"].size(), 120u);
 }
