@@ -89,6 +89,23 @@ function(deconflict_library name)
   set_property(GLOBAL APPEND PROPERTY DECONFLICT_LIBRARIES deconflict_${name})
 endfunction()
 
+# A module (optimizers/plugins.hpp): the adapter of a heavy outside library
+# as deconflict_NAME.so, loaded only when it is needed, so that a program
+# that never needs it never loads that library. It links no deconflict
+# library (it binds to the loading program's) and exports only its entry
+# points; it is built into this build's module folder and installed.
+set(DECONFLICT_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/deconflict)
+function(deconflict_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(deconflict_${name} MODULE ${ARG_SOURCES})
+  set_target_properties(deconflict_${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
+                        ${PROJECT_BINARY_DIR}/${DECONFLICT_MODULE_DIR} CXX_VISIBILITY_PRESET hidden
+                        VISIBILITY_INLINES_HIDDEN ON)
+  target_include_directories(deconflict_${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(deconflict_${name} PRIVATE ${ARG_LIBS} deconflict_warnings)
+  set_property(GLOBAL APPEND PROPERTY DECONFLICT_MODULES deconflict_${name})
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(detectors)
 add_subdirectory(generators)

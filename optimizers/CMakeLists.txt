@@ -1,25 +1,20 @@
 deconflict_library(optimizers DEPS deconflict_problems deconflict_seeders ${CMAKE_DL_LIBS})
-# The outside libraries are private: each is included by one adapter .cpp only.
-target_link_libraries(deconflict_optimizers PRIVATE NLopt::nlopt Ceres::ceres)
+# NLopt is private: only optimizers/nlopt_adapter.cpp includes it.
+target_link_libraries(deconflict_optimizers PRIVATE NLopt::nlopt)
 # Modules and plugins (optimizers/plugins.hpp) call back into the program
 # that loads them: an executable linking this library exports its symbols.
 target_link_options(deconflict_optimizers INTERFACE
                     $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:LINKER:--export-dynamic>)
 
-# The pagmo2 adapter is a module, loaded when a pagmo:* optimizer is made:
-# libpagmo's loading and static initialisation cost more than a small solve.
-# It links no deconflict library (it binds to the loading program's) and
-# exports only its entry points.
-set(DECONFLICT_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/deconflict)
-set(DECONFLICT_MODULE_DIR ${DECONFLICT_MODULE_DIR} PARENT_SCOPE)
-add_library(deconflict_pagmo MODULE pagmo/adapter.cpp)
-set_target_properties(deconflict_pagmo PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
-                      ${PROJECT_BINARY_DIR}/${DECONFLICT_MODULE_DIR} CXX_VISIBILITY_PRESET hidden
-                      VISIBILITY_INLINES_HIDDEN ON)
-target_include_directories(deconflict_pagmo PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(deconflict_pagmo PRIVATE Pagmo::pagmo Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb
-                      deconflict_warnings)
-add_dependencies(deconflict_optimizers deconflict_pagmo)
+# The adapters of pagmo2 and Ceres are modules, loaded when a pagmo:*
+# optimizer or a ceres stage is made: loading and initialising libpagmo, or
+# libceres and its dependencies (glog, gflags, SuiteSparse, LAPACK, BLAS),
+# cost more than a small solve.
+deconflict_module(pagmo SOURCES pagmo/adapter.cpp
+                  LIBS Pagmo::pagmo Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
+deconflict_module(ceres SOURCES ceres/polish.cpp
+                  LIBS Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
+add_dependencies(deconflict_optimizers deconflict_pagmo deconflict_ceres)
 
 # Where the loader looks for modules: relative to the program (bin/ -> the
 # module folder, the same in the build tree, whose programs sit one folder

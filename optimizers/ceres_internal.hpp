@@ -1,12 +1,16 @@
-// What the `ceres` stage decodes on its own, for the test that holds its
-// templated decoders equal to the encodings'; not part of the optimizer's
-// interface (optimizers/ceres_polish.hpp).
+// Between the `ceres` stage's catalogue entry (optimizers/ceres_polish.cpp)
+// and the module that holds the stage (optimizers/ceres/polish.cpp), and
+// what the stage decodes on its own, for the test that holds its templated
+// decoders equal to the encodings'; not part of the optimizer's interface
+// (optimizers/ceres_polish.hpp).
 #pragma once
 
+#include "optimizers/ceres_polish.hpp"
 #include "problems/problem.hpp"
 
 #include <optional>
 #include <span>
+#include <vector>
 
 namespace deconflict::detail {
 
@@ -16,3 +20,13 @@ namespace deconflict::detail {
 std::optional<Solution> ceres_decode(const Problem& problem, std::span<const double> x);
 
 }  // namespace deconflict::detail
+
+namespace deconflict {
+
+// The module's entry points (extern "C", looked up by name).
+using CeresRunFunction = void(Run& run, const std::vector<Seed>& seeds, const CeresParams& params);
+using CeresDecodeFunction = std::optional<Solution>(const Problem& problem, std::span<const double> x);
+inline constexpr const char* kCeresRunSymbol = "deconflict_ceres_run";
+inline constexpr const char* kCeresDecodeSymbol = "deconflict_ceres_decode";
+
+}  // namespace deconflict

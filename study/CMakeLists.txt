@@ -1,10 +1,12 @@
 deconflict_library(study DEPS deconflict_solver deconflict_generators)
-# study/mpi.cpp is the one file that includes <mpi.h>, and only in a build
-# with MPI; without it the file compiles as a world of one process.
+# MPI is the module deconflict_mpi.so (study/mpi/transport.cpp, the one file
+# that includes <mpi.h>), loaded by `study run` only under an MPI launcher,
+# so no program links libmpi. Without MPI, study/mpi.cpp is a world of one.
 if(DECONFLICT_WITH_MPI)
-  target_link_libraries(deconflict_study PRIVATE MPI::MPI_CXX)
-  set_property(SOURCE mpi.cpp APPEND PROPERTY COMPILE_DEFINITIONS DECONFLICT_WITH_MPI=1)
+  deconflict_module(mpi SOURCES mpi/transport.cpp LIBS MPI::MPI_CXX ${CMAKE_DL_LIBS})
+  add_dependencies(deconflict_study deconflict_mpi)
 endif()
+set_property(SOURCE mpi.cpp APPEND PROPERTY COMPILE_DEFINITIONS DECONFLICT_WITH_MPI=$<BOOL:${DECONFLICT_WITH_MPI}>)
 
 # The targets built on this library live in apps/ and tests/, which are added
 # after this folder: wire them once the top-level file is done.

@@ -1,14 +1,19 @@
 // The processes of an MPI job, as far as `study run` needs them: started by
 // mpirun (or srun), each process is one rank; otherwise the world is this
-// process alone. study/mpi.cpp is the only file that includes <mpi.h>; a
-// build without MPI (DECONFLICT_MPI=OFF, or no libopenmpi-dev) compiles it
-// as a world of one, and says so through built_with_mpi().
+// process alone. MPI itself is in the module deconflict_mpi.so
+// (study/mpi_transport.hpp), loaded only when a launcher started this
+// process, so the program links no MPI library; a build without MPI
+// (DECONFLICT_MPI=OFF, or no libopenmpi-dev) has no module and a world of
+// one, and says so through built_with_mpi().
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace deconflict::mpi {
+
+class Transport;
 
 // Whether this build can talk MPI.
 bool built_with_mpi();
@@ -22,9 +27,10 @@ int launched_size();
 // This process's rank as the launcher says it (0 when it does not).
 int launched_rank();
 
-// While alive, the MPI job this process belongs to: MPI is initialised only
-// when the build has MPI and launched() says a launcher started us (a
-// plain run starts no MPI at all), and finalised at the end. Only the
+// While alive, the MPI job this process belongs to: the module is loaded and
+// MPI initialised only when the build has MPI and launched() says a
+// launcher started us (a plain run loads no MPI at all), and MPI is
+// finalised at the end; InputError, one line, when the module is missing. Only the
 // thread that made the World may use it. The collective calls must be made
 // by every rank in the same order; waiting ranks sleep between polls rather
 // than spinning, so a rank that finished early leaves its core to the others.
@@ -49,7 +55,7 @@ class World {
   std::string receive(int from) const;
 
  private:
-  bool initialised_ = false;
+  std::unique_ptr<Transport> transport_;  // null in a world of one
   int rank_ = 0;
   int size_ = 1;
 };
