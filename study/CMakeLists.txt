@@ -3,7 +3,7 @@ deconflict_library(study DEPS deconflict_solver deconflict_generators)
 # that includes <mpi.h>), loaded by `study run` only under an MPI launcher,
 # so no program links libmpi. Without MPI, study/mpi.cpp is a world of one.
 if(DECONFLICT_WITH_MPI)
-  deconflict_module(mpi SOURCES mpi/transport.cpp LIBS MPI::MPI_CXX ${CMAKE_DL_LIBS})
+  deconflict_module(mpi SOURCES mpi/transport.cpp LIBS MPI::MPI_CXX)
   add_dependencies(deconflict_study deconflict_mpi)
 endif()
 set_property(SOURCE mpi.cpp APPEND PROPERTY COMPILE_DEFINITIONS DECONFLICT_WITH_MPI=$<BOOL:${DECONFLICT_WITH_MPI}>)

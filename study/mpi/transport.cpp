@@ -4,8 +4,6 @@
 
 #include <mpi.h>
 
-#include <dlfcn.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -41,19 +39,9 @@ long long reduce(long long value, MPI_Op op) {
   return result;
 }
 
-// Open MPI's own plugins (mca_*.so) are not linked to libmpi and expect its
-// symbols in the global scope, but this module, and with it libmpi, was
-// loaded locally: make libmpi and its dependencies global before MPI starts.
-void make_mpi_global() {
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&MPI_Init_thread), &info) != 0 && info.dli_fname)
-    dlopen(info.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_GLOBAL);
-}
-
 class MpiTransport final : public Transport {
  public:
   MpiTransport() {
-    make_mpi_global();
     // Only this thread calls MPI; the runs' TBB threads never do.
     int provided = 0;
     MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
