@@ -28,6 +28,40 @@ int usage_error(const CLI::App& app, const CLI::ParseError& e) {
   return cli::kExitBadInput;
 }
 
+struct Command {
+  const char* name;
+  void (*add)(CLI::App& app, cli::Action& action);
+};
+
+// In the order --help lists them.
+constexpr Command kCommands[] = {
+    {"detect", cli::add_detect}, {"evaluate", cli::add_evaluate}, {"solve", cli::add_solve},
+    {"generate", cli::add_generate}, {"list", cli::add_list}, {"demo", cli::add_demo},
+    {"plot", cli::add_plot}, {"study", cli::add_study}, {"suite", cli::add_suite},
+    {"view", cli::add_view},
+};
+
+// The command word: the first argument that is neither an option nor the
+// value of --plugin; empty when there is none, or a help flag comes first.
+std::string command_word(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help") return {};
+    if (arg == "--plugin") {
+      ++i;
+      continue;
+    }
+    if (!arg.starts_with("-")) return arg;
+  }
+  return {};
+}
+
+std::string command_names() {
+  std::string names;
+  for (const Command& c : kCommands) names += (names.empty() ? "" : ", ") + std::string(c.name);
+  return names;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,29 +77,19 @@ int main(int argc, char** argv) {
                  "repeatable; DECONFLICT_PLUGINS lists more, separated by ':'")
       ->type_name("FILE");
   app.fallthrough();  // --plugin also after the command's name
-  cli::add_detect(app, action);
-  cli::add_evaluate(app, action);
-  cli::add_solve(app, action);
-  cli::add_generate(app, action);
-  cli::add_list(app, action);
-  cli::add_demo(app, action);
-  cli::add_plot(app, action);
-  cli::add_study(app, action);
-  cli::add_suite(app, action);
-  cli::add_view(app, action);
+  // Only the command asked for is built: building all ten costs more than
+  // a small solve. Without one (--help, --version) all are, for the help.
+  const std::string word = command_word(argc, argv);
+  bool known = false;
+  for (const Command& c : kCommands)
+    if (word.empty() || word == c.name) {
+      c.add(app, action);
+      known = true;
+    }
   // CLI11 would answer a misspelt command with "A subcommand is required".
-  if (argc > 1 && argv[1][0] != '-') {
-    const std::string word = argv[1];
-    std::string names;
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands({})) {
-      known = known || sub->get_name() == word;
-      names += (names.empty() ? "" : ", ") + sub->get_name();
-    }
-    if (!known) {
-      std::cerr << "deconflict: unknown command '" << word << "' (commands: " << names << "; see --help)\n";
-      return cli::kExitBadInput;
-    }
+  if (!known) {
+    std::cerr << "deconflict: unknown command '" << word << "' (commands: " << command_names() << "; see --help)\n";
+    return cli::kExitBadInput;
   }
   try {
     app.parse(argc, argv);

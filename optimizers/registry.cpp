@@ -35,16 +35,36 @@ std::vector<OptimizerEntry> built_in_entries() {
   return with_pagmo_entries(with_nlopt_entries(std::move(own)));
 }
 
-// The registry proper: built-in entries first, then run-time ones.
+using Entries = std::vector<OptimizerEntry>;
+
+// The registry proper: built-in entries first, then run-time ones. The list
+// is replaced, never changed, on a registration, so readers share it without
+// copying the catalogue (most runs make one optimizer and read nothing else).
 struct Registry {
   std::shared_mutex mutex;
-  std::vector<OptimizerEntry> entries = built_in_entries();
-  std::size_t built_in = entries.size();
+  std::shared_ptr<const Entries> entries = std::make_shared<const Entries>(built_in_entries());
+  std::size_t built_in = entries->size();
 };
 
 Registry& registry() {
   static Registry r;
   return r;
+}
+
+std::shared_ptr<const Entries> snapshot() {
+  Registry& r = registry();
+  const std::shared_lock lock(r.mutex);
+  return r.entries;
+}
+
+// The entry called `stage`; InputError naming the known ones when none is.
+const OptimizerEntry& entry_named(const Entries& entries, const std::string& stage) {
+  for (const OptimizerEntry& e : entries)
+    if (e.info.name == stage) return e;
+  std::vector<ComponentInfo> infos;
+  for (const OptimizerEntry& e : entries) infos.push_back(e.info);
+  component_of(infos, "optimizer", stage);  // throws: unknown optimizer
+  throw InputError("unknown optimizer '" + stage + "'");
 }
 
 void check_entry(const OptimizerEntry& entry) {
@@ -66,35 +86,35 @@ void check_entry(const OptimizerEntry& entry) {
 
 }  // namespace
 
-std::vector<OptimizerEntry> optimizer_registry() {
-  Registry& r = registry();
-  const std::shared_lock lock(r.mutex);
-  return r.entries;
-}
+std::vector<OptimizerEntry> optimizer_registry() { return *snapshot(); }
 
 void register_optimizer(OptimizerEntry entry) {
   check_entry(entry);
   Registry& r = registry();
   const std::unique_lock lock(r.mutex);
-  for (const OptimizerEntry& e : r.entries)
+  for (const OptimizerEntry& e : *r.entries)
     if (e.info.name == entry.info.name)
       throw InputError("register_optimizer: an optimizer called '" + entry.info.name + "' is already registered");
-  r.entries.push_back(std::move(entry));
+  auto entries = std::make_shared<Entries>(*r.entries);
+  entries->push_back(std::move(entry));
+  r.entries = std::move(entries);
 }
 
 bool unregister_optimizer(const std::string& name) {
   Registry& r = registry();
   const std::unique_lock lock(r.mutex);
-  const auto first = r.entries.begin() + static_cast<std::ptrdiff_t>(r.built_in);
-  const auto it = std::find_if(first, r.entries.end(), [&name](const OptimizerEntry& e) { return e.info.name == name; });
-  if (it == r.entries.end()) return false;
-  r.entries.erase(it);
+  const auto first = r.entries->begin() + static_cast<std::ptrdiff_t>(r.built_in);
+  const auto it = std::find_if(first, r.entries->end(), [&name](const OptimizerEntry& e) { return e.info.name == name; });
+  if (it == r.entries->end()) return false;
+  auto entries = std::make_shared<Entries>(*r.entries);
+  entries->erase(entries->begin() + (it - r.entries->begin()));
+  r.entries = std::move(entries);
   return true;
 }
 
 std::vector<ComponentInfo> optimizer_catalog() {
   std::vector<ComponentInfo> infos;
-  for (const OptimizerEntry& e : optimizer_registry()) infos.push_back(e.info);
+  for (const OptimizerEntry& e : *snapshot()) infos.push_back(e.info);
   infos.push_back(kChain);
   return infos;
 }
@@ -111,33 +131,30 @@ std::vector<std::string> optimizer_stages(const std::string& name) {
     begin = end + 1;
   }
   if (stages.empty()) throw InputError("optimizer '" + name + "': 'seed' alone is --optimizer none");
-  std::vector<ComponentInfo> registered;
-  for (const OptimizerEntry& e : optimizer_registry()) registered.push_back(e.info);
   for (const std::string& stage : stages)
     if (stage == kChain.name) throw InputError("'chain' is not an optimizer; join names with '+', e.g. pso+ceres");
+  const std::shared_ptr<const Entries> entries = snapshot();
   for (const std::string& stage : stages) {
     // NLopt's own names that are not offered get their reason, not the list.
-    const bool registered_stage = std::any_of(registered.begin(), registered.end(),
-                                              [&stage](const ComponentInfo& info) { return info.name == stage; });
-    if (!registered_stage && stage.starts_with("nlopt:")) check_nlopt_offered(stage.substr(6));
-    params_of(registered, "optimizer", stage, {});
+    const bool registered = std::any_of(entries->begin(), entries->end(),
+                                        [&stage](const OptimizerEntry& e) { return e.info.name == stage; });
+    if (!registered && stage.starts_with("nlopt:")) check_nlopt_offered(stage.substr(6));
+    entry_named(*entries, stage);
   }
   return stages;
 }
 
 std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const ComponentParams& params, std::uint64_t seed) {
   const std::vector<std::string> stages = optimizer_stages(name);
-  const std::vector<OptimizerEntry> entries = optimizer_registry();
-  std::vector<ComponentInfo> registered;
-  for (const OptimizerEntry& e : entries) registered.push_back(e.info);
+  const std::shared_ptr<const Entries> entries = snapshot();
   std::vector<std::unique_ptr<Optimizer>> built;
   std::uint64_t state = seed;
   for (const std::string& stage : stages) {
-    const ParamValues values = params_of(registered, "optimizer", stage, params_for(params, stage));
+    const OptimizerEntry& entry = entry_named(*entries, stage);
+    const ParamValues values(entry.info.params, params_for(params, stage), stage);
     // A single optimizer keeps the user's seed; chain stages get streams of it.
     const std::uint64_t stage_seed = stages.size() == 1 ? seed : splitmix64(state);
-    for (const OptimizerEntry& e : entries)
-      if (e.info.name == stage) built.push_back(e.make(values, stage_seed));
+    built.push_back(entry.make(values, stage_seed));
   }
   if (built.size() == 1) return std::move(built.front());
   const double share = params_of({kChain}, "component", "chain", params_for(params, "chain")).get("share");

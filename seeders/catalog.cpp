@@ -132,7 +132,7 @@ std::vector<SeederEntry> runtime_entries() {
   return r.entries;
 }
 
-std::vector<ComponentInfo> built_in_catalog();
+const std::vector<ComponentInfo>& built_in_catalog();
 
 void check_entry(const SeederEntry& entry) {
   const std::string& name = entry.info.name;
@@ -192,7 +192,7 @@ std::string auto_doc() {
   return doc;
 }
 
-std::vector<ComponentInfo> built_in_catalog() {
+std::vector<ComponentInfo> make_built_in_catalog() {
   std::vector<ParamSpec> all;
   for (const auto& group :
        {two_velocity_params(), vertical_params(), roundabout_params(), one_at_a_time_params(), priority_params()})
@@ -221,6 +221,12 @@ std::vector<ComponentInfo> built_in_catalog() {
        priority_params()},
       {"auto", auto_doc(), all},
   };
+}
+
+// Built once: a solve reads it several times (each seeder `auto` runs).
+const std::vector<ComponentInfo>& built_in_catalog() {
+  static const std::vector<ComponentInfo> catalog = make_built_in_catalog();
+  return catalog;
 }
 
 }  // namespace
