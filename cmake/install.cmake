@@ -1,7 +1,7 @@
 # `cmake --install build --prefix PREFIX` installs:
 #   PREFIX/bin/deconflict
 #   PREFIX/lib/libdeconflict_*.a                 one static library per folder
-#   PREFIX/lib/deconflict/deconflict_*.so        the modules: pagmo, ceres, mpi (optimizers/plugins.hpp)
+#   PREFIX/lib/deconflict/deconflict_*.so        the modules: pagmo, ceres, nlopt, mpi (optimizers/plugins.hpp)
 #   PREFIX/include/deconflict/core/...           the headers, included as in the tree: "core/scenario.hpp"
 #   PREFIX/lib/cmake/deconflict/                 deconflictConfig.cmake and its version file
 # find_package(deconflict) then gives
@@ -42,7 +42,7 @@ get_property(deconflict_modules GLOBAL PROPERTY DECONFLICT_MODULES)
 install(TARGETS ${deconflict_modules} LIBRARY DESTINATION ${DECONFLICT_MODULE_DIR})
 foreach(folder core detectors generators problems seeders optimizers solver study)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/deconflict/${folder}
-          FILES_MATCHING PATTERN "*.hpp" PATTERN "pagmo" EXCLUDE PATTERN "ceres" EXCLUDE PATTERN "mpi" EXCLUDE)
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "pagmo" EXCLUDE PATTERN "ceres" EXCLUDE PATTERN "nlopt" EXCLUDE PATTERN "mpi" EXCLUDE)
 endforeach()
 # `study report` and `plot` run these from beside the installed program.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/deconflict/scripts

@@ -1,20 +1,19 @@
 deconflict_library(optimizers DEPS deconflict_problems deconflict_seeders ${CMAKE_DL_LIBS})
-# NLopt is private: only optimizers/nlopt_adapter.cpp includes it.
-target_link_libraries(deconflict_optimizers PRIVATE NLopt::nlopt)
 # Modules and plugins (optimizers/plugins.hpp) call back into the program
 # that loads them: an executable linking this library exports its symbols.
 target_link_options(deconflict_optimizers INTERFACE
                     $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:LINKER:--export-dynamic>)
 
-# The adapters of pagmo2 and Ceres are modules, loaded when a pagmo:*
-# optimizer or a ceres stage is made: loading and initialising libpagmo, or
-# libceres and its dependencies (glog, gflags, SuiteSparse, LAPACK, BLAS),
-# cost more than a small solve.
-deconflict_module(pagmo SOURCES pagmo/adapter.cpp
-                  LIBS Pagmo::pagmo Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
-deconflict_module(ceres SOURCES ceres/polish.cpp
-                  LIBS Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
-add_dependencies(deconflict_optimizers deconflict_pagmo deconflict_ceres)
+# The adapters of pagmo2, Ceres and NLopt are modules, loaded when a
+# pagmo:* optimizer, a ceres stage or an nlopt:* optimizer is made: loading
+# and initialising libpagmo, or libceres and its dependencies (glog, gflags,
+# SuiteSparse, LAPACK, BLAS), cost more than a small solve, and even
+# libnlopt alone costs a tenth of the process start.
+set(module_libs Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
+deconflict_module(pagmo SOURCES pagmo/adapter.cpp LIBS Pagmo::pagmo ${module_libs})
+deconflict_module(ceres SOURCES ceres/polish.cpp LIBS Ceres::ceres ${module_libs})
+deconflict_module(nlopt SOURCES nlopt/adapter.cpp LIBS NLopt::nlopt ${module_libs})
+add_dependencies(deconflict_optimizers deconflict_pagmo deconflict_ceres deconflict_nlopt)
 
 # Where the loader looks for modules: relative to the program (bin/ -> the
 # module folder, the same in the build tree, whose programs sit one folder
