@@ -353,4 +353,71 @@ TEST_F(Cli, PagmoIsLoadedOnlyForItsOptimizers) {
   EXPECT_EQ(nlohmann::json::parse(found.out)["evaluations"].get<long long>(), 200);
 }
 
+// The shared objects a run initialised, from the dynamic loader's log
+// (LD_DEBUG=libs on stderr): one "calling init: FILE" line each.
+std::string initialised_objects(const std::string& err) {
+  std::string files;
+  std::istringstream in(err);
+  for (std::string line; std::getline(in, line);)
+    if (const std::size_t at = line.find("calling init: "); at != std::string::npos) files += line.substr(at + 14) + "\n";
+  return files;
+}
+
+// Ceres, NLopt, pagmo and MPI are modules: a run loads each outside library
+// only when it uses it, and `list` shows their optimizers without loading any.
+TEST_F(Cli, OutsideLibrariesAreLoadedOnlyWhenUsed) {
+  const std::string solve = "solve '" + example("crossing-2.json") + "' --out '" + (dir_ / "s.json").string() + "' ";
+  // Debian's CMake package of Ceres links libceres.a: its dependencies show it.
+  const std::vector<std::string> heavy = {"deconflict_", "libcholmod", "libglog",     "liblapack",
+                                          "libnlopt",    "libpagmo",   "libmpi",      "libopen-pal"};
+  const auto loaded = [&](const std::string& args) {
+    const Result r = run_with("LD_DEBUG=libs", args);
+    EXPECT_EQ(r.status, 0) << args << "\n" << r.err.substr(0, 2000);
+    const std::string files = initialised_objects(r.err);
+    EXPECT_THAT(files, HasSubstr("libstdc++")) << "no loader log for " << args;
+    return files;
+  };
+  for (const std::string& args :
+       {solve + "--optimizer none", std::string("list --json"),
+        "study run '" + std::string(DECONFLICT_SOURCE_DIR) + "/examples/studies/smoke.json' --jobs 1 --quiet --out '" +
+            (dir_ / "study").string() + "'"}) {
+    const std::string files = loaded(args);
+    for (const std::string& lib : heavy) EXPECT_THAT(files, Not(HasSubstr(lib))) << args;
+  }
+  const std::string ceres = loaded(solve + "--optimizer pso+ceres --evaluations 300");
+  EXPECT_THAT(ceres, HasSubstr("deconflict_ceres.so"));
+  EXPECT_THAT(ceres, HasSubstr("libcholmod"));
+  EXPECT_THAT(ceres, Not(HasSubstr("libnlopt")));
+  const std::string nlopt = loaded(solve + "--optimizer nlopt:LN_COBYLA --evaluations 300");
+  EXPECT_THAT(nlopt, HasSubstr("deconflict_nlopt.so"));
+  EXPECT_THAT(nlopt, HasSubstr("libnlopt"));
+  EXPECT_THAT(nlopt, Not(HasSubstr("libcholmod")));
+}
+
+// Without its module a stage is refused in one line, before any work; the
+// rest of the program works, and `list` still shows the stage and its parameters.
+TEST_F(Cli, AMissingModuleIsOneLineAndExitTwo) {
+  const std::string missing = "DECONFLICT_MODULE_DIR='" + (dir_ / "none").string() + "'";
+  const std::string out = (dir_ / "s.json").string();
+  const Result list = run_with(missing, "list --json");
+  ASSERT_EQ(list.status, 0) << list.err;
+  const nlohmann::json optimizers = nlohmann::json::parse(list.out)["optimizers"];
+  for (const std::string name : {"ceres", "nlopt:LN_COBYLA"}) {
+    const auto listed = std::find_if(optimizers.begin(), optimizers.end(),
+                                     [&](const nlohmann::json& o) { return o["name"] == name; });
+    ASSERT_NE(listed, optimizers.end()) << name;
+    EXPECT_FALSE((*listed)["parameters"].empty()) << name;
+  }
+  for (const auto& [optimizer, module] : std::vector<std::pair<std::string, std::string>>{
+           {"pso+ceres", "deconflict_ceres.so"}, {"nlopt:LN_SBPLX", "deconflict_nlopt.so"}}) {
+    const Result r = run_with(missing, "solve '" + example("crossing-2.json") + "' --optimizer " + optimizer +
+                                           " --out '" + out + "'");
+    EXPECT_EQ(r.status, 2) << optimizer;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(module));
+    EXPECT_TRUE(r.out.empty());
+    EXPECT_FALSE(fs::exists(out)) << "a solution written with the module missing";
+  }
+}
+
 }  // namespace
