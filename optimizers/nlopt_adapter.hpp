@@ -73,6 +73,11 @@
 // which the `local` parameter gives); GN_AGS (not compiled into the C
 // library NLopt::nlopt links, libnlopt.so.0 — only libnlopt_cxx has it — and
 // limited to 10 dimensions, fewer than most problems here).
+//
+// Where it lives: the catalogue (names, parameters, refusals) is in this
+// library; the runs, optimizers/nlopt/adapter.cpp, are the module
+// deconflict_nlopt.so, the only code that includes NLopt's headers or links
+// libnlopt (optimizers/plugins.hpp), loaded when an nlopt:* optimizer is made.
 #pragma once
 
 #include "optimizers/registry.hpp"

@@ -1,9 +1,11 @@
 // Shared libraries loaded at run time, of two kinds:
-//   - modules: the adapters of heavy outside libraries, built with the
-//     project (deconflict_pagmo.so holds the pagmo2 adapter). Their
-//     catalogue entries are in this library, so `list` and the checks of
-//     names and parameters never load them; a module is loaded the first
-//     time one of its optimizers is made, and a program that never makes one
+//   - modules: the adapters of outside libraries, built with the project
+//     (deconflict_pagmo.so, deconflict_ceres.so and deconflict_nlopt.so
+//     hold the pagmo2, Ceres and NLopt adapters, deconflict_mpi.so the MPI
+//     transport of study/mpi.hpp). Their catalogue entries are in this
+//     library, so `list` and the checks of names and parameters never load
+//     them; a module is loaded the first time one of its optimizers is made
+//     (MPI's: under an MPI launcher), and a program that never makes one
 //     never pays for loading and initialising the outside library;
 //   - plugins: a user's shared library exporting
 //         extern "C" void deconflict_register();
