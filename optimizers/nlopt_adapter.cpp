@@ -99,7 +99,6 @@ std::size_t find_algorithm(const std::string& name) {
   throw InputError(prefix + ": unknown NLopt algorithm; offered: " + offered_list());
 }
 
-
 std::vector<ParamSpec> specs_of(Kind kind) {
   const NloptParams d;
   std::vector<ParamSpec> specs = {

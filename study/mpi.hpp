@@ -30,8 +30,8 @@ int launched_rank();
 // While alive, the MPI job this process belongs to: the module is loaded and
 // MPI initialised only when the build has MPI and launched() says a
 // launcher started us (a plain run loads no MPI at all), and MPI is
-// finalised at the end; InputError, one line, when the module is missing. Only the
-// thread that made the World may use it. The collective calls must be made
+// finalised at the end; InputError, one line, when the module is missing.
+// Only the thread that made the World may use it. The collective calls must be made
 // by every rank in the same order; waiting ranks sleep between polls rather
 // than spinning, so a rank that finished early leaves its core to the others.
 class World {
