@@ -29,10 +29,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // Only the parameters of `auto` that this candidate knows.
 std::map<std::string, double> known_params(const std::string& seeder, const std::map<std::string, double>& all) {
   std::map<std::string, double> known;
-  for (const ComponentInfo& info : seeder_catalog())
-    if (info.name == seeder)
-      for (const ParamSpec& p : info.params)
-        if (const auto it = all.find(p.name); it != all.end()) known.insert(*it);
+  for (const ParamSpec& p : seeder_component(seeder).params)
+    if (const auto it = all.find(p.name); it != all.end()) known.insert(*it);
   return known;
 }
 
@@ -56,7 +54,7 @@ std::vector<FoundPlan> run_seeders(const std::string& name, const Scenario& sc, 
                                    std::chrono::steady_clock::time_point t0, std::optional<double> time_budget_s,
                                    const std::function<bool()>& stop, std::string& note) {
   const bool automatic = name == "auto";
-  params_of(seeder_catalog(), "seeder", name, params);  // unknown names and values refused before any work
+  ParamValues(seeder_component(name).params, params, name);  // unknown names and values refused before any work
   const std::vector<std::string> names = automatic ? auto_order(sc.size()) : std::vector<std::string>{name};
   std::optional<std::chrono::steady_clock::time_point> deadline;
   if (time_budget_s)
@@ -83,7 +81,8 @@ std::vector<FoundPlan> run_seeders(const std::string& name, const Scenario& sc, 
     }
     const auto seeder = make_seeder(
         seeder_name,
-        params_of(seeder_catalog(), "seeder", seeder_name, automatic ? known_params(seeder_name, params) : params),
+        ParamValues(seeder_component(seeder_name).params, automatic ? known_params(seeder_name, params) : params,
+                    seeder_name),
         deadline);
     SeedResult r;
     try {

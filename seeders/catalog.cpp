@@ -231,13 +231,19 @@ const std::vector<ComponentInfo>& built_in_catalog() {
 
 }  // namespace
 
+ComponentInfo seeder_component(const std::string& name) {
+  for (const ComponentInfo& info : built_in_catalog())
+    if (info.name == name) return info;
+  for (const SeederEntry& e : runtime_entries())
+    if (e.info.name == name) return e.info;
+  return component_of(seeder_catalog(), "seeder", name);  // throws: unknown seeder
+}
+
 std::unique_ptr<Seeder> make_seeder(const std::string& name, const ParamValues& params,
                                     std::optional<std::chrono::steady_clock::time_point> deadline) {
-  const std::vector<SeederEntry> runtime = runtime_entries();
-  std::vector<ComponentInfo> catalog = built_in_catalog();
-  for (const SeederEntry& e : runtime) catalog.push_back(e.info);
   // Checked against this seeder's own specs, whatever params were built against.
-  const ParamValues v = checked_params(component_of(catalog, "seeder", name), "seeder", params.values());
+  const ParamValues v = checked_params(seeder_component(name), "seeder", params.values());
+  const std::vector<SeederEntry> runtime = runtime_entries();
   for (const SeederEntry& e : runtime)
     if (e.info.name == name) return e.make(v, deadline);
   if (name == "identity") return std::make_unique<IdentitySeeder>();

@@ -20,6 +20,9 @@ namespace deconflict {
 // built-in parameter names are unique across seeders, so auto takes every
 // other built-in seeder's parameters under the same names.
 std::vector<ComponentInfo> seeder_catalog();
+// The entry of the seeder called `name`; InputError naming the known ones
+// when there is none. Cheaper than searching seeder_catalog().
+ComponentInfo seeder_component(const std::string& name);
 
 // A seeder added at run time: its description and a factory given the
 // checked parameters and the deadline (which it may ignore).
