@@ -63,8 +63,8 @@ const OptimizerEntry& entry_named(const Entries& entries, const std::string& sta
     if (e.info.name == stage) return e;
   std::vector<ComponentInfo> infos;
   for (const OptimizerEntry& e : entries) infos.push_back(e.info);
-  component_of(infos, "optimizer", stage);  // throws: unknown optimizer
-  throw InputError("unknown optimizer '" + stage + "'");
+  component_of(infos, "optimizer", stage);  // throws the message naming them
+  throw InputError("unknown optimizer '" + stage + "'");  // not reached
 }
 
 void check_entry(const OptimizerEntry& entry) {
