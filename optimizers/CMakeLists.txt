@@ -7,8 +7,9 @@ target_link_options(deconflict_optimizers INTERFACE
 # The adapters of pagmo2, Ceres and NLopt are modules, loaded when a
 # pagmo:* optimizer, a ceres stage or an nlopt:* optimizer is made: loading
 # and initialising libpagmo, or libceres and its dependencies (glog, gflags,
-# SuiteSparse, LAPACK, BLAS), cost more than a small solve, and libnlopt
-# alone adds about 0.4 ms to every start (docs/BENCHMARKS.md, "Process start").
+# SuiteSparse, LAPACK, BLAS), cost more than a small solve, and even
+# libnlopt would be loaded and relocated at every start (docs/BENCHMARKS.md,
+# "Process start").
 set(module_libs Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
 deconflict_module(pagmo SOURCES pagmo/adapter.cpp LIBS Pagmo::pagmo ${module_libs})
 deconflict_module(ceres SOURCES ceres/polish.cpp LIBS Ceres::ceres ${module_libs})
