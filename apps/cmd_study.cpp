@@ -213,9 +213,16 @@ int run_study_on_ranks(const StudyRunCli& o, const mpi::World& world) {
 }
 
 int run_study_command(const StudyRunCli& o) {
-  // MPI starts only when mpirun (or srun) started this process.
-  const mpi::World world;
-  if (world.size() > 1) return run_study_on_ranks(o, world);
+  // MPI starts only when mpirun (or srun) started this process. When it
+  // cannot (its module missing), every rank fails alike and rank 0 says why.
+  std::unique_ptr<const mpi::World> world;
+  try {
+    world = std::make_unique<const mpi::World>();
+  } catch (const InputError&) {
+    if (mpi::launched_rank() == 0) throw;
+    return kExitBadInput;
+  }
+  if (world->size() > 1) return run_study_on_ranks(o, *world);
   if (mpi::launched_size() > 1 && o.shard.empty()) {
     // Every process would run the whole study into the same folder.
     if (mpi::launched_rank() == 0)

@@ -173,4 +173,15 @@ TEST_F(StudyMpi, BadInputEndsEveryRankWithStatus2AndOneLine) {
   EXPECT_FALSE(fs::exists(dir_ / "y"));
 }
 
+// MPI is a module: without it an MPI run is refused on every rank, in one
+// line, before anything is written.
+TEST_F(StudyMpi, WithoutItsModuleEveryRankEndsWithStatus2AndOneLine) {
+  const Launch missing = mpirun("-x DECONFLICT_MODULE_DIR='" + (dir_ / "none").string() + "' -n 2 CLI study run '" +
+                                kSmoke + "' --out '" + (dir_ / "z").string() + "'");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(our_lines(missing.err), 1) << missing.err;
+  EXPECT_THAT(missing.err, HasSubstr("deconflict_mpi.so"));
+  EXPECT_FALSE(fs::exists(dir_ / "z"));
+}
+
 }  // namespace
