@@ -37,7 +37,9 @@ namespace deconflict {
 
 struct PsoParams {
   int swarm = 20;             // particles
-  double omega = 0.9;         // inertia weight
+  int min_iterations = 0;     // fewer particles when an evaluation budget allows fewer such iterations; 0 = never
+  double omega = 0.9;         // inertia weight at the start of the run
+  double omega_end = 0.9;     // ... at the end of its budget, linearly in the share spent
   double phi_p = 0.9;         // weight of the particle's own best
   double phi_g = 1.5;         // weight of the swarm's (or neighbourhood's) best
   double v_init = 0.2;        // initial speeds of uniform particles within ±v_init·(upper − lower)
@@ -48,6 +50,7 @@ struct PsoParams {
   double seed_v = 0.02;       // initial speeds of a seed particle within ±seed_v·(upper − lower)
   double local = 0.8;         // share of the non-seed particles started around the best seed
   double radius = 0.05;       // largest scale of a local particle, fraction of each bound's width
+  double sparse = 0.0;        // chance that a local particle moves only some coordinates, at the budget's end
   int restart = 2;            // iterations without improvement before re-spreading; 0 = never
 
   static PsoParams paper();
@@ -67,6 +70,9 @@ class Pso final : public Optimizer {
   const PsoParams& params() const { return params_; }
 
  private:
+  // The swarm size for what is left of the run's evaluation budget.
+  std::size_t swarm_size(const Run& run) const;
+
   PsoParams params_;
   std::uint64_t seed_;
   std::string name_;

@@ -20,6 +20,21 @@ long long Run::evaluations_left() const {
   return std::max(0LL, left);
 }
 
+namespace {
+
+template <typename T>
+std::optional<T> earlier(const std::optional<T>& a, const std::optional<T>& b) {
+  if (a && b) return std::min(*a, *b);
+  return a ? a : b;
+}
+
+}  // namespace
+
+StageLimit Run::limit() const {
+  return {earlier(budget_.time_s, stage_.until_s), earlier(budget_.evaluations, stage_.until_evaluations),
+          earlier(budget_.iterations, stage_.until_iterations)};
+}
+
 const char* stop_reason_name(StopReason reason) {
   switch (reason) {
     case StopReason::evaluations: return "evaluations";

@@ -125,6 +125,10 @@ class Run {
   // Wall time at which the incumbent first became feasible, if it has.
   std::optional<double> first_feasible_s() const { return first_feasible_s_; }
   long long evaluations_left() const;
+  // Where the run ends in each counter it is limited in: the budget, or the
+  // current chain stage's end when that comes first. Lets an optimizer
+  // schedule its search over what it was given.
+  StageLimit limit() const;
   // A chain's record of each stage it ran, in order (empty for one optimizer).
   const std::vector<StageUse>& stages() const { return stages_; }
   // Name recorded with improvements found by the optimizer (not seeds).
