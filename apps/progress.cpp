@@ -1,8 +1,10 @@
 #include "apps/progress.hpp"
 
 #include "apps/cli.hpp"
+#include "solver/result.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -78,6 +80,10 @@ void print_solve_summary(std::ostream& out, const Scenario& sc, const SolveResul
       << ", collision " << fixed(r.cost.collision, 3) << ")\n";
   out << "  " << (r.feasible ? "feasible" : "NOT feasible") << ", " << (r.on_time ? "on time" : "late") << ", "
       << s.evaluations << " evaluations, " << s.iterations << " iterations, " << fixed(s.total_s, 3) << " s\n";
+  for (const StageUse& u : s.stages)
+    out << "  stage   " << u.name << "  " << u.evaluations << " evaluations, " << u.iterations << " iterations, "
+        << fixed(u.wall_s, 3) << " s, best " << (std::isfinite(u.best_cost) ? fixed(u.best_cost, 4) : std::string("-"))
+        << "\n";
   out << "  stop    " << stop_reason_name(s.stop) << ": " << s.stop_message << "\n";
   out << "  wrote " << path << "\n";
 }
@@ -103,6 +109,7 @@ nlohmann::json solve_summary_json(const Scenario& sc, const SolveResult& result,
   j["seed_cost"] = s.seed_cost ? nlohmann::json(*s.seed_cost) : nlohmann::json();
   j["breakdown"] = {{"length", r.cost.length}, {"speed", r.cost.speed}, {"eta", r.cost.eta}, {"collision", r.cost.collision}};
   j["stop"] = {{"reason", stop_reason_name(s.stop)}, {"message", s.stop_message}};
+  if (!s.stages.empty()) j["stages"] = stages_json(s.stages);
   return j;
 }
 

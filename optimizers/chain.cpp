@@ -1,6 +1,7 @@
 #include "optimizers/chain.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace deconflict {
 
@@ -45,7 +46,8 @@ void ChainOptimizer::run(Run& run, const std::vector<Seed>& seeds) const {
       stages_[k]->run(run, current);
       run.clear_stage_limit();
       run.record_stage({start.name, run.evaluations() - start.evaluations, run.iterations() - start.iterations,
-                        run.elapsed() - start.wall_s});
+                        run.elapsed() - start.wall_s,
+                        run.has_best() ? run.best().evaluation.cost : std::numeric_limits<double>::infinity()});
       if (run.has_best()) {
         current = seeds;
         current.insert(current.begin(), Seed{run.best().origin, run.best().solution, run.best().x, std::nullopt});

@@ -14,6 +14,7 @@ namespace deconflict {
 PsoParams PsoParams::paper() {
   PsoParams p;
   p.swarm = 40;
+  p.min_iterations = 0;
   p.omega = 0.8;
   p.omega_end = 0.8;
   p.phi_p = 0.1;
@@ -22,6 +23,7 @@ PsoParams PsoParams::paper() {
   p.seeds = true;
   p.seed_v = 0.2;
   p.local = 0.0;
+  p.sparse = 0.0;
   p.restart = 0;
   return p;
 }

@@ -15,9 +15,24 @@
 //     bounds, speeds within ±v_init;
 //   - stagnation (`restart` k > 0): after k iterations in which the swarm's
 //     best did not improve, every particle but the best is placed anew by the
-//     same rule around the swarm's best, its personal best forgotten.
+//     same rule around the swarm's best, its personal best forgotten;
+//   - sparse re-spreads (`sparse` s): a re-spread local particle moves only k
+//     of the n coordinates (k log-uniform in [1, n], the rest keep the best's
+//     values), with chance s·f, f the share of the budget spent. Early, wide
+//     moves of every coordinate find a basin; deep in one, a move of a few
+//     coordinates improves far more often than a move of all n.
 // A swarm that has collapsed onto a good seed therefore keeps searching near
 // it at several scales instead of standing still.
+//
+// What the budget changes (f: the share spent of the evaluation or
+// iteration limit, the run's or the chain stage's, else of the time limit):
+//   - the swarm size (`min_iterations` m > 0): an evaluation limit too small
+//     for m iterations of `swarm` particles gets limit/m of them (at least
+//     4), so a small budget buys iterations rather than particles;
+//   - the inertia, ω from `omega` to `omega_end` linearly in f (the default
+//     keeps it constant: a decreasing ω gained nothing in the sweep);
+//   - the chance of a sparse re-spread, above.
+// With a count limit the clock is never read for f, so such runs repeat.
 //
 // Three registered configurations (docs/BENCHMARKS.md, "PSO defaults"):
 //   pso           the tuned default: PsoParams{};
@@ -37,7 +52,7 @@ namespace deconflict {
 
 struct PsoParams {
   int swarm = 20;             // particles
-  int min_iterations = 0;     // fewer particles when an evaluation budget allows fewer such iterations; 0 = never
+  int min_iterations = 80;    // fewer particles when an evaluation budget allows fewer such iterations; 0 = never
   double omega = 0.9;         // inertia weight at the start of the run
   double omega_end = 0.9;     // ... at the end of its budget, linearly in the share spent
   double phi_p = 0.9;         // weight of the particle's own best
@@ -49,8 +64,8 @@ struct PsoParams {
   bool seeds = true;          // each seed with a vector is a particle
   double seed_v = 0.02;       // initial speeds of a seed particle within ±seed_v·(upper − lower)
   double local = 0.8;         // share of the non-seed particles started around the best seed
-  double radius = 0.05;       // largest scale of a local particle, fraction of each bound's width
-  double sparse = 0.0;        // chance that a local particle moves only some coordinates, at the budget's end
+  double radius = 0.2;        // largest scale of a local particle, fraction of each bound's width
+  double sparse = 1.0;        // chance that a local particle moves only some coordinates, at the budget's end
   int restart = 2;            // iterations without improvement before re-spreading; 0 = never
 
   static PsoParams paper();

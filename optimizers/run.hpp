@@ -10,6 +10,7 @@
 #include "problems/problem.hpp"
 
 #include <chrono>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -62,12 +63,14 @@ struct StageLimit {
   std::optional<long long> until_iterations;
 };
 
-// What one stage of a chain used, in the run's counters.
+// What one stage of a chain used, in the run's counters, and the best cost
+// once it had ended (infinite while the run has no solution).
 struct StageUse {
   std::string name;
   long long evaluations = 0;
   long long iterations = 0;
   double wall_s = 0.0;
+  double best_cost = std::numeric_limits<double>::infinity();
 };
 
 // Why a run ended (the role of Ceres' TerminationType): the budget kind that

@@ -3,16 +3,18 @@
 
 usage: pso_sweep.py BUILD_DIR OUT [--set sweep|targets] [--seeds 5] [--jobs 2]
 
-Writes a study file (docs/FORMATS.md) and runs it with `deconflict study run`: each
-configuration on the same generated scenarios, one run of 10,000 evaluations
-per scenario and seed, read at the checkpoints 1,000, 3,000 and 10,000
-(PSO's search does not depend on its budget, so a checkpoint is the run with
-that budget). Deterministic: the result does not depend on the machine.
+Writes a study file (docs/FORMATS.md) per budget, 1,000, 3,000 and 10,000
+evaluations, and runs it with `deconflict study run`: each configuration on
+the same generated scenarios, one run per scenario, seed and budget (the
+default PSO's swarm size and re-spreads depend on its budget, so a run of
+10,000 read at 1,000 is not a run of 1,000). Deterministic: the result does
+not depend on the machine.
 
 --set sweep   circle, crossing, head-on and sphere at 4, 8 and 12 UAVs and
               10 random 5-UAV scenarios (the paper's family, seed 1); the
               tuned default, the paper's and the textbook configuration,
               random search, and one factor at a time around the default.
+--set sweep-targets  the sweep's configurations on the targets' scenarios.
 --set targets circle 8, crossing 6, head-on 4, sphere 8, and 10 random
               scenarios of 5 and of 8 UAVs; pso, pso:paper, pso:textbook,
               random.
@@ -43,18 +45,23 @@ SWEEP = [
     ("pso", {"phi_p": 1.5}),
     ("pso", {"phi_g": 0.9}),
     ("pso", {"phi_g": 2.0}),
-    ("pso", {"omega": 0.7}),
     ("pso", {"omega": 0.8}),
     ("pso", {"omega": 0.95}),
-    ("pso", {"swarm": 16}),
-    ("pso", {"swarm": 40}),
+    ("pso", {"omega_end": 0.4}),
+    ("pso", {"omega_end": 0.7}),
+    ("pso", {"swarm": 12}),
+    ("pso", {"swarm": 30}),
+    ("pso", {"min_iterations": 0}),
+    ("pso", {"min_iterations": 40}),
+    ("pso", {"min_iterations": 160}),
     ("pso", {"seeds": 0}),
-    ("pso", {"seed_v": 0.2}),
     ("pso", {"local": 0}),
     ("pso", {"local": 0.5}),
     ("pso", {"local": 1}),
-    ("pso", {"radius": 0.01}),
-    ("pso", {"radius": 0.2}),
+    ("pso", {"radius": 0.05}),
+    ("pso", {"radius": 0.5}),
+    ("pso", {"sparse": 0}),
+    ("pso", {"sparse": 0.5}),
     ("pso", {"restart": 0}),
     ("pso", {"restart": 3}),
     ("pso", {"restart": 10}),
@@ -63,7 +70,7 @@ TARGETS = [("pso", {}), ("pso:paper", {}), ("pso:textbook", {}), ("random", {})]
 
 
 def problems(which):
-    if which == "targets":
+    if which in ("targets", "sweep-targets"):
         fixed = [("circle", 8), ("crossing", 6), ("head-on", 4), ("sphere", 8)]
         return ([{"family": f, "uavs": n, "count": 1, "seed": 1} for f, n in fixed] +
                 [{"family": "random", "uavs": [5, 8], "count": 10, "seed": 1}])
@@ -80,40 +87,44 @@ def family(problem):
     return problem.split("-s")[0]
 
 
+def run_study(a, configs, evaluations):
+    """Runs the configurations at one evaluation budget; returns the rows of runs.csv."""
+    study = {
+        "name": f"pso-{a.which}-{evaluations}",
+        "problems": problems(a.which),
+        "optimizers": [{"name": n, "params": p} for n, p in configs],
+        "budget": {"evaluations": evaluations},
+        "repetitions": a.seeds,
+    }
+    study_path = os.path.join(a.out, f"study-{evaluations}.json")
+    with open(study_path, "w") as f:
+        json.dump(study, f, indent=1)
+    runs_dir = os.path.join(a.out, f"runs-{evaluations}")
+    subprocess.run([os.path.join(a.build, "apps", "deconflict"), "study", "run", study_path, "--out", runs_dir,
+                    "--jobs", str(a.jobs), "--quiet"], check=True)
+    with open(os.path.join(runs_dir, "runs.csv")) as f:
+        return list(csv.DictReader(f))
+
+
 def main(argv):
     ap = argparse.ArgumentParser()
     ap.add_argument("build")
     ap.add_argument("out")
-    ap.add_argument("--set", dest="which", choices=["sweep", "targets"], default="sweep")
+    ap.add_argument("--set", dest="which", choices=["sweep", "targets", "sweep-targets"], default="sweep")
     ap.add_argument("--seeds", type=int, default=5)
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args(argv)
-    configs = SWEEP if a.which == "sweep" else TARGETS
+    configs = TARGETS if a.which == "targets" else SWEEP
     os.makedirs(a.out, exist_ok=True)
-    study = {
-        "name": f"pso-{a.which}",
-        "problems": problems(a.which),
-        "optimizers": [{"name": n, "params": p} for n, p in configs],
-        "budget": {"evaluations": CHECKPOINTS[-1]},
-        "repetitions": a.seeds,
-        "checkpoints": {"evaluations": CHECKPOINTS},
-    }
-    study_path = os.path.join(a.out, "study.json")
-    with open(study_path, "w") as f:
-        json.dump(study, f, indent=1)
-    runs_dir = os.path.join(a.out, "runs")
-    subprocess.run([os.path.join(a.build, "apps", "deconflict"), "study", "run", study_path, "--out", runs_dir,
-                    "--jobs", str(a.jobs), "--quiet"], check=True)
-    with open(os.path.join(runs_dir, "runs.csv")) as f:
-        rows = list(csv.DictReader(f))
-    # cost[config][checkpoint][(problem, seed)]
+    # cost[config][budget][(problem, seed)]
     cost = {}
-    for r in rows:
-        for e in CHECKPOINTS:
-            cost.setdefault(r["config"], {}).setdefault(e, {})[(r["problem"], r["seed"])] = float(r[f"cost_e{e}"])
+    for e in CHECKPOINTS:
+        rows = run_study(a, configs, e)
+        for r in rows:
+            cost.setdefault(r["config"], {}).setdefault(e, {})[(r["problem"], r["seed"])] = float(r["cost"])
     families = sorted({family(p) for p, _ in next(iter(cost.values()))[CHECKPOINTS[0]]},
                       key=lambda f: (PATTERNS.index(f) if f in PATTERNS else len(PATTERNS), f))
-    labels = list(dict.fromkeys(r["config"] for r in rows))  # the study's order
+    labels = list(cost)  # the study's order
     baseline = "pso:textbook"
     print(f"{a.which}: median cost per family ({a.seeds} seeds; in brackets won/tied/lost against {baseline}, "
           "run by run)\n")
@@ -132,6 +143,11 @@ def main(argv):
                 cells.append(f"{med:.2f} ({won}/{len(keys) - won - lost}/{lost})")
             print(f"| `{c}` | " + " | ".join(cells) + " |")
         print()
+    top = CHECKPOINTS[-1]
+    circle = sorted(k for k in cost["pso"][top] if family(k[0]) == "circle" and "-8u-" in k[0])
+    if circle:
+        print(f"`pso` on the 8-UAV circle at {top} evaluations, seed by seed: " +
+              ", ".join(f"{cost['pso'][top][k]:.2f}" for k in sorted(circle, key=lambda k: int(k[1]))))
     return 0
 
 

@@ -3,8 +3,21 @@
 #include "core/cost.hpp"
 #include "detectors/exact.hpp"
 
+#include <cmath>
+
 
 namespace deconflict {
+
+nlohmann::json stages_json(const std::vector<StageUse>& stages) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const StageUse& u : stages)
+    out.push_back({{"name", u.name},
+                   {"evaluations", u.evaluations},
+                   {"iterations", u.iterations},
+                   {"wall_s", u.wall_s},
+                   {"best_cost", std::isfinite(u.best_cost) ? nlohmann::json(u.best_cost) : nlohmann::json()}});
+  return out;
+}
 
 std::string stop_message(StopReason reason, const Budget& budget) {
   std::string text;
@@ -59,6 +72,7 @@ SolveResult assemble_result(const Scenario& sc, const SolveOptions& o, SolveSumm
   s.first_feasible_s = outcome.first_feasible_s;
   s.stop = outcome.stop;
   s.stop_message = stop_message(s.stop, o.budget);
+  s.stages = std::move(outcome.stages);
 
   rec.extra["encoding"] = o.encoding;
   rec.extra["detector"] = o.detector;
@@ -68,6 +82,7 @@ SolveResult assemble_result(const Scenario& sc, const SolveOptions& o, SolveSumm
   rec.extra["seed_origin"] = s.seed_origin;
   if (!s.seed_note.empty()) rec.extra["seeder_note"] = s.seed_note;
   rec.extra["stop"] = {{"reason", stop_reason_name(s.stop)}, {"message", s.stop_message}};
+  if (!s.stages.empty()) rec.extra["stages"] = stages_json(s.stages);
   s.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rec.extra["wall_s"] = s.total_s;
   return result;

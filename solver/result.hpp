@@ -20,12 +20,18 @@ struct RunOutcome {
   long long iterations = 0;
   std::optional<double> first_feasible_s;
   StopReason stop = StopReason::finished;
+  std::vector<StageUse> stages;  // a chain's stages in order (empty otherwise)
   std::string seeder;  // the record's seeder: empty when no seed was found
 };
 
 // The sentence for a stop reason under a budget: "the evaluation budget
 // (2000) is spent", ...
 std::string stop_message(StopReason reason, const Budget& budget);
+
+// A chain's stages as the solution file and `solve --json` give them: per
+// stage its name, evaluations, iterations, wall time (s) and the best cost
+// once it had ended (null before any solution).
+nlohmann::json stages_json(const std::vector<StageUse>& stages);
 
 // The record and summary of `outcome` on `scenario`: `summary` holds what
 // the resolution knows of its seeding and variables; the rest (conflicts

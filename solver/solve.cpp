@@ -176,6 +176,7 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& options, const O
   outcome.iterations = run.iterations();
   outcome.first_feasible_s = run.first_feasible_s();
   outcome.stop = summary.variables == 0 ? StopReason::nothing_to_optimize : run.stop_reason();
+  outcome.stages = run.stages();
   outcome.seeder = seeds.empty() ? "" : o.seeder;
   const std::string improved_by = run.has_best() ? run.best().origin : "";
   SolveResult assembled = assemble_result(sc, o, std::move(summary), std::move(outcome), t0);

@@ -73,6 +73,7 @@ struct SolveSummary {
   int components = 0;            // sub-problems solved by parts (0: monolithic)
   StopReason stop = StopReason::finished;  // why the optimisation ended
   std::string stop_message;                // the same in words, with the limit
+  std::vector<StageUse> stages;  // what each stage of a chain used (empty for one optimizer, and by parts)
 };
 
 struct SolveResult {

@@ -274,6 +274,35 @@ TEST_F(Cli, SolveJsonPrintsTheSummaryAsOneObject) {
   EXPECT_EQ(j["out"], out);
 }
 
+// A chain's stages in the summary, the solution file and the summary line;
+// one optimizer has none.
+TEST_F(Cli, SolveReportsWhatEachStageOfAChainUsed) {
+  const std::string out = (dir_ / "s.json").string();
+  const Result r = run("solve '" + example("star-4.json") + "' --optimizer pso+ceres --evaluations 600 --json --out '" +
+                       out + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto sol = nlohmann::json::parse(slurp(out));
+  ASSERT_GE(j["stages"].size(), 2u) << r.out;
+  EXPECT_EQ(sol["stages"], j["stages"]);
+  EXPECT_EQ(j["stages"][0]["name"], "pso");
+  EXPECT_EQ(j["stages"][1]["name"], "ceres");
+  long long evaluations = 0;
+  for (const auto& stage : j["stages"]) {
+    evaluations += stage["evaluations"].get<long long>();
+    EXPECT_GE(stage["wall_s"].get<double>(), 0.0);
+    EXPECT_GE(stage["iterations"].get<long long>(), 0);
+  }
+  EXPECT_LE(evaluations, j["evaluations"].get<long long>());        // seeds aside
+  EXPECT_GE(evaluations, j["evaluations"].get<long long>() - 10);  // a handful of seeds
+  EXPECT_NEAR(j["stages"].back()["best_cost"].get<double>(), j["cost"].get<double>(), 1e-9);
+  const Result text = run("solve '" + example("star-4.json") + "' --optimizer pso+ceres --evaluations 600 --out '" + out + "'");
+  EXPECT_THAT(text.out + text.err, HasSubstr("  stage   ceres  "));
+  const Result one = run("solve '" + example("star-4.json") + "' --evaluations 600 --json --out '" + out + "'");
+  EXPECT_FALSE(nlohmann::json::parse(one.out).contains("stages"));
+  EXPECT_FALSE(nlohmann::json::parse(slurp(out)).contains("stages"));
+}
+
 // --out -: the solution is all of stdout; the summary goes to stderr.
 TEST_F(Cli, OutDashWritesOnlyTheSolutionToStdout) {
   const Result r = run("solve '" + example("crossing-2.json") + "' --evaluations 300 --out -");

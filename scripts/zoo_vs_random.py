@@ -1,0 +1,58 @@
+#!/usr/bin/python3
+"""Every registered optimizer against random search on the PSO targets' families.
+
+usage: zoo_vs_random.py BUILD_DIR OUT [--evaluations 10000] [--seeds 5] [--jobs 2]
+
+One study (`deconflict study run`) of every optimizer `deconflict list`
+names, default parameters, on the scenarios of `pso_sweep.py --set targets`
+(circle 8, crossing 6, head-on 4, sphere 8 UAVs; 10 random scenarios each of
+5 and 8 UAVs), optimizer seeds 1..N, at one evaluation budget. Prints the
+median final cost per family, a cell marked `**worse**` where it is above
+random search's median, and the list of those cells. Deterministic.
+"""
+import argparse
+import os
+import statistics
+import sys
+
+import compare_optimizers
+import pso_sweep
+
+
+def main(argv):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build")
+    ap.add_argument("out")
+    ap.add_argument("--evaluations", type=int, default=10000)
+    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args(argv)
+    a.which = "targets"
+    os.makedirs(a.out, exist_ok=True)
+    names = [n for n in compare_optimizers.optimizers(a.build) if "+" not in n]
+    rows = pso_sweep.run_study(a, [(n, {}) for n in names], a.evaluations)
+    families = list(dict.fromkeys(pso_sweep.family(r["problem"]) for r in rows))
+    cost = {}  # cost[config][family] = [final costs]
+    for r in rows:
+        cost.setdefault(r["config"], {}).setdefault(pso_sweep.family(r["problem"]), []).append(float(r["cost"]))
+    median = {c: {f: statistics.median(v) for f, v in fams.items()} for c, fams in cost.items()}
+    print(f"median final cost at {a.evaluations} evaluations, {a.seeds} seeds\n")
+    print("| optimizer | " + " | ".join(families) + " |")
+    print("|---|" + "---|" * len(families))
+    worse = []
+    for c in median:
+        cells = []
+        for f in families:
+            m, base = median[c][f], median["random"][f]
+            if m > base + 1e-9:
+                worse.append(f"{c} on {f}: {m:.2f} against {base:.2f}")
+            cells.append(f"**{m:.2f}**" if m > base + 1e-9 else f"{m:.2f}")
+        print(f"| `{c}` | " + " | ".join(cells) + " |")
+    print("\nworse than random search:" + ("" if worse else " none"))
+    for w in worse:
+        print("- " + w)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
