@@ -138,8 +138,9 @@ std::size_t pick_some(std::vector<std::size_t>& coords, std::mt19937_64& rng) {
 }
 
 // Places particles first..last−1 of the swarm: those before `local_end`
-// around `centre` (when there is one), each at its own scale, the others
-// uniform in the bounds. The draws for a uniform particle (position, then
+// around `centre` (when there is one), each at its own scale and, with
+// chance `sparse`, in only some of its coordinates; the others uniform in
+// the bounds. The draws for a uniform particle (position, then
 // speed, for each component) are those of the paper's initialisation, so
 // the paper's configuration repeats its results exactly.
 void place(Swarm& s, std::size_t first, std::size_t last, std::size_t local_end, const std::vector<double>* centre,

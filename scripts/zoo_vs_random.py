@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Every registered optimizer against random search on the PSO targets' families.
 
-usage: zoo_vs_random.py BUILD_DIR OUT [--evaluations 10000] [--seeds 5] [--jobs 2]
+usage: zoo_vs_random.py BUILD_DIR OUT [--evaluations 10000] [--seeds 5] [--jobs 2] [--skip NAME,...]
 
 One study (`deconflict study run`) of every optimizer `deconflict list`
 names, default parameters, on the scenarios of `pso_sweep.py --set targets`
@@ -26,10 +26,12 @@ def main(argv):
     ap.add_argument("--evaluations", type=int, default=10000)
     ap.add_argument("--seeds", type=int, default=5)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--skip", default="", help="optimizers left out, comma-separated")
     a = ap.parse_args(argv)
     a.which = "targets"
     os.makedirs(a.out, exist_ok=True)
-    names = [n for n in compare_optimizers.optimizers(a.build) if "+" not in n]
+    skip = set(filter(None, a.skip.split(",")))
+    names = [n for n in compare_optimizers.optimizers(a.build) if "+" not in n and n not in skip]
     rows = pso_sweep.run_study(a, [(n, {}) for n in names], a.evaluations)
     families = list(dict.fromkeys(pso_sweep.family(r["problem"]) for r in rows))
     cost = {}  # cost[config][family] = [final costs]

@@ -37,18 +37,17 @@ SolveOptions options(const std::string& optimizer, long long evaluations, std::u
 TEST(Pso, LeavesTheSeedOnTheEightUavCircle) {
   // Every pair conflicts and no seed is a vector of the encoding, so the
   // swarm must find its own way below the roundabout seed (81.60). The
-  // paper's configuration never does: 81.60, 77.82 and 81.60 for seeds 1-3.
+  // paper's configuration never does: 81.60, 77.82 and 81.60 for seeds 1-3;
+  // the default before the sparse re-spreads ended at 75.89 (seeds 1-5).
   const Scenario sc = generate_scenario("circle", family_options("circle", {{"uavs", 8}}), 0);
   std::vector<double> costs;
-  double seed_cost = 0.0;
-  for (const std::uint64_t seed : {1, 2, 3}) {
+  for (const std::uint64_t seed : {1, 2, 3, 4, 5}) {
     const SolveResult r = solve(sc, options("pso", 10000, seed));
     ASSERT_TRUE(r.summary.seed_cost.has_value());
-    seed_cost = *r.summary.seed_cost;
     EXPECT_TRUE(r.record.feasible);
     costs.push_back(r.record.cost.total());
   }
-  EXPECT_LE(median(costs), seed_cost - 3.0);
+  EXPECT_LE(median(costs), 75.0);
 }
 
 TEST(Pso, ThePaperConfigurationIsTheFormerDefaultToTheBit) {
