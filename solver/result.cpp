@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-
 namespace deconflict {
 
 nlohmann::json stages_json(const std::vector<StageUse>& stages) {

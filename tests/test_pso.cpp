@@ -119,8 +119,12 @@ TEST(Chain, RecordsWhatEachStageUsed) {
   for (std::size_t k = 0; k < stages.size(); ++k) {
     EXPECT_EQ(stages[k].name, k % 2 == 0 ? "pso" : "ceres") << k;
     EXPECT_GE(stages[k].wall_s, 0.0) << k;
+    if (k > 0) {
+      EXPECT_LE(stages[k].best_cost, stages[k - 1].best_cost) << k;  // the best so far never worsens
+    }
     evaluations += stages[k].evaluations;
   }
+  EXPECT_EQ(stages.back().best_cost, run.best().evaluation.cost);
   EXPECT_EQ(evaluations, run.evaluations());
   EXPECT_EQ(stages[0].evaluations, 4000);  // share 0.8 of the budget
   EXPECT_GE(run.evaluations(), 5000 - 40);
