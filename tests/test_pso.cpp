@@ -38,7 +38,7 @@ TEST(Pso, LeavesTheSeedOnTheEightUavCircle) {
   // Every pair conflicts and no seed is a vector of the encoding, so the
   // swarm must find its own way below the roundabout seed (81.60). The
   // paper's configuration never does: 81.60, 77.82 and 81.60 for seeds 1-3;
-  // the default before the sparse re-spreads ended at 75.89 (seeds 1-5).
+  // without its budget-aware parts the default ends at 75.89 (seeds 1-5).
   const Scenario sc = generate_scenario("circle", family_options("circle", {{"uavs", 8}}), 0);
   std::vector<double> costs;
   for (const std::uint64_t seed : {1, 2, 3, 4, 5}) {
