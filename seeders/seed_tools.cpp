@@ -96,6 +96,10 @@ bool pair_conflict(const Scenario& scenario, const Detector& detector, int i, co
 PairwiseChecker::PairwiseChecker(const Scenario& scenario, const Detector& detector, int subject)
     : scenario_(&scenario), detector_(&detector), subject_(subject) {}
 
+PairwiseChecker::PairwiseChecker(const Scenario& scenario, const Detector& detector, int subject,
+                                 const PlanIndex* index, const std::vector<int>* ignored)
+    : scenario_(&scenario), detector_(&detector), subject_(subject), index_(index), ignored_(ignored) {}
+
 void PairwiseChecker::add_other(int index, const Trajectory4D& trajectory) {
   Pair pair;
   pair.other = index;
@@ -116,8 +120,29 @@ bool PairwiseChecker::clear(const Trajectory4D& candidate) {
       return false;
     }
   }
+  if (index_ != nullptr) {
+    const std::vector<int> met = index_->blockers(subject_, candidate, looked_past(), 0);
+    if (!met.empty()) {
+      // Held from now on, first: the next candidate is most likely blocked by it too.
+      hold(met.front());
+      last_blocker_ = met.front();
+      return false;
+    }
+  }
   last_blocker_ = -1;
   return true;
+}
+
+std::vector<int> PairwiseChecker::looked_past() const {
+  std::vector<int> out = *ignored_;
+  out.insert(out.end(), held_.begin(), held_.end());
+  return out;
+}
+
+void PairwiseChecker::hold(int other) {
+  add_other(other, index_->plan().trajectories[static_cast<std::size_t>(other)]);
+  std::rotate(pairs_.begin(), pairs_.end() - 1, pairs_.end());
+  held_.push_back(other);
 }
 
 std::vector<int> PairwiseChecker::blockers(const Trajectory4D& candidate, std::size_t limit) {
@@ -126,7 +151,11 @@ std::vector<int> PairwiseChecker::blockers(const Trajectory4D& candidate, std::s
     pair.solution.trajectories[1] = candidate;
     if (!detector_->any_conflict(pair.scenario, pair.solution)) continue;
     found.push_back(pair.other);
-    if (found.size() > limit) break;
+    if (found.size() > limit) return found;
+  }
+  if (index_ != nullptr) {
+    const std::vector<int> met = index_->blockers(subject_, candidate, looked_past(), limit - found.size());
+    found.insert(found.end(), met.begin(), met.end());
   }
   return found;
 }
