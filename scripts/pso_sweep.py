@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The sweep behind the PSO defaults, at equal evaluations.
 
-usage: pso_sweep.py BUILD_DIR OUT [--set sweep|targets] [--seeds 5] [--jobs 2]
+usage: pso_sweep.py BUILD_DIR OUT [--set sweep|targets|sweep-targets] [--seeds 5] [--jobs 2]
 
 Writes a study file (docs/FORMATS.md) per budget, 1,000, 3,000 and 10,000
 evaluations, and runs it with `deconflict study run`: each configuration on
