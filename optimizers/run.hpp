@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -63,12 +64,14 @@ struct StageLimit {
   std::optional<long long> until_iterations;
 };
 
-// What one stage of a chain used, in the run's counters.
+// What one stage of a chain used, in the run's counters, and the best cost
+// once it had ended (infinite while the run has no solution).
 struct StageUse {
   std::string name;
   long long evaluations = 0;
   long long iterations = 0;
   double wall_s = 0.0;
+  double best_cost = std::numeric_limits<double>::infinity();
 };
 
 // Why a run ended (the role of Ceres' TerminationType): the budget kind that
@@ -131,6 +134,10 @@ class Run {
   // Wall time at which the incumbent first became feasible, if it has.
   std::optional<double> first_feasible_s() const { return first_feasible_s_; }
   long long evaluations_left() const;
+  // Where the run ends in each counter it is limited in: the budget, or the
+  // current chain stage's end when that comes first. Lets an optimizer
+  // schedule its search over what it was given.
+  StageLimit limit() const;
   // A chain's record of each stage it ran, in order (empty for one optimizer).
   const std::vector<StageUse>& stages() const { return stages_; }
   // Name recorded with improvements found by the optimizer (not seeds).
