@@ -2,9 +2,9 @@
 """Problem.evaluate from Python against the C++ benchmark of the same batch
 (bench/bench_problem.cpp: 64 vectors of a 5-UAV problem), in turns in one
 run, serial and on TBB; prints the time per evaluation of each and their
-ratio (median over the rounds).
+ratio (median over the repetitions).
 
-    /usr/bin/python3 scripts/bench_python.py build [--rounds 7] [--seconds 0.5]
+    /usr/bin/python3 scripts/bench_python.py build [--repetitions 7] [--seconds 0.5]
 """
 import argparse
 import json
@@ -48,7 +48,7 @@ def python_time(problem, X, parallel, seconds):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("build")
-    ap.add_argument("--rounds", type=int, default=7)
+    ap.add_argument("--repetitions", type=int, default=7)
     ap.add_argument("--seconds", type=float, default=0.5)
     args = ap.parse_args()
     sys.path.insert(0, os.path.join(args.build, "python"))
@@ -59,12 +59,12 @@ def main():
     lower, upper = problem.bounds
     X = np.array(golden_batch(list(lower), list(upper), 64))
     rows = len(X)
-    print(f"batch of {rows} vectors of dimension {problem.dimension}; {args.rounds} rounds of "
+    print(f"batch of {rows} vectors of dimension {problem.dimension}; {args.repetitions} repetitions of "
           f"{args.seconds} s each side; µs per evaluation")
     for parallel in (0, 1):
         py_sum = sum(float(c) for c in problem.evaluate(X, parallel=bool(parallel)).cost)
         ratios = []
-        for r in range(args.rounds):
+        for r in range(args.repetitions):
             cpp_us, cpp_sum = cpp_time(args.build, parallel, args.seconds)
             if not math.isclose(cpp_sum, py_sum, rel_tol=1e-12):
                 sys.exit(f"the batches differ: cost sum {cpp_sum} in C++, {py_sum} in Python")

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Frame rate of `deconflict view` pages in headless Chromium.
 
-usage: view_bench.py BUILD_DIR OUT_DIR [--uavs N] [--seconds S] [--rounds R]
+usage: view_bench.py BUILD_DIR OUT_DIR [--uavs N] [--seconds S] [--repetitions R]
 
 Writes two pages into OUT_DIR: the nominal plan of a `random` scenario of N
 UAVs (default 1,000) on local missions (`--set route_length=20`, seed 1),
@@ -31,7 +31,7 @@ def main(argv):
     ap.add_argument("out")
     ap.add_argument("--uavs", type=int, default=1000)
     ap.add_argument("--seconds", type=float, default=5.0)
-    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--repetitions", type=int, default=3)
     a = ap.parse_args(argv)
     if not browser.available():
         print(f"view_bench.py: needs {browser.CHROMIUM} (Debian package chromium)", file=sys.stderr)
@@ -51,7 +51,7 @@ def main(argv):
         print(f"{os.path.basename(page)}: {os.path.getsize(page) / 1e6:.2f} MB")
     with browser.Browser(width=1280, height=800, timeout=120) as b:
         b.warm_up()
-        for _ in range(a.rounds):
+        for _ in range(a.repetitions):
             for page in (large, small):
                 b.open("file://" + os.path.abspath(page))
                 marks = b.wait_for("window.viewer && window.viewer.marks.played && window.viewer.marks", 60)
