@@ -240,7 +240,14 @@ void read_problems(const Reader& r, const json& j, Study& study) {
 
 // --- optimizers -----------------------------------------------------------
 
-const std::set<std::string> kChoiceKeys = {"seeder", "encoding", "detector", "all_uavs", "protocol"};
+const std::set<std::string> kChoiceKeys = {"seeder", "encoding", "detector", "all_uavs", "lns_parts", "protocol"};
+
+// lns_parts as the CLI's --lns-parts takes it: a whole number of UAVs, 0 for never.
+void check_lns_parts(const Reader& r, const std::string& field, const std::string& text) {
+  const auto value = csv::to_double(text);
+  if (!value || *value != std::floor(*value) || *value < 0 || *value > 1e6)
+    r.fail(field, "lns_parts must be a whole number in [0, 1000000] (0: no part goes to lns)");
+}
 
 Protocol protocol_of(const Reader& r, const std::string& field, const std::string& text) {
   if (text == "anytime") return Protocol::anytime;
@@ -277,7 +284,7 @@ std::string label_of(const Entry& e, const std::map<std::string, double>& values
   std::vector<std::string> items;
   if (protocol == Protocol::search) items.push_back("protocol=search");
   if (e.label.empty())
-    for (const char* key : {"seeder", "encoding", "detector", "all_uavs"})
+    for (const char* key : {"seeder", "encoding", "detector", "all_uavs", "lns_parts"})
       if (const auto it = e.choices.find(key); it != e.choices.end())
         items.push_back(std::string(key) + "=" + it->second);
   for (const auto& [key, value] : values)
@@ -319,6 +326,7 @@ void add_setting(const Reader& r, const std::string& field, Entry& e, const std:
                  const std::string& text) {
   if (kChoiceKeys.count(key) != 0) {
     if (key == "all_uavs" && text != "0" && text != "1") r.fail(field, "all_uavs must be 0 or 1");
+    if (key == "lns_parts") check_lns_parts(r, field, text);
     if (key == "protocol") {
       e.protocols = {protocol_of(r, field, text)};
       return;
@@ -340,7 +348,7 @@ Entry read_entry(const Reader& r, const json& j, const std::string& field) {
     name = r.string(j, field);
   } else {
     r.object(j, field);
-    r.only_keys(j, field, {"name", "label", "params", "seeder", "encoding", "detector", "all_uavs", "protocol"});
+    r.only_keys(j, field, {"name", "label", "params", "seeder", "encoding", "detector", "all_uavs", "lns_parts", "protocol"});
     if (!j.contains("name")) r.fail(field + ".name", "missing (the optimizer, e.g. \"pso\")");
     name = r.string(j["name"], field + ".name");
     if (j.contains("params")) params = &r.object(j["params"], field + ".params");
@@ -366,6 +374,12 @@ Entry read_entry(const Reader& r, const json& j, const std::string& field) {
     if (j.contains("all_uavs")) {
       if (!j["all_uavs"].is_boolean()) r.fail(field + ".all_uavs", "must be true or false");
       e.choices["all_uavs"] = j["all_uavs"].get<bool>() ? "1" : "0";
+    }
+    if (j.contains("lns_parts")) {
+      if (e.choices.count("lns_parts")) r.fail(field + ".lns_parts", "also given in the name");
+      const std::string text = j["lns_parts"].is_number_integer() ? std::to_string(j["lns_parts"].get<long long>()) : "";
+      check_lns_parts(r, field + ".lns_parts", text);
+      e.choices["lns_parts"] = text;
     }
     if (j.contains("protocol")) {
       if (!e.protocols.empty()) r.fail(field + ".protocol", "also given in the name");
@@ -414,7 +428,7 @@ std::optional<double> default_of(const std::string& component, const std::string
 // "pso[swarm=40]" (the default swarm) are the same run and get the same key.
 std::string run_key(const SolveOptions& o) {
   std::string key = o.optimizer + "|" + o.seeder + "|" + o.encoding + "|" + o.detector + "|" + (o.all_uavs ? "1" : "0") +
-                    "|" + o.decompose;
+                    "|" + o.decompose + "|" + std::to_string(o.lns_parts_from);
   for (const auto& [component, values] : o.params)
     for (const auto& [name, value] : values)
       if (default_of(component, name) != value) key += "|" + component + "." + name + "=" + csv::number(value);
@@ -439,6 +453,10 @@ StudyConfig make_config(const Reader& r, const std::string& field, const Entry& 
   if (const auto it = e.choices.find("encoding"); it != e.choices.end()) o.encoding = it->second;
   if (const auto it = e.choices.find("detector"); it != e.choices.end()) o.detector = it->second;
   if (const auto it = e.choices.find("all_uavs"); it != e.choices.end()) o.all_uavs = it->second == "1";
+  // A study compares the optimizers it names: no part goes to lns unless
+  // the entry asks for it.
+  o.lns_parts_from = 0;
+  if (const auto it = e.choices.find("lns_parts"); it != e.choices.end()) o.lns_parts_from = std::stoi(it->second);
   for (const auto& [key, value] : values) {
     const auto [component, name] = component_of(r, field + ".params." + key, e.optimizer, key);
     o.params[component][name] = value;

@@ -115,6 +115,26 @@ TEST_F(StudyTest, ALabelNamesAnEntryAndItsSweepAlone) {
   EXPECT_EQ(s.configs[1].options.params.at("pso").at("swarm"), 10);
 }
 
+TEST_F(StudyTest, EveryPartRunsTheNamedOptimizerUnlessTheEntryAsksForLns) {
+  json j = tiny_study();
+  j["optimizers"] = json::parse(R"(["pso", "pso[lns_parts=16]", {"name": "ga", "lns_parts": 8}])");
+  const Study s = study_of(j);
+  ASSERT_EQ(s.configs.size(), 3u);
+  EXPECT_EQ(s.configs[0].options.lns_parts_from, 0);  // the solver's own default would send big parts to lns
+  EXPECT_EQ(s.configs[1].label, "pso[lns_parts=16]");
+  EXPECT_EQ(s.configs[1].options.lns_parts_from, 16);
+  EXPECT_EQ(s.configs[2].label, "ga[lns_parts=8]");
+  EXPECT_EQ(s.configs[2].options.lns_parts_from, 8);
+  for (const json& bad : {json(1.5), json(-1), json("16")}) {
+    json k = tiny_study();
+    k["optimizers"] = json::array({{{"name", "pso"}, {"lns_parts", bad}}});
+    EXPECT_THAT(refusal(k), HasSubstr("optimizers[0].lns_parts")) << bad.dump();
+  }
+  json twice = tiny_study();
+  twice["optimizers"] = json::parse(R"(["pso[lns_parts=0]", "pso"])");
+  EXPECT_THAT(refusal(twice), HasSubstr("runs the same as"));
+}
+
 TEST_F(StudyTest, ChainParametersGoToTheStageThatHasThem) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"([{"name": "pso+none", "params": {"swarm": 12, "chain.share": 0.5}}])");
