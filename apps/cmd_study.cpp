@@ -295,8 +295,9 @@ int merge_command(const std::vector<std::string>& inputs, const std::string& out
   return kExitOk;
 }
 
-int report_command(const std::string& dir, bool html) {
+int report_command(const std::string& dir, bool html, const std::string& best) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": no such study folder");
+  if (!best.empty() && !fs::exists(best)) throw InputError("--best " + best + ": no such table or study folder");
   if (::access(kPython, X_OK) != 0)
     throw InputError(std::string("study report needs ") + kPython + " (Python 3 with matplotlib); not found");
   const auto script = find_script("study_report.py");
@@ -304,9 +305,13 @@ int report_command(const std::string& dir, bool html) {
     throw InputError("study report needs scripts/study_report.py (looked beside the executable and in " +
                      std::string(DECONFLICT_SOURCE_DIR) + "/scripts); not found");
   std::string python = kPython, path = script->string(), folder = dir;
-  std::string html_flag = "--html";
+  std::string html_flag = "--html", best_flag = "--best", best_path = best;
   std::vector<char*> argv = {python.data(), path.data(), folder.data()};
   if (html) argv.push_back(html_flag.data());
+  if (!best.empty()) {
+    argv.push_back(best_flag.data());
+    argv.push_back(best_path.data());
+  }
   argv.push_back(nullptr);
   pid_t pid = 0;
   if (posix_spawn(&pid, kPython, nullptr, nullptr, argv.data(), environ) != 0)
@@ -345,7 +350,13 @@ void add_study(CLI::App& app, Action& action) {
   CLI::App* report = study->add_subcommand("report", "write DIR/report.md and its plots (scripts/study_report.py)");
   report->add_option("DIR", *dir, "study folder")->required();
   report->add_flag("--html", *html, "also DIR/report.html: the report as one page with interactive plots");
-  report->callback([dir, html, &action] { action = [dir, html] { return report_command(*dir, *html); }; });
+  auto best = std::make_shared<std::string>();
+  report->add_option("--best", *best,
+                     "best-known costs: a table like bench/suite/deconflict-v1-best.json, or the folder of a "
+                     "(longer) study whose cheapest feasible run per problem is taken (default: the suite's table)");
+  report->callback([dir, html, best, &action] {
+    action = [dir, html, best] { return report_command(*dir, *html, *best); };
+  });
 }
 
 }  // namespace deconflict::cli

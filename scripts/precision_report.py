@@ -2,12 +2,13 @@
 known cost (scripts/comparison.py has the statistics and says what each is).
 
 Best known, per problem: the lower of the suite's best-known table
-(bench/suite/SUITE-best.json, or --best FILE) and the cheapest feasible
-cost any run of this study found. Protocols (a configuration labelled
+(bench/suite/SUITE-best.json, or --best: a table or the folder of a longer
+study) and the cheapest feasible cost any run of this study found. Protocols (a configuration labelled
 protocol=search runs without a seed) are reported apart: they answer
 different questions.
 """
 
+import csv
 import math
 import os
 import re
@@ -42,6 +43,24 @@ def suite_of(study):
     return None
 
 
+def best_of_study(folder):
+    """The cheapest feasible final cost per problem in a study folder's
+    runs.csv: best-known costs from a longer study of the same problems."""
+    path = os.path.join(folder, "runs.csv")
+    if not os.path.exists(path):
+        raise InputError(f"{folder}: not a study folder (no runs.csv)")
+    best = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            try:
+                cost, feasible = float(row["cost"]), row["feasible"] == "1"
+            except (KeyError, ValueError):
+                raise InputError(f"{path}: not a runs.csv (needs cost and feasible)") from None
+            if feasible and math.isfinite(cost):
+                best[row["problem"]] = min(best.get(row["problem"], math.inf), cost)
+    return best
+
+
 def read_best(study, path):
     """Best-known costs by instance name from the table at path, or beside
     this script for the study's suite; {} and None when there is none."""
@@ -52,6 +71,8 @@ def read_best(study, path):
         path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench", "suite", f"{suite}-best.json")
         if not os.path.exists(path):
             return {}, None
+    if os.path.isdir(path):
+        return best_of_study(path), os.path.normpath(path)
     table = plotlib.read_json(path)
     if not isinstance(table, dict) or not isinstance(table.get("instances"), dict):
         raise InputError(f"{path}: not a best-known table (needs \"instances\")")
@@ -225,7 +246,9 @@ class Precision:
         best = self.measure()
         lines = self.lines
         lines += ["## Precision against the best known", ""]
-        src = (f"the best-known table {self.table_path} ({len(self.table_best)} instances)" if self.table_path
+        kind = "the cheapest feasible runs of the study" if os.path.isdir(self.table_path or "") else \
+            "the best-known table"
+        src = (f"{kind} {self.table_path} ({len(self.table_best)} instances)" if self.table_path
                else "no best-known table (the study does not name a suite, or its table is missing)")
         lines += [f"Per problem the best known cost f* is the lower of {src} and the cheapest feasible cost a run of "
                   f"this study found: the table gave it on {self.from_table} of {len(best)} problems"

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tables and figures of a `deconflict study run` folder.
 
-usage: study_report.py DIR [--targets 0.5,0.1,0.01] [--best TABLE] [--no-plots] [--html]
+usage: study_report.py DIR [--targets 0.5,0.1,0.01] [--best TABLE|STUDY_DIR] [--no-plots] [--html]
 
 First, the comparison on precision against each problem's best-known cost
 (scripts/precision_report.py, scripts/comparison.py): per protocol, the
@@ -1175,7 +1175,8 @@ def main(argv):
     ap = argparse.ArgumentParser(prog=PROGRAM, description=__doc__.splitlines()[0])
     ap.add_argument("dir")
     ap.add_argument("--targets", default="0.5,0.1,0.01", help="normalised-cost targets of the ERT table")
-    ap.add_argument("--best", help="best-known table (default: the study's suite's, bench/suite/SUITE-best.json)")
+    ap.add_argument("--best", help="best-known costs: a table (default: the study's suite's, bench/suite/SUITE-best.json) "
+                    "or a study folder whose cheapest feasible run per problem is taken")
     ap.add_argument("--no-plots", action="store_true", help="tables only")
     ap.add_argument("--timing", action="store_true", help="print the time taken on stderr")
     ap.add_argument("--html", action="store_true",

@@ -56,6 +56,15 @@ TEST_F(Cli, MissingFileIsExitTwoWithOneLine) {
   EXPECT_THAT(r.err, HasSubstr("nope.json"));
 }
 
+TEST_F(Cli, StudyReportWithAMissingBestKnownSourceIsExitTwo) {
+  fs::create_directories(dir_ / "study");
+  const Result r = run("study report '" + (dir_ / "study").string() + "' --best '" + (dir_ / "nope").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_THAT(r.err, HasSubstr("--best"));
+  EXPECT_FALSE(fs::exists(dir_ / "study" / "report.md"));
+}
+
 TEST_F(Cli, UsageErrorsAreExitTwo) {
   EXPECT_EQ(run("").status, 2);
   EXPECT_EQ(run("frobnicate").status, 2);

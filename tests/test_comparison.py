@@ -8,6 +8,7 @@ Table 5) and the groups of a critical-difference diagram. Run by ctest."""
 import math
 import os
 import sys
+import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
@@ -164,6 +165,18 @@ class BestKnown(unittest.TestCase):
                                   {"a": 100.0, "b": 50.0})
         self.assertEqual((p.beaten, p.from_table), (1, 1))
         self.assertEqual(best, {"a": 99.0, "b": 50.0, "c": 7.0})
+
+    def test_a_study_folder_gives_its_cheapest_feasible_run_per_problem(self):
+        import precision_report as pr
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, "runs.csv"), "w") as f:
+                f.write("problem,cost,feasible\na,10.5,1\na,9.5,1\na,1.0,0\nb,3.0,1\nc,2.0,0\n")
+            best, path = pr.read_best({}, d)
+        self.assertEqual(best, {"a": 9.5, "b": 3.0})  # an infeasible run's cost is no best known
+        self.assertEqual(path, os.path.normpath(d))
+        with tempfile.TemporaryDirectory() as d:
+            with self.assertRaises(pr.InputError):
+                pr.read_best({}, d)
 
 
 if __name__ == "__main__":
