@@ -411,13 +411,16 @@ ordered_json solution_ordered(const Scenario& scenario, const SolutionRecord& re
 // Files are written like ../shared/examples: indent 1, final newline.
 std::string file_text(const ordered_json& j) { return j.dump(1) + "\n"; }
 
+// Reads straight into the string, doubling it as needed: a large zeroed
+// buffer on the stack would cost a page fault per 4 KiB at every start.
 std::string read_whole_file(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw InputError(one_line(path + ": cannot open: " + system_message(errno)));
-  std::string content;
-  std::array<char, 1 << 16> buffer{};
+  std::string content(4096, '\0');
+  std::size_t size = 0;
   for (;;) {
-    const ssize_t n = ::read(fd, buffer.data(), buffer.size());
+    if (size == content.size()) content.resize(2 * size);
+    const ssize_t n = ::read(fd, content.data() + size, content.size() - size);
     if (n == 0) break;
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -425,9 +428,10 @@ std::string read_whole_file(const std::string& path) {
       ::close(fd);
       throw InputError(one_line(path + ": cannot read: " + system_message(err)));
     }
-    content.append(buffer.data(), static_cast<std::size_t>(n));
+    size += static_cast<std::size_t>(n);
   }
   ::close(fd);
+  content.resize(size);
   return content;
 }
 

@@ -25,24 +25,33 @@ const ComponentInfo kChain{
     "chain", "optimizers joined by '+' run in turn on one budget (pso+ceres); each starts from the best so far",
     {{"share", 0.8, 0.01, 0.99, "fraction of the budget for the stages before the last"}}};
 
-std::vector<OptimizerEntry> built_in_entries() {
+std::vector<OptimizerEntry> own_entries() {
   std::vector<OptimizerEntry> own = {none_entry()};
   for (OptimizerEntry& e : pso_entries()) own.push_back(std::move(e));
   own.push_back(ceres_entry());
   own.push_back(ga_entry());
   own.push_back(random_search_entry());
   own.push_back(lns_entry());
-  return with_pagmo_entries(with_nlopt_entries(std::move(own)));
+  return own;
 }
 
 using Entries = std::vector<OptimizerEntry>;
 
+bool holds(const Entries& entries, const std::string& name) {
+  return std::any_of(entries.begin(), entries.end(), [&name](const OptimizerEntry& e) { return e.info.name == name; });
+}
+
 // The registry proper: built-in entries first, then run-time ones. The list
 // is replaced, never changed, on a registration, so readers share it without
-// copying the catalogue (most runs make one optimizer and read nothing else).
+// copying the catalogue. Until a reader needs the whole list it holds only
+// our own optimizers: NLopt's and pagmo's entries, dozens with their
+// parameter tables, cost more to build than a small solve, and most runs
+// name one of ours. A registration completes it first, so run-time entries
+// always follow all the built-in ones.
 struct Registry {
   std::shared_mutex mutex;
-  std::shared_ptr<const Entries> entries = std::make_shared<const Entries>(built_in_entries());
+  std::shared_ptr<const Entries> entries = std::make_shared<const Entries>(own_entries());
+  bool whole = false;
   std::size_t built_in = entries->size();
 };
 
@@ -51,10 +60,35 @@ Registry& registry() {
   return r;
 }
 
+// Under the registry's unique lock.
+void complete(Registry& r) {
+  if (r.whole) return;
+  r.entries = std::make_shared<const Entries>(with_pagmo_entries(with_nlopt_entries(own_entries())));
+  r.built_in = r.entries->size();
+  r.whole = true;
+}
+
 std::shared_ptr<const Entries> snapshot() {
   Registry& r = registry();
-  const std::shared_lock lock(r.mutex);
+  {
+    const std::shared_lock lock(r.mutex);
+    if (r.whole) return r.entries;
+  }
+  const std::unique_lock lock(r.mutex);
+  complete(r);
   return r.entries;
+}
+
+// A list holding every one of `names` if the registry has them: the partial
+// one when it does, so a run naming our own optimizers builds no more.
+std::shared_ptr<const Entries> snapshot_holding(const std::vector<std::string>& names) {
+  Registry& r = registry();
+  {
+    const std::shared_lock lock(r.mutex);
+    if (std::all_of(names.begin(), names.end(), [&r](const std::string& n) { return holds(*r.entries, n); }))
+      return r.entries;
+  }
+  return snapshot();
 }
 
 // The entry called `stage`; InputError naming the known ones when none is.
@@ -92,6 +126,7 @@ void register_optimizer(OptimizerEntry entry) {
   check_entry(entry);
   Registry& r = registry();
   const std::unique_lock lock(r.mutex);
+  complete(r);
   for (const OptimizerEntry& e : *r.entries)
     if (e.info.name == entry.info.name)
       throw InputError("register_optimizer: an optimizer called '" + entry.info.name + "' is already registered");
@@ -133,12 +168,10 @@ std::vector<std::string> optimizer_stages(const std::string& name) {
   if (stages.empty()) throw InputError("optimizer '" + name + "': 'seed' alone is --optimizer none");
   for (const std::string& stage : stages)
     if (stage == kChain.name) throw InputError("'chain' is not an optimizer; join names with '+', e.g. pso+ceres");
-  const std::shared_ptr<const Entries> entries = snapshot();
+  const std::shared_ptr<const Entries> entries = snapshot_holding(stages);
   for (const std::string& stage : stages) {
     // NLopt's own names that are not offered get their reason, not the list.
-    const bool registered = std::any_of(entries->begin(), entries->end(),
-                                        [&stage](const OptimizerEntry& e) { return e.info.name == stage; });
-    if (!registered && stage.starts_with("nlopt:")) check_nlopt_offered(stage.substr(6));
+    if (!holds(*entries, stage) && stage.starts_with("nlopt:")) check_nlopt_offered(stage.substr(6));
     entry_named(*entries, stage);
   }
   return stages;
@@ -146,7 +179,7 @@ std::vector<std::string> optimizer_stages(const std::string& name) {
 
 std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const ComponentParams& params, std::uint64_t seed) {
   const std::vector<std::string> stages = optimizer_stages(name);
-  const std::shared_ptr<const Entries> entries = snapshot();
+  const std::shared_ptr<const Entries> entries = snapshot_holding(stages);
   std::vector<std::unique_ptr<Optimizer>> built;
   std::uint64_t state = seed;
   for (const std::string& stage : stages) {

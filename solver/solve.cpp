@@ -70,7 +70,7 @@ void check_solve_options(const SolveOptions& o) {
   // Building every component checks its name and parameters; nothing runs.
   const std::vector<std::string> stages = optimizer_stages(o.optimizer);
   make_optimizer(o.optimizer, o.params, o.seed);
-  params_of(seeder_catalog(), "seeder", o.seeder, params_for(o.params, o.seeder));
+  ParamValues(seeder_component(o.seeder).params, params_for(o.params, o.seeder), o.seeder);  // no catalogue copy
   params_of(encoding_catalog(), "encoding", o.encoding, params_for(o.params, o.encoding));
   params_of(detector_catalog(), "detector", o.detector, params_for(o.params, o.detector));
   for (const auto& [component, values] : o.params) {
