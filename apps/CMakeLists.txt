@@ -6,6 +6,12 @@ file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${C
      ${CMAKE_CURRENT_SOURCE_DIR}/catalog.cpp)
 add_executable(deconflict ${app_sources})
 target_link_libraries(deconflict PRIVATE deconflict_cli deconflict_generators deconflict_warnings)
+# TBB is loaded at the first parallel call (tbb_on_demand.cpp defines its
+# entry points), so the program is linked without libtbb (--as-needed drops it).
+target_sources(deconflict PRIVATE tbb_on_demand.cpp)
+set_source_files_properties(tbb_on_demand.cpp PROPERTIES COMPILE_OPTIONS -fvisibility=hidden COMPILE_DEFINITIONS
+                            DECONFLICT_TBB_LIBRARY="$<TARGET_SONAME_FILE_NAME:TBB::tbb>")
+target_link_options(deconflict PRIVATE LINKER:--as-needed)
 
 # `deconflict view` writes one self-contained HTML page: its template, script
 # and style (apps/view/), three.js (Debian's libjs-three) and dygraphs

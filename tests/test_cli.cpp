@@ -423,6 +423,22 @@ TEST_F(Cli, OutsideLibrariesAreLoadedOnlyWhenUsed) {
   EXPECT_THAT(nlopt, Not(HasSubstr("libcholmod")));
 }
 
+// The program loads TBB at its first parallel call (apps/tbb_on_demand.cpp):
+// a small solve never loads it, a study on two workers does and completes.
+TEST_F(Cli, TbbIsLoadedOnlyForParallelWork) {
+  const Result small = run_with("LD_DEBUG=libs", "solve '" + example("crossing-2.json") + "' --optimizer none --out '" +
+                                                     (dir_ / "s.json").string() + "'");
+  ASSERT_EQ(small.status, 0) << small.err.substr(0, 2000);
+  EXPECT_THAT(initialised_objects(small.err), HasSubstr("libstdc++"));
+  EXPECT_THAT(initialised_objects(small.err), Not(HasSubstr("libtbb")));
+  const Result study = run_with("LD_DEBUG=libs", "study run '" + std::string(DECONFLICT_SOURCE_DIR) +
+                                                     "/examples/studies/smoke.json' --jobs 2 --quiet --out '" +
+                                                     (dir_ / "study").string() + "'");
+  ASSERT_EQ(study.status, 0) << study.err.substr(0, 2000);
+  EXPECT_THAT(initialised_objects(study.err), HasSubstr("libtbb"));
+  EXPECT_TRUE(fs::exists(dir_ / "study" / "runs.csv"));
+}
+
 // Without its module a stage is refused in one line, before any work; the
 // rest of the program works, and `list` still shows the stage and its parameters.
 TEST_F(Cli, AMissingModuleIsOneLineAndExitTwo) {
