@@ -12,6 +12,15 @@ target_sources(deconflict PRIVATE tbb_on_demand.cpp)
 set_source_files_properties(tbb_on_demand.cpp PROPERTIES COMPILE_OPTIONS -fvisibility=hidden COMPILE_DEFINITIONS
                             DECONFLICT_TBB_LIBRARY="$<TARGET_SONAME_FILE_NAME:TBB::tbb>")
 target_link_options(deconflict PRIVATE LINKER:--as-needed)
+# The C++ runtime is linked in: loading and relocating libstdc++.so is most
+# of a small run's start (docs/BENCHMARKS.md, "Process start"). The program
+# exports it (--export-dynamic, optimizers/CMakeLists.txt), so libtbb, the
+# modules and plugins, which load libstdc++.so, bind to this one copy for all
+# it holds: one exception state, one heap, one set of streams. Not under the
+# sanitizers, which must see the runtime's operator new.
+if(NOT DECONFLICT_SANITIZE)
+  target_link_options(deconflict PRIVATE -static-libstdc++)
+endif()
 
 # `deconflict view` writes one self-contained HTML page: its template, script
 # and style (apps/view/), three.js (Debian's libjs-three) and dygraphs

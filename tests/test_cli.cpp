@@ -403,7 +403,7 @@ TEST_F(Cli, OutsideLibrariesAreLoadedOnlyWhenUsed) {
     const Result r = run_with("LD_DEBUG=libs", args);
     EXPECT_EQ(r.status, 0) << args << "\n" << r.err.substr(0, 2000);
     const std::string files = initialised_objects(r.err);
-    EXPECT_THAT(files, HasSubstr("libstdc++")) << "no loader log for " << args;
+    EXPECT_THAT(files, HasSubstr("libc.so")) << "no loader log for " << args;
     return files;
   };
   for (const std::string& args :
@@ -429,7 +429,7 @@ TEST_F(Cli, TbbIsLoadedOnlyForParallelWork) {
   const Result small = run_with("LD_DEBUG=libs", "solve '" + example("crossing-2.json") + "' --optimizer none --out '" +
                                                      (dir_ / "s.json").string() + "'");
   ASSERT_EQ(small.status, 0) << small.err.substr(0, 2000);
-  EXPECT_THAT(initialised_objects(small.err), HasSubstr("libstdc++"));
+  EXPECT_THAT(initialised_objects(small.err), HasSubstr("libc.so"));
   EXPECT_THAT(initialised_objects(small.err), Not(HasSubstr("libtbb")));
   const Result study = run_with("LD_DEBUG=libs", "study run '" + std::string(DECONFLICT_SOURCE_DIR) +
                                                      "/examples/studies/smoke.json' --jobs 2 --quiet --out '" +
