@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -148,13 +149,10 @@ void only_known_fields(const json& object, const std::string& scope, std::initia
   for (const auto& item : object.items()) {
     const std::string& key = item.key();
     if (key.rfind("x-", 0) == 0) continue;
-    bool listed = false;
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
     std::string list;
-    for (const char* k : known) {
-      listed = listed || key == k;
-      list += (list.empty() ? "" : ", ") + std::string(k);
-    }
-    if (!listed) where.fail(scope.empty() ? key : scope + "." + key, "unknown field (known: " + list + "; x-... for notes)");
+    for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+    where.fail(scope.empty() ? key : scope + "." + key, "unknown field (known: " + list + "; x-... for notes)");
   }
 }
 
