@@ -240,7 +240,7 @@ void read_problems(const Reader& r, const json& j, Study& study) {
 
 // --- optimizers -----------------------------------------------------------
 
-const std::set<std::string> kChoiceKeys = {"seeder", "encoding", "detector", "all_uavs", "lns_parts", "protocol"};
+const std::set<std::string> kChoiceKeys = {"seeder", "encoding", "detector", "all_uavs", "decompose", "lns_parts", "protocol"};
 
 // lns_parts as the CLI's --lns-parts takes it: a whole number of UAVs, 0 for never.
 void check_lns_parts(const Reader& r, const std::string& field, const std::string& text) {
@@ -273,7 +273,7 @@ std::vector<Protocol> read_protocols(const Reader& r, const json& j, const std::
 struct Entry {
   std::string optimizer;
   std::string label;  // the user's name for the entry, if any
-  std::map<std::string, std::string> choices;          // seeder, encoding, detector, all_uavs
+  std::map<std::string, std::string> choices;          // seeder, encoding, detector, all_uavs, decompose, lns_parts
   std::map<std::string, std::vector<double>> params;   // key as written -> values (a list sweeps)
   std::vector<Protocol> protocols;                     // empty: the study's
 };
@@ -284,7 +284,7 @@ std::string label_of(const Entry& e, const std::map<std::string, double>& values
   std::vector<std::string> items;
   if (protocol == Protocol::search) items.push_back("protocol=search");
   if (e.label.empty())
-    for (const char* key : {"seeder", "encoding", "detector", "all_uavs", "lns_parts"})
+    for (const char* key : {"seeder", "encoding", "detector", "all_uavs", "decompose", "lns_parts"})
       if (const auto it = e.choices.find(key); it != e.choices.end())
         items.push_back(std::string(key) + "=" + it->second);
   for (const auto& [key, value] : values)
@@ -327,6 +327,8 @@ void add_setting(const Reader& r, const std::string& field, Entry& e, const std:
   if (kChoiceKeys.count(key) != 0) {
     if (key == "all_uavs" && text != "0" && text != "1") r.fail(field, "all_uavs must be 0 or 1");
     if (key == "lns_parts") check_lns_parts(r, field, text);
+    if (key == "decompose" && text != "auto" && text != "on" && text != "off")
+      r.fail(field, "decompose must be auto, on or off");
     if (key == "protocol") {
       e.protocols = {protocol_of(r, field, text)};
       return;
@@ -348,7 +350,8 @@ Entry read_entry(const Reader& r, const json& j, const std::string& field) {
     name = r.string(j, field);
   } else {
     r.object(j, field);
-    r.only_keys(j, field, {"name", "label", "params", "seeder", "encoding", "detector", "all_uavs", "lns_parts", "protocol"});
+    r.only_keys(j, field, {"name", "label", "params", "seeder", "encoding", "detector", "all_uavs", "decompose", "lns_parts",
+                            "protocol"});
     if (!j.contains("name")) r.fail(field + ".name", "missing (the optimizer, e.g. \"pso\")");
     name = r.string(j["name"], field + ".name");
     if (j.contains("params")) params = &r.object(j["params"], field + ".params");
@@ -366,10 +369,10 @@ Entry read_entry(const Reader& r, const json& j, const std::string& field) {
   e.optimizer = parsed.optimizer;
   for (const auto& [key, text] : parsed.settings) add_setting(r, j.is_string() ? field : field + ".name", e, key, text);
   if (j.is_object()) {
-    for (const std::string key : {"seeder", "encoding", "detector"})
+    for (const std::string key : {"seeder", "encoding", "detector", "decompose"})
       if (j.contains(key)) {
         if (e.choices.count(key)) r.fail(field + "." + key, "also given in the name");
-        e.choices[key] = r.string(j[key], field + "." + key);
+        add_setting(r, field + "." + key, e, key, r.string(j[key], field + "." + key));
       }
     if (j.contains("all_uavs")) {
       if (!j["all_uavs"].is_boolean()) r.fail(field + ".all_uavs", "must be true or false");
@@ -453,6 +456,11 @@ StudyConfig make_config(const Reader& r, const std::string& field, const Entry& 
   if (const auto it = e.choices.find("encoding"); it != e.choices.end()) o.encoding = it->second;
   if (const auto it = e.choices.find("detector"); it != e.choices.end()) o.detector = it->second;
   if (const auto it = e.choices.find("all_uavs"); it != e.choices.end()) o.all_uavs = it->second == "1";
+  if (const auto it = e.choices.find("decompose"); it != e.choices.end()) {
+    if (protocol == Protocol::search && it->second != "off")
+      r.fail(field, c.label + ": the search protocol runs the whole plan at once (decompose off)");
+    o.decompose = it->second;
+  }
   // A study compares the optimizers it names: no part goes to lns unless
   // the entry asks for it.
   o.lns_parts_from = 0;

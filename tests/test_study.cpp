@@ -135,6 +135,23 @@ TEST_F(StudyTest, EveryPartRunsTheNamedOptimizerUnlessTheEntryAsksForLns) {
   EXPECT_THAT(refusal(twice), HasSubstr("runs the same as"));
 }
 
+TEST_F(StudyTest, AnEntryMayResolveTheWholePlanAtOnce) {
+  json j = tiny_study();
+  j["optimizers"] = json::parse(R"(["pso", "pso[decompose=off]", {"name": "ga", "decompose": "on"}])");
+  const Study s = study_of(j);
+  ASSERT_EQ(s.configs.size(), 3u);
+  EXPECT_EQ(s.configs[0].options.decompose, "auto");
+  EXPECT_EQ(s.configs[1].label, "pso[decompose=off]");
+  EXPECT_EQ(s.configs[1].options.decompose, "off");
+  EXPECT_EQ(s.configs[2].options.decompose, "on");
+  json bad = tiny_study();
+  bad["optimizers"] = json::parse(R"(["pso[decompose=sometimes]"])");
+  EXPECT_THAT(refusal(bad), HasSubstr("decompose must be auto, on or off"));
+  json search = tiny_study();
+  search["optimizers"] = json::parse(R"(["pso[protocol=search,decompose=on]"])");
+  EXPECT_THAT(refusal(search), HasSubstr("the search protocol runs the whole plan at once"));
+}
+
 TEST_F(StudyTest, ChainParametersGoToTheStageThatHasThem) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"([{"name": "pso+none", "params": {"swarm": 12, "chain.share": 0.5}}])");
