@@ -1,7 +1,7 @@
 // Between the `ceres` stage's catalogue entry (optimizers/ceres_polish.cpp)
 // and the module that holds the stage (optimizers/ceres/polish.cpp), and
-// what the stage decodes on its own, for the test that holds its templated
-// decoders equal to the encodings'; not part of the optimizer's interface
+// what the stage decodes on its Jets, for the test that holds it equal to
+// the encodings' decode on double; not part of the optimizer's interface
 // (optimizers/ceres_polish.hpp).
 #pragma once
 
@@ -14,9 +14,11 @@
 
 namespace deconflict::detail {
 
-// The solution the stage's own (templated) decode gives for x, instantiated
-// for double: equal to problem.encoding().decode(x) within rounding. Nothing
-// for an encoding the stage does not know.
+// The solution the stage's surrogate decodes for x (the encoding's templated
+// decode run on ceres::Jet, as values): equal to
+// problem.encoding().decode(x) within rounding (a Jet divides by multiplying
+// with the inverse). Nothing for an encoding whose decode is not templated
+// (Encoding::uav_decoders).
 std::optional<Solution> ceres_decode(const Problem& problem, std::span<const double> x);
 
 }  // namespace deconflict::detail

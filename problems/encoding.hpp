@@ -9,6 +9,7 @@
 #include "core/params.hpp"
 #include "core/scenario.hpp"
 #include "core/solution.hpp"
+#include "problems/uav_decoder.hpp"
 
 #include <memory>
 #include <optional>
@@ -48,6 +49,12 @@ class Encoding {
   }
   // x such that decode(x) reproduces solution (within 1e-9), if there is one.
   virtual std::optional<std::vector<double>> encode(const Solution& solution) const = 0;
+
+  // The decoder of every variable UAV, in variables() order, when decode is
+  // written on any scalar (problems/uav_decoder.hpp): code that needs
+  // derivatives (the Ceres stage) runs it on its own number type. Empty
+  // when the encoding's decode has no such form.
+  virtual std::span<const UavDecoder> uav_decoders() const { return {}; }
 };
 
 // Which UAVs are variables and, for each, the legs of its route that are

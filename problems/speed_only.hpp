@@ -6,6 +6,7 @@
 #pragma once
 
 #include "problems/encoding.hpp"
+#include "problems/speed_only_decode.hpp"
 
 namespace deconflict {
 
@@ -18,17 +19,16 @@ class SpeedOnlyEncoding final : public Encoding {
   const std::vector<int>& variables() const override { return variables_; }
   void decode_into(std::span<const double> x, Solution& out) const override;
   std::optional<std::vector<double>> encode(const Solution& solution) const override;
+  std::span<const UavDecoder> uav_decoders() const override { return decoders_; }
 
  private:
-  // The sector end points of UAV i's route, in order (p_0 excluded).
-  std::vector<Vec3> sector_points(const UavSpec& uav) const;
+  // The decoder of uav: its route's start, then every sector's end.
+  SpeedOnlyUav sectors_of(const UavSpec& uav) const;
 
-  Scenario scenario_;
   std::vector<int> variables_;
   int sectors_;
   Bounds bounds_;
-  std::vector<std::vector<Vec3>> points_;  // per variable
-  std::vector<std::size_t> offsets_;        // per variable: first index into x
+  std::vector<UavDecoder> decoders_;  // per variable (problems/speed_only_decode.hpp)
   Solution nominal_;
 };
 

@@ -9,8 +9,6 @@ namespace deconflict {
 
 namespace {
 
-constexpr double kSamePlace = 1e-12;  // m: a sector shorter than this is no sector
-
 bool empty_leg(const UavSpec& uav, std::size_t leg) { return uav.waypoints[leg + 1] == uav.waypoints[leg]; }
 
 }  // namespace
@@ -21,14 +19,14 @@ WaypointSpeedEncoding::WaypointSpeedEncoding(Scenario scenario, EncodingLayout l
   if (layout_.legs.size() != layout_.variables.size())
     throw InputError("waypoint-speed: one list of legs per variable UAV is needed");
   nominal_ = nominal_plan(scenario_);
-  for (const UavSpec& uav : scenario_.uavs) waypoint_times_.push_back(nominal_waypoint_times(uav));
   const Workspace& ws = scenario_.workspace;
   for (std::size_t k = 0; k < layout_.variables.size(); ++k) {
     const UavSpec& uav = scenario_.uavs[static_cast<std::size_t>(layout_.variables[k])];
-    offsets_.push_back(bounds_.size());
     std::vector<int>& legs = layout_.legs[k];
     std::sort(legs.begin(), legs.end());
     legs.erase(std::unique(legs.begin(), legs.end()), legs.end());
+    decoders_.push_back({layout_.variables[k], bounds_.size(),
+                         WaypointSpeedUav{uav.waypoints, nominal_waypoint_times(uav), legs, m_}});
     for (const int leg : legs) {
       if (leg < 0 || leg + 1 >= static_cast<int>(uav.waypoints.size()) || empty_leg(uav, static_cast<std::size_t>(leg)))
         throw InputError("waypoint-speed: UAV " + uav.id + " has no leg " + std::to_string(leg) + " to reshape");
@@ -45,63 +43,8 @@ WaypointSpeedEncoding::WaypointSpeedEncoding(Scenario scenario, EncodingLayout l
   }
 }
 
-void WaypointSpeedEncoding::decode_uav(std::size_t k, const double* xk, Trajectory4D& out) const {
-  const std::size_t i = static_cast<std::size_t>(layout_.variables[k]);
-  const UavSpec& uav = scenario_.uavs[i];
-  const std::vector<double>& times = waypoint_times_[i];
-  const std::vector<int>& legs = layout_.legs[k];
-  auto& pts = out.points();
-  pts.clear();
-  out.push_back(uav.start_time, uav.waypoints.front());
-  double shift = 0.0;  // lateness carried over from a leg whose ETA sector had no time
-  std::size_t next = 0;
-  for (std::size_t leg = 0; leg + 1 < uav.waypoints.size(); ++leg) {
-    const Vec3& leg_end = uav.waypoints[leg + 1];
-    const bool reshaped = next < legs.size() && legs[next] == static_cast<int>(leg);
-    if (!reshaped) {
-      if (!empty_leg(uav, leg)) out.push_back(times[leg + 1] + shift, leg_end);
-      continue;
-    }
-    double t = times[leg] + shift;
-    Vec3 at = uav.waypoints[leg];
-    const double* speeds = xk + 3 * m_;
-    bool free_point_last = false;
-    for (int w = 0; w < m_; ++w) {
-      const Vec3 p(xk[3 * w], xk[3 * w + 1], xk[3 * w + 2]);
-      const double length = (p - at).norm();
-      if (length < kSamePlace) continue;
-      t += length / speeds[w];
-      out.push_back(t, p);
-      at = p;
-      free_point_last = true;
-    }
-    // The leg's last sector meets the leg's nominal end time. When the free
-    // sectors left it no time it gets kMinSectorDuration and an out-of-bounds
-    // speed (penalised), and everything after is late by as much (penalised
-    // again by the ETA term): never a silent repair.
-    const double end = times[leg + 1] + shift;
-    const double late = std::max(0.0, t + kMinSectorDuration - end);
-    shift += late;
-    if (free_point_last && late == 0.0 && (leg_end - at).norm() < kSamePlace)
-      pts.back() = Point4D{end, leg_end};  // the last free waypoint is the leg's end
-    else
-      out.push_back(end + late, leg_end);
-    xk += 4 * m_;
-    ++next;
-  }
-}
-
 void WaypointSpeedEncoding::decode_into(std::span<const double> x, Solution& out) const {
-  out.trajectories.resize(nominal_.trajectories.size());
-  std::size_t next_variable = 0;
-  for (std::size_t i = 0; i < out.trajectories.size(); ++i) {
-    if (next_variable < layout_.variables.size() && layout_.variables[next_variable] == static_cast<int>(i)) {
-      decode_uav(next_variable, x.data() + offsets_[next_variable], out.trajectories[i]);
-      ++next_variable;
-    } else {
-      out.trajectories[i].points() = nominal_.trajectories[i].points();
-    }
-  }
+  decode_plan(decoders_, nominal_, x, out);
 }
 
 bool WaypointSpeedEncoding::extract_uav(std::size_t k, const std::vector<Point4D>& pts, std::vector<double>& x) const {

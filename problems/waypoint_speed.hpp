@@ -12,6 +12,7 @@
 #pragma once
 
 #include "problems/encoding.hpp"
+#include "problems/waypoint_speed_decode.hpp"
 
 namespace deconflict {
 
@@ -25,12 +26,9 @@ class WaypointSpeedEncoding final : public Encoding {
   const std::vector<int>& variables() const override { return layout_.variables; }
   void decode_into(std::span<const double> x, Solution& out) const override;
   std::optional<std::vector<double>> encode(const Solution& solution) const override;
-
-  int waypoints_per_leg() const { return m_; }
-  const EncodingLayout& layout() const { return layout_; }
+  std::span<const UavDecoder> uav_decoders() const override { return decoders_; }
 
  private:
-  void decode_uav(std::size_t k, const double* xk, Trajectory4D& out) const;
   // Appends UAV k's part of x read off trajectory points; false if the
   // points do not have the encoding's shape.
   bool extract_uav(std::size_t k, const std::vector<Point4D>& pts, std::vector<double>& x) const;
@@ -39,13 +37,8 @@ class WaypointSpeedEncoding final : public Encoding {
   EncodingLayout layout_;
   int m_;
   Bounds bounds_;
-  std::vector<std::vector<double>> waypoint_times_;  // nominal, per UAV
-  std::vector<std::size_t> offsets_;                 // per variable: first index into x
+  std::vector<UavDecoder> decoders_;  // per variable (problems/waypoint_speed_decode.hpp)
   Solution nominal_;
 };
-
-// The shortest sector the decoders emit when the ETA leaves no time: the
-// resulting speed is out of bounds and penalised, the arrival is not moved.
-inline constexpr double kMinSectorDuration = 1e-3;
 
 }  // namespace deconflict

@@ -1,4 +1,5 @@
-// The Ceres polishing stage: its templated decode agrees with the encodings',
+// The Ceres polishing stage: the encodings' decode run on its Jets gives
+// their double decode within rounding,
 // it keeps pso's results feasible and usually improves them, it improves a
 // seed on its own, and it honours every budget and is deterministic.
 #include "core/error.hpp"
@@ -96,6 +97,30 @@ TEST(CeresDecode, ASkippedFreeWaypointIsSkippedToo) {
   const std::optional<Solution> got = detail::ceres_decode(problem, x);
   ASSERT_TRUE(got.has_value());
   EXPECT_TRUE(same_plan(*got, expected, 1e-9));
+}
+
+// Decodes as its inner encoding does but offers no templated decoder.
+class OpaqueEncoding final : public Encoding {
+ public:
+  explicit OpaqueEncoding(const Encoding& inner) : inner_(inner) {}
+  std::string name() const override { return "opaque"; }
+  const Bounds& bounds() const override { return inner_.bounds(); }
+  const std::vector<int>& variables() const override { return inner_.variables(); }
+  void decode_into(std::span<const double> x, Solution& out) const override { inner_.decode_into(x, out); }
+  std::optional<std::vector<double>> encode(const Solution& s) const override { return inner_.encode(s); }
+
+ private:
+  const Encoding& inner_;
+};
+
+TEST(CeresDecode, NothingForAnEncodingWithoutATemplatedDecoder) {
+  const Problem open = problem_for(random_scenario(3, 1), "waypoint-speed", {});
+  const Problem opaque(std::make_shared<const Scenario>(open.scenario()),
+                       std::make_shared<const OpaqueEncoding>(open.encoding()),
+                       std::make_shared<const ExactDetector>());
+  const std::vector<double> x = open.bounds().lower;
+  EXPECT_TRUE(detail::ceres_decode(open, x).has_value());
+  EXPECT_FALSE(detail::ceres_decode(opaque, x).has_value());
 }
 
 SolveOptions options(const std::string& optimizer, long long evaluations) {

@@ -6,8 +6,7 @@
 #include "optimizers/ceres_polish.hpp"
 
 #include "detectors/exact.hpp"
-#include "problems/speed_only.hpp"
-#include "problems/waypoint_speed.hpp"
+#include "problems/uav_decoder.hpp"
 
 #include <ceres/ceres.h>
 
@@ -21,229 +20,81 @@
 
 namespace deconflict {
 
+// A Jet's value, for the branches of the decoders and of the surrogate
+// (problems/scalar_path.hpp).
+template <int N>
+struct ScalarValue<ceres::Jet<double, N>> {
+  static double of(const ceres::Jet<double, N>& v) { return v.a; }
+};
+
 namespace {
 
 // ---------------------------------------------------------------------------
-// Scalars: the same code runs on double (checks, tests) and on ceres::Jet
-// (derivatives). Branches look at the value only, as the encodings' own
-// decoders do.
-
-double value(double v) { return v; }
-template <int N>
-double value(const ceres::Jet<double, N>& v) {
-  return v.a;
-}
-
-template <class T>
-using Vec = std::array<T, 3>;
-
-template <class T>
-Vec<T> lift(const Vec3& p) {
-  return {T(p.x()), T(p.y()), T(p.z())};
-}
-
-template <class T>
-T squared_distance(const Vec<T>& a, const Vec<T>& b) {
-  const T dx = a[0] - b[0];
-  const T dy = a[1] - b[1];
-  const T dz = a[2] - b[2];
-  return dx * dx + dy * dy + dz * dz;
-}
-
-// A trajectory point; `derived` marks a point whose incoming segment has a
-// speed that x does not hold (it meets a fixed time), so only the surrogate's
-// penalty keeps it within the speed bounds.
-template <class T>
-struct Knot {
-  T t;
-  Vec<T> p;
-  bool derived = false;
-};
-
-template <class T>
-using Path = std::vector<Knot<T>>;
-
-// ---------------------------------------------------------------------------
-// How each UAV's trajectory follows from its block of x: the encodings'
-// decoders, rewritten on a scalar type.
-
-enum class Shape { fixed, waypoint_speed, speed_only };
+// How each UAV's trajectory follows from its block of x: the encoding's own
+// decoder (problems/uav_decoder.hpp) for a variable UAV, run on double or on
+// Jets; its nominal trajectory for any other.
 
 struct UavModel {
-  Shape shape = Shape::fixed;
-  std::size_t offset = 0;  // first index of its block in x
-  std::size_t size = 0;    // length of its block (0 when fixed)
-  double start_time = 0.0;
+  std::optional<UavDecoder> decoder;  // none: the UAV is fixed
+  std::size_t offset = 0;             // first index of its block in x
+  std::size_t size = 0;               // length of its block (0 when fixed)
   double eta = 0.0;
   double nominal_speed = 0.0;
   double speed_min = 0.0;
   double speed_max = 0.0;
-  // waypoint_speed: the route; speed_only: every point of the path (fixed
-  // places, only the times vary); fixed: the trajectory's places.
-  std::vector<Vec3> places;
-  std::vector<double> times;  // waypoint_speed: nominal time at each route waypoint; fixed: point times
-  std::vector<int> legs;      // waypoint_speed: reshaped legs, ascending
-  int m = 1;                  // waypoint_speed: free waypoints per reshaped leg
+  Trajectory4D nominal;
   std::size_t max_segments = 0;
   std::vector<Box> boxes;
 };
 
-// The threshold below which waypoint_speed.cpp treats a free waypoint as no
-// sector (kSamePlace there), squared.
-constexpr double kSamePlaceSquared = 1e-24;
-
+// block: the UAV's block of x (unused for a fixed UAV).
 template <class T>
-void decode_waypoint_speed(const UavModel& u, const T* xk, Path<T>& out) {
-  out.push_back({T(u.start_time), lift<T>(u.places.front())});
-  T shift(0.0);  // lateness carried over from a leg whose ETA sector had no time
-  std::size_t next = 0;
-  for (std::size_t leg = 0; leg + 1 < u.places.size(); ++leg) {
-    const Vec3& leg_end = u.places[leg + 1];
-    const bool reshaped = next < u.legs.size() && u.legs[next] == static_cast<int>(leg);
-    if (!reshaped) {
-      if (leg_end != u.places[leg]) out.push_back({T(u.times[leg + 1]) + shift, lift<T>(leg_end)});
-      continue;
-    }
-    T t = T(u.times[leg]) + shift;
-    Vec<T> at = lift<T>(u.places[leg]);
-    const T* speeds = xk + 3 * u.m;
-    bool free_point_last = false;
-    for (int w = 0; w < u.m; ++w) {
-      const Vec<T> p{xk[3 * w], xk[3 * w + 1], xk[3 * w + 2]};
-      const T squared = squared_distance(p, at);
-      if (value(squared) < kSamePlaceSquared) continue;
-      using std::sqrt;
-      t += sqrt(squared) / speeds[w];
-      out.push_back({t, p});
-      at = p;
-      free_point_last = true;
-    }
-    const T end = T(u.times[leg + 1]) + shift;
-    const T overrun = t + kMinSectorDuration - end;
-    const T late = value(overrun) > 0.0 ? overrun : T(0.0);
-    shift += late;
-    const Vec<T> end_place = lift<T>(leg_end);
-    if (free_point_last && value(late) == 0.0 && value(squared_distance(end_place, at)) < kSamePlaceSquared)
-      out.back() = {end, end_place, true};
-    else
-      out.push_back({end + late, end_place, true});
-    xk += 4 * u.m;
-    ++next;
-  }
-}
-
-template <class T>
-void decode_speed_only(const UavModel& u, const T* xk, Path<T>& out) {
-  T t(u.start_time);
-  out.push_back({t, lift<T>(u.places.front())});
-  for (std::size_t s = 1; s + 1 < u.places.size(); ++s) {
-    t += (u.places[s] - u.places[s - 1]).norm() / xk[s - 1];
-    out.push_back({t, lift<T>(u.places[s])});
-  }
-  const T last = t + kMinSectorDuration;
-  out.push_back({value(last) > u.eta ? last : T(u.eta), lift<T>(u.places.back()), true});
-}
-
-// xk: the UAV's block of x (unused for a fixed UAV).
-template <class T>
-void decode_uav(const UavModel& u, const T* xk, Path<T>& out) {
+void decode_path(const UavModel& u, const T* block, Path<T>& out) {
   out.clear();
-  switch (u.shape) {
-    case Shape::waypoint_speed: decode_waypoint_speed(u, xk, out); return;
-    case Shape::speed_only: decode_speed_only(u, xk, out); return;
-    case Shape::fixed:
-      for (std::size_t j = 0; j < u.places.size(); ++j) out.push_back({T(u.times[j]), lift<T>(u.places[j])});
-      return;
+  if (u.decoder) {
+    PathSink<T> sink(out);
+    decode_uav(*u.decoder, block, sink);
+    return;
   }
+  for (const Point4D& q : u.nominal.points()) out.push_back({T(q.t), lift<T>(q.p)});
 }
 
 using Models = std::vector<UavModel>;
 
 UavModel base_model(const UavSpec& uav, const Trajectory4D& nominal) {
   UavModel u;
-  u.start_time = uav.start_time;
   u.eta = uav.eta;
   u.nominal_speed = uav.nominal_speed();
   u.speed_min = uav.speed_min;
   u.speed_max = uav.speed_max;
   u.boxes = uav.envelope.boxes();
-  for (const Point4D& q : nominal.points()) {
-    u.places.push_back(q.p);
-    u.times.push_back(q.t);
-  }
+  u.nominal = nominal;
   u.max_segments = nominal.segment_count();
   return u;
 }
 
-void add_waypoint_speed(const Scenario& sc, const WaypointSpeedEncoding& enc, Models& models) {
-  const EncodingLayout& layout = enc.layout();
-  std::size_t offset = 0;
-  for (std::size_t k = 0; k < layout.variables.size(); ++k) {
-    const UavSpec& uav = sc.uavs[static_cast<std::size_t>(layout.variables[k])];
-    UavModel& u = models[static_cast<std::size_t>(layout.variables[k])];
-    u.shape = Shape::waypoint_speed;
-    u.places = uav.waypoints;
-    u.times = nominal_waypoint_times(uav);
-    u.legs = layout.legs[k];
-    u.m = enc.waypoints_per_leg();
-    u.offset = offset;
-    u.size = 4 * static_cast<std::size_t>(u.m) * u.legs.size();
-    offset += u.size;
-    u.max_segments = 0;
-    std::size_t next = 0;
-    for (std::size_t leg = 0; leg + 1 < uav.waypoints.size(); ++leg) {
-      if (next < u.legs.size() && u.legs[next] == static_cast<int>(leg)) {
-        u.max_segments += static_cast<std::size_t>(u.m) + 1;
-        ++next;
-      } else if (uav.waypoints[leg + 1] != uav.waypoints[leg]) {
-        ++u.max_segments;
-      }
-    }
-  }
-}
-
-// The sector points are the encoding's own (private) choice but do not
-// depend on x, so they are read off one decoded solution.
-bool add_speed_only(const SpeedOnlyEncoding& enc, Models& models) {
-  const Solution probe = enc.decode(enc.bounds().lower);
-  std::size_t offset = 0;
-  for (const int i : enc.variables()) {
-    const auto& pts = probe.trajectories[static_cast<std::size_t>(i)].points();
-    if (pts.size() < 2) return false;
-    UavModel& u = models[static_cast<std::size_t>(i)];
-    u.shape = Shape::speed_only;
-    u.places.clear();
-    for (const Point4D& q : pts) u.places.push_back(q.p);
-    u.times.clear();
-    u.offset = offset;
-    u.size = pts.size() - 2;
-    offset += u.size;
-    u.max_segments = pts.size() - 1;
-  }
-  return true;
-}
-
+// Nothing when the encoding's decode is not templated on the scalar.
 std::optional<Models> build_models(const Problem& problem) {
   const Scenario& sc = problem.scenario();
   const Solution nominal = nominal_plan(sc);
   Models models;
   for (std::size_t i = 0; i < sc.uavs.size(); ++i) models.push_back(base_model(sc.uavs[i], nominal.trajectories[i]));
-  if (const auto* ws = dynamic_cast<const WaypointSpeedEncoding*>(&problem.encoding())) {
-    add_waypoint_speed(sc, *ws, models);
-  } else if (const auto* so = dynamic_cast<const SpeedOnlyEncoding*>(&problem.encoding())) {
-    if (!add_speed_only(*so, models)) return std::nullopt;
-  } else {
-    return std::nullopt;
-  }
   std::size_t dimension = 0;
-  for (const UavModel& u : models) dimension += u.size;
+  for (const UavDecoder& d : problem.encoding().uav_decoders()) {
+    UavModel& u = models[static_cast<std::size_t>(d.uav)];
+    u.offset = d.offset;
+    u.size = d.size();
+    u.max_segments = d.max_segments();
+    u.decoder = d;
+    dimension += u.size;
+  }
   if (dimension != problem.dimension()) return std::nullopt;
   return models;
 }
 
 std::vector<Path<double>> decode_all(const Models& models, std::span<const double> x) {
   std::vector<Path<double>> paths(models.size());
-  for (std::size_t i = 0; i < models.size(); ++i) decode_uav(models[i], x.data() + models[i].offset, paths[i]);
+  for (std::size_t i = 0; i < models.size(); ++i) decode_path(models[i], x.data() + models[i].offset, paths[i]);
   return paths;
 }
 
@@ -257,7 +108,7 @@ constexpr double kLn3 = 1.0986122886681098;
 
 template <class T>
 T hinge(const T& v) {
-  return value(v) > 0.0 ? v : T(0.0);
+  return value_of(v) > 0.0 ? v : T(0.0);
 }
 
 // A smooth lower bound of max over axes of (|d_a| − h_a), the separation of
@@ -265,16 +116,16 @@ T hinge(const T& v) {
 // |d| is replaced by sqrt(d² + ε²) − ε ≤ |d| and the max by log-sum-exp
 // minus its excess, which lies within `soft` below the max.
 template <class T>
-T soft_separation(const Vec<T>& d, const Vec3& h, double soft) {
+T soft_separation(const Place<T>& d, const Vec3& h, double soft) {
   using std::exp;
   using std::log;
   using std::sqrt;
   const double eps = 0.1 * soft;
-  Vec<T> z;
+  Place<T> z;
   for (int a = 0; a < 3; ++a) z[a] = sqrt(d[a] * d[a] + eps * eps) - eps - h[a];
   int top = 0;
   for (int a = 1; a < 3; ++a)
-    if (value(z[a]) > value(z[top])) top = a;
+    if (value_of(z[a]) > value_of(z[top])) top = a;
   const double beta = kLn3 / soft;
   T sum(0.0);
   for (int a = 0; a < 3; ++a) sum += exp(beta * (z[a] - z[top]));
@@ -299,14 +150,14 @@ class UavTerm {
     using std::sqrt;
     const UavModel& u = model();
     Path<T> path;
-    decode_uav(u, x[0], path);
+    decode_path(u, x[0], path);
     const std::size_t segments = path.size() - 1;
     T previous(u.nominal_speed);
     for (std::size_t j = 0; j < u.max_segments; ++j) {
       T* rj = r + kPerSegment * j;
       for (std::size_t k = 0; k < kPerSegment; ++k) rj[k] = T(0.0);
       if (j >= segments) continue;
-      Vec<T> d;
+      Place<T> d;
       for (int a = 0; a < 3; ++a) d[a] = path[j + 1].p[a] - path[j].p[a];
       const T length = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] + kSmoothLength * kSmoothLength);
       // A hover has no speed: the smoothing is taken off again.
@@ -314,7 +165,7 @@ class UavTerm {
       rj[0] = sqrt(2.0 * length);
       rj[1] = speed_scale_ * (speed - previous);
       previous = speed;
-      if (path[j + 1].derived && value(length) - kSmoothLength > kHoverLength)
+      if (path[j + 1].derived && value_of(length) - kSmoothLength > kHoverLength)
         rj[2] = penalty_scale_ * (hinge(speed - u.speed_max * (1.0 - kSpeedRoom)) +
                                   hinge(T(u.speed_min * (1.0 + kSpeedRoom)) - speed));
     }
@@ -339,13 +190,13 @@ class UavTerm {
 // the first and last point outside the path's span (Presence::always;
 // callers handle in_flight).
 template <class T, class S>
-Vec<T> position_at(const Path<T>& p, const S& t) {
-  if (value(t) <= value(p.front().t)) return p.front().p;
-  if (value(t) >= value(p.back().t)) return p.back().p;
+Place<T> position_at(const Path<T>& p, const S& t) {
+  if (value_of(t) <= value_of(p.front().t)) return p.front().p;
+  if (value_of(t) >= value_of(p.back().t)) return p.back().p;
   std::size_t j = 0;
-  while (j + 2 < p.size() && value(p[j + 1].t) <= value(t)) ++j;
+  while (j + 2 < p.size() && value_of(p[j + 1].t) <= value_of(t)) ++j;
   const T f = (T(t) - p[j].t) / (p[j + 1].t - p[j].t);
-  Vec<T> q;
+  Place<T> q;
   for (int a = 0; a < 3; ++a) q[a] = p[j].p[a] + f * (p[j + 1].p[a] - p[j].p[a]);
   return q;
 }
@@ -374,12 +225,12 @@ std::vector<BoxPair> box_pairs(const UavModel& ua, const UavModel& ub) {
 }
 
 // max over axes of (|d_a| − h_a): positive iff two boxes d apart are apart.
-double hard_separation(const Vec<double>& d, const Vec3& h) {
+double hard_separation(const Place<double>& d, const Vec3& h) {
   return std::max({std::abs(d[0]) - h[0], std::abs(d[1]) - h[1], std::abs(d[2]) - h[2]});
 }
 
 template <class T>
-Vec<T> offset_difference(const Vec<T>& qa, const Vec<T>& qb, const Vec3& offset) {
+Place<T> offset_difference(const Place<T>& qa, const Place<T>& qb, const Vec3& offset) {
   return {qa[0] - qb[0] + offset[0], qa[1] - qb[1] + offset[1], qa[2] - qb[2] + offset[2]};
 }
 
@@ -406,11 +257,11 @@ struct Approach {
 
 // The rate of change of soft_separation(d, h, soft) when the offset d moves
 // at velocity v.
-double soft_slope(const Vec<double>& d, const Vec<double>& v, const Vec3& h, double soft) {
+double soft_slope(const Place<double>& d, const Place<double>& v, const Vec3& h, double soft) {
   const double eps = 0.1 * soft;
   const double beta = kLn3 / soft;
-  Vec<double> z;
-  Vec<double> dz;
+  Place<double> z;
+  Place<double> dz;
   for (int a = 0; a < 3; ++a) {
     const double root = std::sqrt(d[a] * d[a] + eps * eps);
     z[a] = root - eps - h[a];
@@ -432,7 +283,7 @@ struct RelativeMotion {
   const Path<double>& a;
   const Path<double>& b;
   const Vec3& offset;
-  Vec<double> at(double t) const { return offset_difference(position_at(a, t), position_at(b, t), offset); }
+  Place<double> at(double t) const { return offset_difference(position_at(a, t), position_at(b, t), offset); }
 };
 
 // lo, hi and every point of either path between them, in time order: the
@@ -474,12 +325,12 @@ HardMinimum hard_minimum(const std::vector<Approach>& cuts, const RelativeMotion
   for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
     const double t0 = cuts[c].t;
     const double t1 = cuts[c + 1].t;
-    const Vec<double> d0 = motion.at(t0);
-    const Vec<double> d1 = motion.at(t1);
+    const Place<double> d0 = motion.at(t0);
+    const Place<double> d1 = motion.at(t1);
     consider(hard_separation(d0, half), t0, c, true);
     consider(hard_separation(d1, half), t1, c + 1, true);
     if (!(t1 > t0)) continue;
-    Vec<double> v;
+    Place<double> v;
     for (int a = 0; a < 3; ++a) v[a] = d1[a] - d0[a];
     const auto inside = [&](double s) {
       if (s > 0.0 && s < 1.0)
@@ -508,13 +359,13 @@ Approach soft_minimum(const std::vector<Approach>& cuts, std::size_t c, const Re
                       double soft, double hard_t) {
   const double t0 = cuts[c].t;
   const double t1 = cuts[c + 1].t;
-  const Vec<double> d0 = motion.at(t0);
-  const Vec<double> d1 = motion.at(t1);
-  Vec<double> v{0.0, 0.0, 0.0};
+  const Place<double> d0 = motion.at(t0);
+  const Place<double> d1 = motion.at(t1);
+  Place<double> v{0.0, 0.0, 0.0};
   if (t1 > t0)
     for (int a = 0; a < 3; ++a) v[a] = (d1[a] - d0[a]) / (t1 - t0);
   const auto offset = [&](double t) {
-    return Vec<double>{d0[0] + (t - t0) * v[0], d0[1] + (t - t0) * v[1], d0[2] + (t - t0) * v[2]};
+    return Place<double>{d0[0] + (t - t0) * v[0], d0[1] + (t - t0) * v[1], d0[2] + (t - t0) * v[2]};
   };
   const auto slope = [&](double t) { return soft_slope(offset(t), v, half, soft); };
   Approach found{t0, 0.0, cuts[c].path, cuts[c].knot};  // rising from the start: least there
@@ -608,7 +459,7 @@ Interval common_span(const Path<double>& pa, const Path<double>& pb, Presence pr
 // The offset of box pair bp at approach c: at a point of one path, the
 // instant is that point's time, which moves with x.
 template <class T>
-Vec<T> difference_at(const Path<T>& pa, const Path<T>& pb, const Approach& c, const BoxPair& bp) {
+Place<T> difference_at(const Path<T>& pa, const Path<T>& pb, const Approach& c, const BoxPair& bp) {
   if (c.path == 0) return offset_difference(pa[c.knot].p, position_at(pb, pa[c.knot].t), bp.offset);
   if (c.path == 1) return offset_difference(position_at(pa, pb[c.knot].t), pb[c.knot].p, bp.offset);
   return offset_difference(position_at(pa, c.t), position_at(pb, c.t), bp.offset);
@@ -629,7 +480,7 @@ template <class T>
 T barrier(const T& s, double margin) {
   const double root_mu = margin * std::sqrt(margin);
   const double floor = kBarrierFloor * margin;
-  if (value(s) > floor) return root_mu / s;
+  if (value_of(s) > floor) return root_mu / s;
   return root_mu * (2.0 * floor - s) / (floor * floor);
 }
 
@@ -656,8 +507,8 @@ class PairTerm {
     std::size_t block = 0;
     Path<T> pa;
     Path<T> pb;
-    decode_uav(ua, ua.size > 0 ? x[block++] : nullptr, pa);
-    decode_uav(ub, ub.size > 0 ? x[block++] : nullptr, pb);
+    decode_path(ua, ua.size > 0 ? x[block++] : nullptr, pa);
+    decode_path(ub, ub.size > 0 ? x[block++] : nullptr, pb);
     const Path<double> va = values_of(pa);
     const Path<double> vb = values_of(pb);
     const Interval span = common_span(va, vb, spec_.presence);
@@ -667,7 +518,7 @@ class PairTerm {
       for (const BoxPair& bp : pairs_) {
         *r = T(0.0);
         if (lo <= hi) {
-          const Vec<T> d = difference_at(pa, pb, closest_approach(va, vb, bp, lo, hi, kSoftness * spec_.margin), bp);
+          const Place<T> d = difference_at(pa, pb, closest_approach(va, vb, bp, lo, hi, kSoftness * spec_.margin), bp);
           *r = barrier(soft_separation(d, bp.half, kSoftness * spec_.margin), spec_.margin);
         }
         ++r;
@@ -703,8 +554,8 @@ std::vector<Interval> pair_windows(const UavModel& ua, const Path<double>& pa, c
   std::vector<Interval> near;
   for (int s = 0; s <= steps; ++s) {
     const double t = begin + span * s / steps;
-    const Vec<double> qa = position_at(pa, t);
-    const Vec<double> qb = position_at(pb, t);
+    const Place<double> qa = position_at(pa, t);
+    const Place<double> qb = position_at(pb, t);
     double closest = std::numeric_limits<double>::infinity();
     for (const BoxPair& bp : pairs)
       closest = std::min(closest, hard_separation(offset_difference(qa, qb, bp.offset), bp.half));
@@ -975,7 +826,7 @@ constexpr double kMinGain = 1e-7;
 // The stage on a run whose problem has variables (CeresPolish::run).
 void polish(Run& run, const std::vector<Seed>& seeds, const CeresParams& p) {
   std::optional<Models> models = build_models(run.problem());
-  if (!models) return;  // an encoding without a templated decode here
+  if (!models) return;  // an encoding without a templated decode
   const auto shared = std::make_shared<const Models>(std::move(*models));
 
   std::vector<double> start;
@@ -1010,13 +861,20 @@ void polish(Run& run, const std::vector<Seed>& seeds, const CeresParams& p) {
   }
 }
 
+// What the surrogate's terms decode, on the Jets Ceres differentiates them
+// with (each component of x seeds one derivative), reduced to values.
 std::optional<Solution> decode(const Problem& problem, std::span<const double> x) {
   const std::optional<Models> models = build_models(problem);
   if (!models || x.size() != problem.dimension()) return std::nullopt;
+  using Jet = ceres::Jet<double, kStride>;
+  std::vector<Jet> jets;
+  for (std::size_t k = 0; k < x.size(); ++k) jets.emplace_back(x[k], static_cast<int>(k % kStride));
   Solution s;
-  for (const Path<double>& path : decode_all(*models, x)) {
+  for (const UavModel& u : *models) {
+    Path<Jet> path;
+    decode_path(u, jets.data() + u.offset, path);
     Trajectory4D traj;
-    for (const Knot<double>& k : path) traj.push_back(k.t, Vec3(k.p[0], k.p[1], k.p[2]));
+    for (const Knot<double>& k : values_of(path)) traj.push_back(k.t, Vec3(k.p[0], k.p[1], k.p[2]));
     s.trajectories.push_back(std::move(traj));
   }
   return s;
