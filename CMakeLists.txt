@@ -80,7 +80,7 @@ function(deconflict_library name)
     # PIC code would otherwise let every global function be interposed,
     # which stops GCC inlining and cloning them.
     target_compile_options(deconflict_${name} PRIVATE -fno-semantic-interposition)
-  else()  # a folder whose sources a later issue brings
+  else()  # a folder of headers only
     add_library(deconflict_${name} INTERFACE)
     target_include_directories(deconflict_${name} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/deconflict>)

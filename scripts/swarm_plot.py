@@ -11,7 +11,7 @@ local missions at constant density (20 m routes, the size law of
 generators/families.hpp), solved by parts (--decompose on, also below 13
 UAVs), appending to OUT_DIR/scaling.csv; the same for the monolithic solve
 (--decompose off) on the counts of --monolithic (scaling_monolithic.csv), and
-the three targets of the large-swarm issue on their own squares (40 UAVs on
+three large-swarm targets on their own squares (40 UAVs on
 40 m, 200 on 120 m, 1,000 on 300 m: targets.csv). `plot` draws the log-log
 plot of the time to the first conflict-free plan and to the budget's end
 against N, with the fitted slopes, and prints markdown tables of every
@@ -140,7 +140,7 @@ def plot(a):
     if whole:
         table(whole, "Monolithic (--decompose off), same scenarios")
     if targets:
-        table(targets, "Targets of the issue (own squares)")
+        table(targets, "Large-swarm targets (own squares)")
         for n, size, limit in TARGETS:
             if n in targets:
                 worst = max(float(r["total_s"]) for r in targets[n])
