@@ -6,6 +6,7 @@
 #include "detectors/exact.hpp"
 #include "optimizers/registry.hpp"
 #include "detectors/near_index.hpp"
+#include "solver/pass_budget.hpp"
 #include "solver/result.hpp"
 #include "solver/sub_problem.hpp"
 
@@ -46,12 +47,6 @@ constexpr int kMaxUnionRepairs = 3;
 // those still late (their late UAVs one by one), while the whole plan
 // changes.
 constexpr int kMaxOptimizePasses = 8;
-// Share of the time and evaluations left a pass may use when another pass
-// may follow.
-constexpr double kPassShare = 0.9;
-// A part's iterations when the budget has no limit a part can share (only
-// a target cost, or nothing): the paper's run.
-constexpr long long kUnlimitedPartIterations = 100;
 
 double seconds(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
@@ -621,15 +616,6 @@ class Decomposition {
     return repaired;
   }
 
-  // What one optimisation pass may spend: its share of the evaluations and
-  // of the time left, divided among its parts by their UAVs.
-  struct PassShare {
-    std::optional<double> evaluations;
-    Clock::time_point start;
-    std::optional<Clock::time_point> end;
-    double weight = 0.0;  // the UAVs of the pass's parts
-  };
-
   // What a pass leaves for the next one.
   struct PassOutcome {
     std::vector<int> again;
@@ -649,7 +635,9 @@ class Decomposition {
     todo = by_first_uav(std::move(todo));
     for (int pass = 0; pass < kMaxOptimizePasses && !todo.empty() && !stopped(); ++pass) {
       const bool last = pass + 1 == kMaxOptimizePasses;
-      const std::optional<PassShare> share = pass_share(todo, last);
+      double weight = 0.0;
+      for (const int p : todo) weight += static_cast<double>(parts_[static_cast<std::size_t>(p)].members.size());
+      const std::optional<PassShare> share = pass_share(o_.budget, evaluations_, deadline_, weight, last);
       if (!share) return;
       PassOutcome out = optimize_pass(todo, pass, last, *share);
       last_pass_stops_ = out.stops;
@@ -665,24 +653,8 @@ class Decomposition {
     }
   }
 
-  // Nothing when the evaluation budget is spent. A pass that may be followed
-  // by another takes kPassShare of what is left.
-  std::optional<PassShare> pass_share(const std::vector<int>& todo, bool last) const {
-    PassShare share;
-    if (o_.budget.evaluations) {
-      const long long left = *o_.budget.evaluations - evaluations_;
-      if (left <= 0) return std::nullopt;
-      share.evaluations = static_cast<double>(left) * (last ? 1.0 : kPassShare);
-    }
-    share.start = Clock::now();
-    if (deadline_)
-      share.end = share.start + std::chrono::duration_cast<Clock::duration>((*deadline_ - share.start) *
-                                                                            (last ? 1.0 : kPassShare));
-    for (const int p : todo) share.weight += static_cast<double>(parts_[static_cast<std::size_t>(p)].members.size());
-    return share;
-  }
-
-  // The parts of todo in waves, each part under its share of the pass.
+  // The parts of todo in waves, each part under its share of the pass
+  // (solver/pass_budget.hpp).
   PassOutcome optimize_pass(const std::vector<int>& todo, int pass, bool last, const PassShare& share) {
     PassOutcome out;
     double done_weight = 0.0;
@@ -698,15 +670,13 @@ class Decomposition {
       }
       done_weight += wave_weight;
       if (wave.empty()) continue;
-      std::optional<Clock::time_point> wave_end;
-      if (share.end)
-        wave_end = share.start + std::chrono::duration_cast<Clock::duration>((*share.end - share.start) *
-                                                                            (done_weight / share.weight));
+      const std::optional<Clock::time_point> end = wave_end(share, done_weight);
       const double threads =
           std::min<double>(static_cast<double>(wave.size()), tbb::this_task_arena::max_concurrency());
       const std::vector<PartRun> runs =
           run_wave(wave, [&](std::size_t, const Part& part, const std::vector<int>& obstacles) {
-            const std::optional<Budget> b = part_budget(part, share, wave_end, threads, wave_weight);
+            const std::optional<Budget> b =
+                part_budget(o_.budget, share, end, threads, wave_weight, part.members.size());
             if (!b) {
               PartRun none;
               none.members = part.members;
@@ -724,28 +694,6 @@ class Decomposition {
       }
     }
     return out;
-  }
-
-  // A part's budget: the same iterations as every part, evaluations by its
-  // UAVs' share of the pass, and the wave's time left on `threads` threads
-  // by its UAVs' share of the wave's. None when its share is under one
-  // evaluation (its Run would take a first one all the same).
-  std::optional<Budget> part_budget(const Part& part, const PassShare& share,
-                                    std::optional<Clock::time_point> wave_end, double threads,
-                                    double wave_weight) const {
-    Budget b;
-    b.iterations = o_.budget.iterations;
-    if (share.evaluations) {
-      const double fraction = static_cast<double>(part.members.size()) / share.weight;
-      b.evaluations = static_cast<long long>(*share.evaluations * fraction);
-      if (*b.evaluations < 1) return std::nullopt;
-    }
-    if (wave_end)
-      b.time_s = std::max(0.0, seconds(Clock::now(), *wave_end)) * threads *
-                 static_cast<double>(part.members.size()) / wave_weight;
-    // A target cost is the whole plan's: a part's run needs a budget of its own.
-    if (b.unlimited()) b.iterations = kUnlimitedPartIterations;
-    return b;
   }
 
   // Applies part p's run; a part still late after it has each late UAV on

@@ -10,6 +10,7 @@
 #include "generators/families.hpp"
 #include "seeders/seed_tools.hpp"
 #include "solver/decompose.hpp"
+#include "solver/pass_budget.hpp"
 #include "solver/solve.hpp"
 #include "tests/support.hpp"
 
@@ -23,6 +24,47 @@
 
 namespace deconflict {
 namespace {
+
+TEST(PassBudget, APassLeavesATenthForTheNextAndPartsShareByUavs) {
+  Budget whole;
+  whole.evaluations = 1000;
+  whole.iterations = 7;
+  const std::optional<PassShare> first = pass_share(whole, 0, std::nullopt, 10.0, false);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_DOUBLE_EQ(*first->evaluations, 900.0);
+  EXPECT_FALSE(wave_end(*first, 5.0).has_value());
+  const std::optional<Budget> part = part_budget(whole, *first, std::nullopt, 2.0, 5.0, 2);
+  ASSERT_TRUE(part.has_value());
+  EXPECT_EQ(*part->evaluations, 180);
+  EXPECT_EQ(*part->iterations, 7);
+  EXPECT_FALSE(part->time_s.has_value());
+  const std::optional<PassShare> last = pass_share(whole, 400, std::nullopt, 10.0, true);
+  ASSERT_TRUE(last.has_value());
+  EXPECT_DOUBLE_EQ(*last->evaluations, 600.0);
+  EXPECT_FALSE(pass_share(whole, 1000, std::nullopt, 10.0, true).has_value());  // spent
+  const std::optional<PassShare> thin = pass_share(whole, 995, std::nullopt, 100.0, true);
+  ASSERT_TRUE(thin.has_value());
+  EXPECT_FALSE(part_budget(whole, *thin, std::nullopt, 1.0, 100.0, 1).has_value());  // under one evaluation
+}
+
+TEST(PassBudget, WavesEndAtTheirShareOfThePassAndAnUnlimitedPartGetsThePapersRun) {
+  Budget whole;
+  const auto deadline = PassClock::now() + std::chrono::seconds(100);
+  const std::optional<PassShare> share = pass_share(whole, 0, deadline, 4.0, false);
+  ASSERT_TRUE(share.has_value() && share->end.has_value());
+  EXPECT_FALSE(share->evaluations.has_value());
+  EXPECT_NEAR(std::chrono::duration<double>(*share->end - share->start).count(), 90.0, 0.1);
+  const std::optional<PassClock::time_point> half = wave_end(*share, 2.0);
+  ASSERT_TRUE(half.has_value());
+  EXPECT_NEAR(std::chrono::duration<double>(*half - share->start).count(), 45.0, 0.1);
+  // A part of 1 of the wave's 2 UAVs on 2 threads: the wave's time left.
+  const std::optional<Budget> part = part_budget(whole, *share, half, 2.0, 2.0, 1);
+  ASSERT_TRUE(part.has_value() && part->time_s.has_value());
+  EXPECT_NEAR(*part->time_s, 45.0, 0.5);
+  const std::optional<Budget> unlimited = part_budget(whole, PassShare{}, std::nullopt, 1.0, 1.0, 1);
+  ASSERT_TRUE(unlimited.has_value());
+  EXPECT_EQ(*unlimited->iterations, 100);
+}
 
 using test::same_trajectories;
 using test::same_trajectory;
