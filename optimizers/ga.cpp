@@ -162,8 +162,7 @@ void Ga::run(Run& run, const std::vector<Seed>& seeds) const {
   const Bounds& b = run.problem().bounds();
   const std::size_t dim = b.size();
   if (dim == 0) return;  // nothing to optimise: every UAV keeps its plan
-  std::uint64_t state = seed_;
-  std::mt19937_64 rng(splitmix64(state));
+  std::mt19937_64 rng = seeded_engine(seed_);
   const auto n = static_cast<std::size_t>(params_.pop);
   const auto elites = static_cast<std::size_t>(params_.elites);
 
@@ -171,8 +170,7 @@ void Ga::run(Run& run, const std::vector<Seed>& seeds) const {
   std::size_t seeded = 0;
   for (const Seed& seed : seeds)
     if (seed.x && seeded < n) x[seeded++] = *seed.x;
-  for (std::size_t i = seeded; i < n; ++i)
-    for (std::size_t d = 0; d < dim; ++d) x[i][d] = b.lower[d] + uniform01(rng) * (b.upper[d] - b.lower[d]);
+  for (std::size_t i = seeded; i < n; ++i) fill_uniform(b, rng, x[i]);
   std::vector<Evaluation> evals;
   run.evaluate_batch(x, evals);
   std::vector<double> cost(n);

@@ -9,6 +9,8 @@
 #include "optimizers/run.hpp"
 
 #include <cstdint>
+#include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,24 @@ inline std::uint64_t splitmix64(std::uint64_t& state) {
 template <class Engine>
 double uniform01(Engine& engine) {
   return static_cast<double>(engine() >> 11) * 0x1.0p-53;
+}
+
+// An optimizer's generator for the seed it was given: seeded with the
+// seed's first SplitMix64 draw.
+inline std::mt19937_64 seeded_engine(std::uint64_t seed) { return std::mt19937_64(splitmix64(seed)); }
+
+// x (of the bounds' size) uniform within the bounds: one uniform01 draw per
+// component, in order.
+template <class Engine>
+void fill_uniform(const Bounds& b, Engine& engine, std::span<double> x) {
+  for (std::size_t d = 0; d < x.size(); ++d) x[d] = b.lower[d] + uniform01(engine) * (b.upper[d] - b.lower[d]);
+}
+
+template <class Engine>
+std::vector<double> uniform_point(const Bounds& b, Engine& engine) {
+  std::vector<double> x(b.size());
+  fill_uniform(b, engine, x);
+  return x;
 }
 
 }  // namespace deconflict

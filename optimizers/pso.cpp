@@ -222,8 +222,7 @@ void Pso::run(Run& run, const std::vector<Seed>& seeds) const {
   const std::size_t dim = b.size();
   if (dim == 0) return;  // nothing to optimise: every UAV keeps its plan
   const BudgetShare spent(run);
-  std::uint64_t state = seed_;
-  std::mt19937_64 rng(splitmix64(state));
+  std::mt19937_64 rng = seeded_engine(seed_);
   const std::size_t n = swarm_size(run);
   const auto local_count = [&](std::size_t others) {
     return static_cast<std::size_t>(std::llround(params_.local * static_cast<double>(others)));

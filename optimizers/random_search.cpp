@@ -25,13 +25,11 @@ void RandomSearch::run(Run& run, const std::vector<Seed>& /*seeds: already offer
   const Bounds& b = run.problem().bounds();
   const std::size_t dim = b.size();
   if (dim == 0) return;  // nothing to optimise: every UAV keeps its plan
-  std::uint64_t state = seed_;
-  std::mt19937_64 rng(splitmix64(state));
+  std::mt19937_64 rng = seeded_engine(seed_);
   std::vector<std::vector<double>> xs(static_cast<std::size_t>(params_.batch), std::vector<double>(dim));
   std::vector<Evaluation> evals;
   while (!run.done()) {
-    for (std::vector<double>& x : xs)
-      for (std::size_t d = 0; d < dim; ++d) x[d] = b.lower[d] + uniform01(rng) * (b.upper[d] - b.lower[d]);
+    for (std::vector<double>& x : xs) fill_uniform(b, rng, x);
     if (run.evaluate_batch(xs, evals) < xs.size()) break;  // the evaluation budget ended inside this batch
     run.end_iteration();
   }

@@ -34,6 +34,13 @@ bool same_plan(const Solution& a, const Solution& b, double tolerance) {
   return true;
 }
 
+std::optional<std::vector<double>> reproducing(const Encoding& encoding, std::vector<double> x,
+                                               const Solution& solution) {
+  if (!encoding.bounds().snap(x)) return std::nullopt;
+  if (!same_plan(encoding.decode(x), solution)) return std::nullopt;
+  return x;
+}
+
 std::vector<double> nominal_waypoint_times(const UavSpec& uav) {
   const double v = uav.nominal_speed();
   std::vector<double> times(uav.waypoints.size(), uav.start_time);

@@ -67,6 +67,12 @@ struct EncodingLayout {
 // Same number of points, each within tolerance in time (s) and place (m).
 bool same_plan(const Solution& a, const Solution& b, double tolerance = 1e-9);
 
+// x read off solution by an encoding, snapped onto its bounds, when
+// decoding it reproduces solution: what encode() returns, since the
+// encoding can hold nothing else.
+std::optional<std::vector<double>> reproducing(const Encoding& encoding, std::vector<double> x,
+                                               const Solution& solution);
+
 // Nominal arrival time at every route waypoint of uav (its nominal plan).
 std::vector<double> nominal_waypoint_times(const UavSpec& uav);
 

@@ -49,9 +49,7 @@ std::optional<std::vector<double>> SpeedOnlyEncoding::encode(const Solution& sol
     if (q.size() != d.max_segments() + 1) return std::nullopt;
     for (std::size_t s = 0; s < d.size(); ++s) x.push_back((q[s + 1].p - q[s].p).norm() / (q[s + 1].t - q[s].t));
   }
-  if (!bounds_.snap(x)) return std::nullopt;
-  if (!same_plan(decode(x), solution)) return std::nullopt;
-  return x;
+  return reproducing(*this, std::move(x), solution);
 }
 
 }  // namespace deconflict

@@ -80,10 +80,7 @@ std::optional<std::vector<double>> WaypointSpeedEncoding::encode(const Solution&
   for (std::size_t k = 0; k < layout_.variables.size(); ++k)
     if (!extract_uav(k, solution.trajectories[static_cast<std::size_t>(layout_.variables[k])].points(), x))
       return std::nullopt;
-  if (!bounds_.snap(x)) return std::nullopt;
-  // Accept only what decoding reproduces: the encoding cannot hold anything else.
-  if (!same_plan(decode(x), solution)) return std::nullopt;
-  return x;
+  return reproducing(*this, std::move(x), solution);
 }
 
 }  // namespace deconflict

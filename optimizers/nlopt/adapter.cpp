@@ -73,12 +73,6 @@ double objective(unsigned n, const double* x, double* /*grad*/, void* data) {
   }
 }
 
-std::vector<double> uniform_point(const Bounds& b, std::mt19937_64& rng) {
-  std::vector<double> x(b.size());
-  for (std::size_t d = 0; d < x.size(); ++d) x[d] = b.lower[d] + uniform01(rng) * (b.upper[d] - b.lower[d]);
-  return x;
-}
-
 // NLopt refuses a start outside the bounds, even by a rounding error.
 void clamp_into(std::vector<double>& x, const Bounds& b) {
   for (std::size_t d = 0; d < x.size(); ++d) x[d] = std::clamp(x[d], b.lower[d], b.upper[d]);
@@ -170,8 +164,7 @@ void run_nlopt(Run& run, const std::vector<Seed>& seeds, const NloptRunSpec& alg
                std::uint64_t seed) {
   const Bounds& bounds = run.problem().bounds();
   const std::size_t dim = bounds.size();
-  std::uint64_t state = seed;
-  std::mt19937_64 rng(splitmix64(state));
+  std::mt19937_64 rng = seeded_engine(seed);
 
   nlopt::opt opt(algorithm_id(algorithm.algorithm), static_cast<unsigned>(dim));
   configure(opt, algorithm, params, bounds);

@@ -49,12 +49,6 @@ void project(const Bounds& b, std::vector<double>& x) {
   for (std::size_t d = 0; d < x.size(); ++d) x[d] = std::clamp(x[d], b.lower[d], b.upper[d]);
 }
 
-std::vector<double> uniform_point(const Bounds& b, std::mt19937_64& rng) {
-  std::vector<double> x(b.size());
-  for (std::size_t d = 0; d < x.size(); ++d) x[d] = b.lower[d] + uniform01(rng) * (b.upper[d] - b.lower[d]);
-  return x;
-}
-
 // What every copy of the user-defined problem shares: the run, and the
 // count of evaluations within the current generation. pagmo copies its
 // problem into every population and every evolve() call; all copies point
