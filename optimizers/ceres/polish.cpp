@@ -29,6 +29,10 @@ struct ScalarValue<ceres::Jet<double, N>> {
 
 namespace {
 
+// A place, an offset or a velocity (the decoders' Place).
+template <class T>
+using Vec = Place<T>;
+
 // ---------------------------------------------------------------------------
 // How each UAV's trajectory follows from its block of x: the encoding's own
 // decoder (problems/uav_decoder.hpp) for a variable UAV, run on double or on
@@ -116,12 +120,12 @@ T hinge(const T& v) {
 // |d| is replaced by sqrt(d² + ε²) − ε ≤ |d| and the max by log-sum-exp
 // minus its excess, which lies within `soft` below the max.
 template <class T>
-T soft_separation(const Place<T>& d, const Vec3& h, double soft) {
+T soft_separation(const Vec<T>& d, const Vec3& h, double soft) {
   using std::exp;
   using std::log;
   using std::sqrt;
   const double eps = 0.1 * soft;
-  Place<T> z;
+  Vec<T> z;
   for (int a = 0; a < 3; ++a) z[a] = sqrt(d[a] * d[a] + eps * eps) - eps - h[a];
   int top = 0;
   for (int a = 1; a < 3; ++a)
@@ -157,7 +161,7 @@ class UavTerm {
       T* rj = r + kPerSegment * j;
       for (std::size_t k = 0; k < kPerSegment; ++k) rj[k] = T(0.0);
       if (j >= segments) continue;
-      Place<T> d;
+      Vec<T> d;
       for (int a = 0; a < 3; ++a) d[a] = path[j + 1].p[a] - path[j].p[a];
       const T length = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] + kSmoothLength * kSmoothLength);
       // A hover has no speed: the smoothing is taken off again.
@@ -190,13 +194,13 @@ class UavTerm {
 // the first and last point outside the path's span (Presence::always;
 // callers handle in_flight).
 template <class T, class S>
-Place<T> position_at(const Path<T>& p, const S& t) {
+Vec<T> position_at(const Path<T>& p, const S& t) {
   if (value_of(t) <= value_of(p.front().t)) return p.front().p;
   if (value_of(t) >= value_of(p.back().t)) return p.back().p;
   std::size_t j = 0;
   while (j + 2 < p.size() && value_of(p[j + 1].t) <= value_of(t)) ++j;
   const T f = (T(t) - p[j].t) / (p[j + 1].t - p[j].t);
-  Place<T> q;
+  Vec<T> q;
   for (int a = 0; a < 3; ++a) q[a] = p[j].p[a] + f * (p[j + 1].p[a] - p[j].p[a]);
   return q;
 }
@@ -225,12 +229,12 @@ std::vector<BoxPair> box_pairs(const UavModel& ua, const UavModel& ub) {
 }
 
 // max over axes of (|d_a| − h_a): positive iff two boxes d apart are apart.
-double hard_separation(const Place<double>& d, const Vec3& h) {
+double hard_separation(const Vec<double>& d, const Vec3& h) {
   return std::max({std::abs(d[0]) - h[0], std::abs(d[1]) - h[1], std::abs(d[2]) - h[2]});
 }
 
 template <class T>
-Place<T> offset_difference(const Place<T>& qa, const Place<T>& qb, const Vec3& offset) {
+Vec<T> offset_difference(const Vec<T>& qa, const Vec<T>& qb, const Vec3& offset) {
   return {qa[0] - qb[0] + offset[0], qa[1] - qb[1] + offset[1], qa[2] - qb[2] + offset[2]};
 }
 
@@ -257,11 +261,11 @@ struct Approach {
 
 // The rate of change of soft_separation(d, h, soft) when the offset d moves
 // at velocity v.
-double soft_slope(const Place<double>& d, const Place<double>& v, const Vec3& h, double soft) {
+double soft_slope(const Vec<double>& d, const Vec<double>& v, const Vec3& h, double soft) {
   const double eps = 0.1 * soft;
   const double beta = kLn3 / soft;
-  Place<double> z;
-  Place<double> dz;
+  Vec<double> z;
+  Vec<double> dz;
   for (int a = 0; a < 3; ++a) {
     const double root = std::sqrt(d[a] * d[a] + eps * eps);
     z[a] = root - eps - h[a];
@@ -283,7 +287,7 @@ struct RelativeMotion {
   const Path<double>& a;
   const Path<double>& b;
   const Vec3& offset;
-  Place<double> at(double t) const { return offset_difference(position_at(a, t), position_at(b, t), offset); }
+  Vec<double> at(double t) const { return offset_difference(position_at(a, t), position_at(b, t), offset); }
 };
 
 // lo, hi and every point of either path between them, in time order: the
@@ -325,12 +329,12 @@ HardMinimum hard_minimum(const std::vector<Approach>& cuts, const RelativeMotion
   for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
     const double t0 = cuts[c].t;
     const double t1 = cuts[c + 1].t;
-    const Place<double> d0 = motion.at(t0);
-    const Place<double> d1 = motion.at(t1);
+    const Vec<double> d0 = motion.at(t0);
+    const Vec<double> d1 = motion.at(t1);
     consider(hard_separation(d0, half), t0, c, true);
     consider(hard_separation(d1, half), t1, c + 1, true);
     if (!(t1 > t0)) continue;
-    Place<double> v;
+    Vec<double> v;
     for (int a = 0; a < 3; ++a) v[a] = d1[a] - d0[a];
     const auto inside = [&](double s) {
       if (s > 0.0 && s < 1.0)
@@ -359,13 +363,13 @@ Approach soft_minimum(const std::vector<Approach>& cuts, std::size_t c, const Re
                       double soft, double hard_t) {
   const double t0 = cuts[c].t;
   const double t1 = cuts[c + 1].t;
-  const Place<double> d0 = motion.at(t0);
-  const Place<double> d1 = motion.at(t1);
-  Place<double> v{0.0, 0.0, 0.0};
+  const Vec<double> d0 = motion.at(t0);
+  const Vec<double> d1 = motion.at(t1);
+  Vec<double> v{0.0, 0.0, 0.0};
   if (t1 > t0)
     for (int a = 0; a < 3; ++a) v[a] = (d1[a] - d0[a]) / (t1 - t0);
   const auto offset = [&](double t) {
-    return Place<double>{d0[0] + (t - t0) * v[0], d0[1] + (t - t0) * v[1], d0[2] + (t - t0) * v[2]};
+    return Vec<double>{d0[0] + (t - t0) * v[0], d0[1] + (t - t0) * v[1], d0[2] + (t - t0) * v[2]};
   };
   const auto slope = [&](double t) { return soft_slope(offset(t), v, half, soft); };
   Approach found{t0, 0.0, cuts[c].path, cuts[c].knot};  // rising from the start: least there
@@ -459,7 +463,7 @@ Interval common_span(const Path<double>& pa, const Path<double>& pb, Presence pr
 // The offset of box pair bp at approach c: at a point of one path, the
 // instant is that point's time, which moves with x.
 template <class T>
-Place<T> difference_at(const Path<T>& pa, const Path<T>& pb, const Approach& c, const BoxPair& bp) {
+Vec<T> difference_at(const Path<T>& pa, const Path<T>& pb, const Approach& c, const BoxPair& bp) {
   if (c.path == 0) return offset_difference(pa[c.knot].p, position_at(pb, pa[c.knot].t), bp.offset);
   if (c.path == 1) return offset_difference(position_at(pa, pb[c.knot].t), pb[c.knot].p, bp.offset);
   return offset_difference(position_at(pa, c.t), position_at(pb, c.t), bp.offset);
@@ -518,7 +522,7 @@ class PairTerm {
       for (const BoxPair& bp : pairs_) {
         *r = T(0.0);
         if (lo <= hi) {
-          const Place<T> d = difference_at(pa, pb, closest_approach(va, vb, bp, lo, hi, kSoftness * spec_.margin), bp);
+          const Vec<T> d = difference_at(pa, pb, closest_approach(va, vb, bp, lo, hi, kSoftness * spec_.margin), bp);
           *r = barrier(soft_separation(d, bp.half, kSoftness * spec_.margin), spec_.margin);
         }
         ++r;
@@ -554,8 +558,8 @@ std::vector<Interval> pair_windows(const UavModel& ua, const Path<double>& pa, c
   std::vector<Interval> near;
   for (int s = 0; s <= steps; ++s) {
     const double t = begin + span * s / steps;
-    const Place<double> qa = position_at(pa, t);
-    const Place<double> qb = position_at(pb, t);
+    const Vec<double> qa = position_at(pa, t);
+    const Vec<double> qb = position_at(pb, t);
     double closest = std::numeric_limits<double>::infinity();
     for (const BoxPair& bp : pairs)
       closest = std::min(closest, hard_separation(offset_difference(qa, qb, bp.offset), bp.half));
