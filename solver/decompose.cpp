@@ -2,7 +2,6 @@
 
 #include "core/cost.hpp"
 #include "core/error.hpp"
-#include "detectors/catalog.hpp"
 #include "detectors/exact.hpp"
 #include "optimizers/registry.hpp"
 #include "detectors/near_index.hpp"
@@ -112,8 +111,7 @@ class Decomposition {
         o_(options),
         shared_(shared),
         t0_(Clock::now()),
-        base_(make_detector(o_.detector,
-                            params_of(detector_catalog(), "detector", o_.detector, params_for(o_.params, o_.detector)))),
+        base_(chosen_detector(o_)),
         plan_(nominal_plan(sc_)) {
     if (o_.budget.time_s) deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
                                                 std::chrono::duration<double>(*o_.budget.time_s));

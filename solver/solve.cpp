@@ -83,6 +83,10 @@ void check_solve_options(const SolveOptions& o) {
   }
 }
 
+std::shared_ptr<const Detector> chosen_detector(const SolveOptions& o) {
+  return make_detector(o.detector, params_of(detector_catalog(), "detector", o.detector, params_for(o.params, o.detector)));
+}
+
 Budget with_default_limits(Budget b) {
   if (!b.time_s && !b.evaluations && !b.iterations) {
     b.iterations = kDefaultIterations;
@@ -111,8 +115,7 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& options) {
 PreparedProblem prepare_problem(const Scenario& scenario, const SolveOptions& o,
                                 std::chrono::steady_clock::time_point t0) {
   auto sc = std::make_shared<const Scenario>(scenario);
-  std::shared_ptr<const Detector> detector =
-      make_detector(o.detector, params_of(detector_catalog(), "detector", o.detector, params_for(o.params, o.detector)));
+  const std::shared_ptr<const Detector> detector = chosen_detector(o);
   Solution nominal = nominal_plan(*sc);
   std::vector<Conflict> nominal_conflicts = detector->report(*sc, nominal);
   std::string note;

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,10 @@ SolutionRecord checked_record(const Scenario& scenario, Solution plan);
 // Checks that every component of options exists and every parameter is known
 // and in range; InputError otherwise. solve() calls it first.
 void check_solve_options(const SolveOptions& options);
+
+// The detector options choose, with its parameters. Shared with the
+// resolution by parts.
+std::shared_ptr<const Detector> chosen_detector(const SolveOptions& options);
 
 // Conflicting pairs in a sorted conflict list.
 int conflicting_pairs(const std::vector<Conflict>& conflicts);
