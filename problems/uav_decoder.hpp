@@ -1,9 +1,9 @@
 // One variable UAV's decoder as data: where its block of x starts and which
-// encoding's templated decode turns that block into its trajectory. An
-// encoding whose decode is written on any scalar hands these out
-// (Encoding::uav_decoders), so that code needing derivatives (the Ceres
-// stage) runs the encoding's own decode on its number type rather than a
-// copy of it. A new encoding of that kind adds its alternative to `Shape`.
+// encoding's templated decode turns it into its trajectory. An encoding whose
+// decode is written on any scalar hands these out (Encoding::uav_decoders),
+// so that code needing derivatives (the Ceres stage) runs the encoding's own
+// decode on its number type, not a copy of it. A new encoding of that kind
+// adds its alternative to `Shape` and its branch to decode_uav().
 #pragma once
 
 #include "core/solution.hpp"
