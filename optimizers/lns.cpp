@@ -132,9 +132,13 @@ bool overlaps(const std::vector<int>& freed, const std::vector<std::vector<int>>
   return false;
 }
 
-PriorityOptions planner_options(const Run& run) {
+// The planner's options for `repairs` repairs at once: the time budget's
+// end, and each an equal share of the work the evaluation budget has left.
+PriorityOptions planner_options(const Run& run, std::size_t repairs) {
   PriorityOptions o;
   o.max_orders = 1;
+  if (const std::optional<long long> left = run.uav_work_left())
+    o.max_work = std::max(1LL, *left / static_cast<long long>(std::max<std::size_t>(repairs, 1)));
   if (run.budget().time_s)
     o.deadline = std::chrono::steady_clock::now() +
                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -221,8 +225,11 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
 
   if (!run.has_best()) {
     // No seed: every variable placed from the nominal plan.
-    if (std::optional<Solution> plan = replan_uavs(sc, problem.detector(), nominal_plan(sc), variables, planner_options(run)))
-      run.offer(Seed{name(), std::move(*plan), std::nullopt, std::nullopt});
+    long long work = 0;
+    std::optional<Solution> plan =
+        replan_uavs(sc, problem.detector(), nominal_plan(sc), variables, planner_options(run, 1), nullptr, &work);
+    if (plan) run.offer(Seed{name(), std::move(*plan), std::nullopt, std::nullopt});
+    run.charge_uav_work(work);
     run.end_iteration();
   }
   // When every variable is freed each time, repairs differ only in their
@@ -243,10 +250,11 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
                        fast ? &fast->index().conflicts() : nullptr};
     const Repairs repairs =
         draw_repairs(problem, in, variables, size, batch, weight, run.best().evaluation.feasible, rng);
-    const PriorityOptions options = planner_options(run);
+    const PriorityOptions options = planner_options(run, repairs.freed.size());
     std::vector<std::optional<Solution>> plans(repairs.freed.size());
+    std::vector<long long> work(repairs.freed.size(), 0);
     const auto repair = [&](std::size_t b) {
-      plans[b] = replan_uavs(sc, problem.detector(), *in.plan, repairs.freed[b], options, in.index());
+      plans[b] = replan_uavs(sc, problem.detector(), *in.plan, repairs.freed[b], options, in.index(), &work[b]);
     };
     if (plans.size() == 1) repair(0);
     else tbb::parallel_for(std::size_t{0}, plans.size(), repair);
@@ -259,6 +267,8 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
       weight[repairs.kinds[b]] =
           std::max(kFloor, (1.0 - kReaction) * weight[repairs.kinds[b]] + kReaction * (improved ? 1.0 : 0.0));
     }
+    // Charged once judged, so that the last repairs the budget allowed are kept.
+    for (const long long w : work) run.charge_uav_work(w);
     stalled = run.best().evaluation.cost < before ? 0 : stalled + 1;
     run.end_iteration();
   }

@@ -27,12 +27,18 @@
 //
 // When the neighbourhood holds every variable, repairs differ only in their
 // order (one per iteration), and the search ends once as many as there are
-// orders (at most 24) in a row brought nothing. One evaluation is one
-// repaired plan judged (the repair's own detector tests are not counted as
-// evaluations, so compare it with others at equal time, not at equal
-// evaluations). Driven by its own seed, with draws and acceptance in a fixed
-// order: the same seed and iteration budget give the same result on any
-// number of threads.
+// orders (at most 24) in a row brought nothing.
+//
+// Evaluations: each repaired plan judged is one, and the planner's work is
+// charged too, in UAV units (Run::charge_uav_work): a candidate trajectory
+// of one UAV built and priced is 1/n of an evaluation of the n-UAV plan, a
+// candidate tested against the UAVs it must avoid 2/n. Under an evaluation
+// budget each repair of an iteration gets an equal share of the work left
+// and gives up when it is spent, so a run ends at its budget (plus at most
+// one evaluation per repair of the last iteration) and uses CPU of the order
+// of PSO's at the same budget. Driven by its own seed, with draws, shares
+// and acceptance in a fixed order: the same seed and evaluation or
+// iteration budget give the same result on any number of threads.
 #pragma once
 
 #include "optimizers/registry.hpp"

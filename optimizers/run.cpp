@@ -149,6 +149,20 @@ std::size_t Run::evaluate_batch(std::span<const std::vector<double>> xs, std::ve
   return done_so_far;
 }
 
+void Run::charge_uav_work(long long units) {
+  const long long n = std::max(1, problem_.scenario().size());
+  const long long before = uav_work_ / n;
+  uav_work_ += std::max(0LL, units);
+  evaluations_ += uav_work_ / n - before;
+}
+
+std::optional<long long> Run::uav_work_left() const {
+  if (!budget_.evaluations && !stage_.until_evaluations) return std::nullopt;
+  const long long n = std::max(1, problem_.scenario().size());
+  const long long left = evaluations_left();
+  return left > std::numeric_limits<long long>::max() / n ? std::numeric_limits<long long>::max() : left * n - uav_work_ % n;
+}
+
 void Run::end_iteration() {
   ++iterations_;
   if (!observer_) return;

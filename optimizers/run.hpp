@@ -111,6 +111,18 @@ class Run {
   // The incumbent is updated in index order, so parallel == serial.
   std::size_t evaluate_batch(std::span<const std::vector<double>> xs, std::vector<Evaluation>& out);
 
+  // Charges the run for work done outside evaluate() (lns's planner), in
+  // UAV units: one unit is one UAV's share of a full evaluation of the
+  // problem's n-UAV plan, which builds and prices n trajectories and tests
+  // each UAV against the others near it (each pair once), so `units` count
+  // as units / n evaluations, fractions carried over. The planner counts a
+  // candidate trajectory of one UAV built and priced as one unit and a
+  // candidate tested against the UAVs it must avoid as two.
+  void charge_uav_work(long long units);
+  // The UAV units left in the evaluation budget (or the chain stage's);
+  // none without an evaluation limit.
+  std::optional<long long> uav_work_left() const;
+
   // Marks the end of an iteration and asks the observer whether to go on.
   void end_iteration();
   // True once any budget is spent, the target reached or the observer said stop.
@@ -162,6 +174,7 @@ class Run {
   std::chrono::steady_clock::time_point start_;
   long long evaluations_ = 0;
   long long iterations_ = 0;
+  long long uav_work_ = 0;  // charged by charge_uav_work()
   bool stop_requested_ = false;
   std::size_t chunk_ = 1;  // evaluate_batch's chunk, adapted to the evaluations' cost
   StageLimit stage_;

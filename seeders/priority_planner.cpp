@@ -169,12 +169,17 @@ struct Candidate {
   Trajectory4D trajectory;
 };
 
-// Builds and prices the candidates of one UAV.
+// Builds and prices the candidates of one UAV, counting them into *built;
+// full once *built reaches `stop_at` (the planner's work is spent).
 class Candidates {
  public:
-  Candidates(const Scenario& scenario, int i) : scenario_(&scenario), i_(i) {}
+  Candidates(const Scenario& scenario, int i, long long* built, long long stop_at)
+      : scenario_(&scenario), i_(i), built_(built), stop_at_(stop_at) {}
+
+  bool full() const { return *built_ >= stop_at_; }
 
   void add(const std::optional<Trajectory4D>& traj) {
+    ++*built_;
     if (traj) list_.push_back(Candidate{own_cost(*scenario_, i_, *traj), *traj});
   }
   // Cheapest first; equal costs keep the order they were made in.
@@ -191,6 +196,8 @@ class Candidates {
  private:
   const Scenario* scenario_;
   int i_;
+  long long* built_;
+  long long stop_at_;
   std::vector<Candidate> list_;
 };
 
@@ -233,6 +240,7 @@ void on_time_candidates(const Scenario& scenario, int i, const std::vector<Path>
   const double e = uav.eta;
   const double duration = e - s;
   for (const Path& path : paths) {
+    if (out.full()) return;
     const double length = path_length(path);
     out.add(timed(uav, path, {{0.0, s}, {length, e}}, e));
     const double slack = duration - length / uav.speed_max;
@@ -264,6 +272,7 @@ void late_candidates(const Scenario& scenario, int i, const std::vector<Path>& p
   if (all_arrived > s) delays.push_back(all_arrived - s);
   const double cruise = std::clamp(uav.nominal_speed(), uav.speed_min, uav.speed_max);
   for (const Path& path : paths) {
+    if (out.full()) return;
     const double length = path_length(path);
     for (const double delay : delays)
       for (const double speed : {cruise, uav.speed_max}) {
@@ -386,6 +395,10 @@ class Planner {
     return improved(*result.plan, uavs);
   }
 
+  // The work done so far (PriorityOptions::max_work): a candidate built
+  // one unit, a candidate tested two.
+  long long work() const { return built_ + 2 * checks_; }
+
   SeedResult run() {
     const std::vector<Conflict> conflicts = detector_.report(sc_, nominal_);
     if (conflicts.empty()) return finish_seed(kName, sc_, detector_, nominal_, "the nominal plan is conflict-free");
@@ -447,7 +460,14 @@ class Planner {
     return true;
   }
 
-  bool past_deadline() const { return o_.deadline && Clock::now() >= *o_.deadline; }
+  // The deadline passed or the work allowed is done.
+  bool past_deadline() const { return out_of_work() || (o_.deadline && Clock::now() >= *o_.deadline); }
+  bool out_of_work() const { return o_.max_work && work() >= *o_.max_work; }
+  // Where building candidates stops: the work left, all of it in candidates.
+  long long built_stop() const {
+    return o_.max_work ? *o_.max_work - 2 * checks_ : std::numeric_limits<long long>::max();
+  }
+
 
   Pass run_pass(const std::vector<int>& order, bool sequential) const {
     Pass pass;
@@ -506,14 +526,14 @@ class Planner {
   }
 
   std::vector<Candidate> on_time_list(int i, const std::optional<std::pair<double, double>>& conflict) const {
-    Candidates list(sc_, i);
+    Candidates list(sc_, i, &built_, built_stop());
     on_time_candidates(sc_, i, paths_of(sc_, i, o_, conflict, o_.levels, o_.offsets), o_, list);
     return list.sorted();
   }
 
   std::vector<Candidate> late_list(int i, const std::optional<std::pair<double, double>>& conflict,
                                    double all_arrived) const {
-    Candidates list(sc_, i);
+    Candidates list(sc_, i, &built_, built_stop());
     late_candidates(sc_, i, paths_of(sc_, i, o_, conflict, std::min(o_.levels, 3), std::min(o_.offsets, 2)), o_,
                     all_arrived, list);
     return list.sorted();
@@ -544,7 +564,7 @@ class Planner {
     if (!on_time_only) lists.push_back(late_list(i, conflict, all_arrived));
     for (std::vector<Candidate>& list : lists) {
       const std::size_t tried = std::min(list.size(), kBumpCandidates);
-      for (std::size_t k = 0; k < tried && fewest > 1; ++k) {
+      for (std::size_t k = 0; k < tried && fewest > 1 && !out_of_work(); ++k) {
         std::vector<int> met = checker.blockers(list[k].trajectory, fewest - 1);
         if (met.size() >= fewest) continue;
         const bool movable = std::all_of(met.begin(), met.end(), [&](int j) {
@@ -565,7 +585,7 @@ class Planner {
   std::optional<Trajectory4D> first_clear(std::vector<Candidate> candidates, PairwiseChecker& checker,
                                           Pass& pass) const {
     for (std::size_t k = 0; k < candidates.size(); ++k) {
-      if (k % kClockEvery == kClockEvery - 1 && past_deadline()) {
+      if (out_of_work() || (k % kClockEvery == kClockEvery - 1 && past_deadline())) {
         pass.out_of_time = true;
         return std::nullopt;
       }
@@ -634,6 +654,7 @@ class Planner {
   PairwiseChecker checker_for(const Solution& plan, int i, const std::vector<int>& placed) const {
     PairwiseChecker checker = index_ != nullptr ? PairwiseChecker(sc_, detector_, i, index_, &freed_)
                                                 : PairwiseChecker(sc_, detector_, i);
+    checker.tally_into(&checks_);
     for (const int j : placed)
       if (j != i && (index_ == nullptr || is_freed(j))) checker.add_other(j, plan.trajectories[static_cast<std::size_t>(j)]);
     return checker;
@@ -645,6 +666,7 @@ class Planner {
                                                         const Trajectory4D& nominal) const {
     double first = kInfinity;
     double last = -kInfinity;
+    ++checks_;  // the nominal trajectory tested against the placed UAVs
     if (index_ == nullptr) {
       meeting_times(sc_, detector_, plan, placed, i, nominal, first, last);
       return arc_between(uav_at(sc_, i), first, last);
@@ -739,6 +761,8 @@ class Planner {
   std::vector<int> freed_;             // a repair's UAVs, ascending
   const PlanIndex* index_ = nullptr;  // a repair's index of base_
   double far_ = 1.0;  // after every plan this seeder can make: the end of a parked start
+  mutable long long built_ = 0;   // candidates built and priced
+  mutable long long checks_ = 0;  // candidates tested against the UAVs they must avoid
 };
 
 }  // namespace
@@ -747,8 +771,11 @@ PriorityPlannerSeeder::PriorityPlannerSeeder(PriorityOptions options) : options_
 
 std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& detector, const Solution& plan,
                                     const std::vector<int>& uavs, const PriorityOptions& options,
-                                    const PlanIndex* index) {
-  return Planner(scenario, detector, options).replan(plan, uavs, index);
+                                    const PlanIndex* index, long long* work) {
+  Planner planner(scenario, detector, options);
+  std::optional<Solution> out = planner.replan(plan, uavs, index);
+  if (work != nullptr) *work += planner.work();
+  return out;
 }
 
 SeedResult PriorityPlannerSeeder::seed(const Scenario& scenario, const Detector& detector) const {

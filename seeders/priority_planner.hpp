@@ -63,6 +63,12 @@ struct PriorityOptions {
   int late_steps = 24;       // late departures tried, evenly spread up to after every placed UAV has arrived
   // Give up (no plan, a note) at this instant; none: no limit.
   std::optional<std::chrono::steady_clock::time_point> deadline;
+  // Give up the same way once this much work is done, in units of one UAV's
+  // share of a full evaluation of the plan: a candidate trajectory built and
+  // priced is one unit, a candidate tested against the UAVs it must avoid
+  // two (a full evaluation tests each pair once: n/2 such tests in n units).
+  // Unlike the deadline it gives the same result on any machine.
+  std::optional<long long> max_work;
 };
 
 class PriorityPlannerSeeder : public Seeder {
@@ -86,8 +92,9 @@ class PriorityPlannerSeeder : public Seeder {
 // detector the exact one) the UAVs held fixed are looked up in it near each
 // candidate instead of tested one by one: the same plan, in time that grows
 // with the traffic near the freed UAVs rather than with the plan's size.
+// With `work`, the work done (PriorityOptions::max_work) is added to *work.
 std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& detector, const Solution& plan,
                                     const std::vector<int>& uavs, const PriorityOptions& options = {},
-                                    const PlanIndex* index = nullptr);
+                                    const PlanIndex* index = nullptr, long long* work = nullptr);
 
 }  // namespace deconflict

@@ -109,6 +109,7 @@ void PairwiseChecker::add_other(int index, const Trajectory4D& trajectory) {
 }
 
 bool PairwiseChecker::clear(const Trajectory4D& candidate) {
+  if (tally_ != nullptr) ++*tally_;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     Pair& pair = pairs_[k];
     pair.solution.trajectories[1] = candidate;
@@ -146,6 +147,7 @@ void PairwiseChecker::hold(int other) {
 }
 
 std::vector<int> PairwiseChecker::blockers(const Trajectory4D& candidate, std::size_t limit) {
+  if (tally_ != nullptr) ++*tally_;
   std::vector<int> found;
   for (Pair& pair : pairs_) {
     pair.solution.trajectories[1] = candidate;

@@ -101,6 +101,9 @@ class PairwiseChecker {
   // Scenario indices of the others the candidate conflicts with, in the
   // order they are held; stops after more than `limit` are found.
   std::vector<int> blockers(const Trajectory4D& candidate, std::size_t limit);
+  // From now on, every candidate tested (clear() or blockers()) adds one to
+  // *checks: the planner's work, which an optimizer's run is charged for.
+  void tally_into(long long* checks) { tally_ = checks; }
 
  private:
   struct Pair {
@@ -122,6 +125,7 @@ class PairwiseChecker {
   const std::vector<int>* ignored_ = nullptr;
   std::vector<int> held_;
   int last_blocker_ = -1;
+  long long* tally_ = nullptr;
 };
 
 // The seed when the plan is conflict-free and well formed, noted "<seeder>:

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <atomic>
 #include <memory>
 #include <optional>
 
@@ -81,6 +82,87 @@ TEST(Lns, SameSeedSameResultOnOneThreadAndOnTwo) {
   EXPECT_EQ(solve(s, o).record.cost.total(), one);
 }
 
+// The exact detector, counting the UAV pairs each call is asked about (a
+// scenario of n UAVs: n(n-1)/2; with active flags: the pairs with an active
+// UAV). Not an ExactDetector, so LNS tests every fixed UAV through it.
+class PairCounter final : public Detector {
+ public:
+  std::string name() const override { return "counting"; }
+  std::vector<Conflict> report(const Scenario& s, const Solution& x) const override {
+    count(s, nullptr);
+    return exact_.report(s, x);
+  }
+  bool any_conflict(const Scenario& s, const Solution& x) const override {
+    count(s, nullptr);
+    return exact_.any_conflict(s, x);
+  }
+  double severity(const Scenario& s, const Solution& x) const override {
+    count(s, nullptr);
+    return exact_.severity(s, x);
+  }
+  std::vector<Conflict> report_active(const Scenario& s, const Solution& x, const std::vector<char>& a) const override {
+    count(s, &a);
+    return exact_.report_active(s, x, a);
+  }
+  bool any_conflict_active(const Scenario& s, const Solution& x, const std::vector<char>& a) const override {
+    count(s, &a);
+    return exact_.any_conflict_active(s, x, a);
+  }
+  double severity_active(const Scenario& s, const Solution& x, const std::vector<char>& a) const override {
+    count(s, &a);
+    return exact_.severity_active(s, x, a);
+  }
+  long long pairs() const { return pairs_; }
+
+ private:
+  void count(const Scenario& s, const std::vector<char>* active) const {
+    const long long n = s.size();
+    long long idle = 0;
+    if (active != nullptr)
+      for (const char a : *active) idle += a == 0 ? 1 : 0;
+    pairs_ += n * (n - 1) / 2 - idle * (idle - 1) / 2;
+  }
+  ExactDetector exact_;
+  mutable std::atomic<long long> pairs_{0};
+};
+
+// Runs `optimizer` on the scenario under an evaluation budget from the
+// priority planner's seed, on a counting detector: the run's evaluations
+// and the pairs its detector was asked about.
+std::pair<long long, long long> work_under(const Scenario& scenario, const std::string& optimizer,
+                                           long long evaluations) {
+  const auto s = std::make_shared<const Scenario>(scenario);
+  const auto counter = std::make_shared<const PairCounter>();
+  const Problem problem = make_problem(s, counter, ProblemSpec{});
+  const SeedResult seed = PriorityPlannerSeeder().seed(*s, ExactDetector());
+  Budget budget;
+  budget.evaluations = evaluations;
+  deconflict::Run run(problem, budget);
+  run.offer(Seed{"priority", *seed.solution, std::nullopt, std::nullopt});
+  const long long before = counter->pairs();
+  make_optimizer(optimizer, {}, 1)->run(run, {});
+  return {run.evaluations(), counter->pairs() - before};
+}
+
+TEST(Lns, AnEvaluationBudgetBoundsItsPlannersWorkAsItBoundsPsos) {
+  // The planner's candidates are charged to the run (one evaluation per n
+  // UAV units, optimizers/run.hpp): under an evaluation budget LNS stops
+  // at it, and the UAV pairs its detector tested are of the order of
+  // PSO's, which tests every pair once per evaluation (most of a repair's
+  // work is building candidates, which the pairs do not show: here LNS
+  // tests about 30 times fewer). Charging only the repaired plans judged,
+  // it tested about 10^3 times more.
+  const Scenario s = crossing12();
+  constexpr long long kBudget = 3000;
+  const auto [lns_evaluations, lns_pairs] = work_under(s, "lns", kBudget);
+  const auto [pso_evaluations, pso_pairs] = work_under(s, "pso", kBudget);
+  const long long batch = LnsParams{}.batch;
+  EXPECT_LE(lns_evaluations, kBudget + batch);
+  EXPECT_GE(lns_evaluations, kBudget - batch);
+  EXPECT_EQ(pso_evaluations, kBudget);
+  EXPECT_LT(lns_pairs, 3 * pso_pairs) << "pso " << pso_pairs;
+}
+
 // Dense side-to-side traffic, solved as one problem so that LNS sees all
 // of it (above the broad phase's threshold).
 Scenario dense60() {
@@ -108,6 +190,29 @@ TEST(Lns, ParallelRepairsOfDisjointNeighbourhoodsDoNotDependOnTheThreads) {
   ASSERT_TRUE(one->summary.seed_cost.has_value());
   EXPECT_LT(one->record.cost.total(), *one->summary.seed_cost);
   EXPECT_TRUE(ExactDetector().report(s, one->record.solution).empty());
+}
+
+TEST(Lns, UnderAnEvaluationBudgetParallelRepairsDoNotDependOnTheThreads) {
+  // Each repair's share of the work left is fixed before the repairs start,
+  // so where a repair is cut does not depend on which thread ran it.
+  const Scenario s = dense60();
+  SolveOptions o;
+  o.optimizer = "lns";
+  o.budget.evaluations = 1500;
+  o.decompose = "off";
+  o.params["lns"]["batch"] = 4;
+  std::optional<SolveResult> one;
+  {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = solve(s, o);
+  }
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+  const SolveResult two = solve(s, o);
+  EXPECT_TRUE(test::same_trajectories(one->record.solution, two.record.solution));
+  EXPECT_EQ(one->summary.evaluations, two.summary.evaluations);
+  EXPECT_LE(one->summary.evaluations, 1500 + 4);
+  ASSERT_TRUE(one->summary.seed_cost.has_value());
+  EXPECT_LT(one->record.cost.total(), *one->summary.seed_cost);
 }
 
 TEST(Lns, TheIndexedRepairPlacesAsTheRepairThatTestsEveryUav) {
