@@ -137,6 +137,8 @@ bool overlaps(const std::vector<int>& freed, const std::vector<std::vector<int>>
 PriorityOptions planner_options(const Run& run, std::size_t repairs) {
   PriorityOptions o;
   o.max_orders = 1;
+  o.fine_speeds = {0.03, 0.06, 0.1, 0.15};
+  o.ramp = 5.0;
   if (const std::optional<long long> left = run.uav_work_left())
     o.max_work = std::max(1LL, *left / static_cast<long long>(std::max<std::size_t>(repairs, 1)));
   if (run.budget().time_s)

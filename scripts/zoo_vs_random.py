@@ -2,13 +2,15 @@
 """Every registered optimizer against random search on the PSO targets' families.
 
 usage: zoo_vs_random.py BUILD_DIR OUT [--evaluations 10000] [--seeds 5] [--jobs 2] [--skip NAME,...]
+                        [--only NAME,...]
 
 One study (`deconflict study run`) of every optimizer `deconflict list`
 names, default parameters, on the scenarios of `pso_sweep.py --set targets`
 (circle 8, crossing 6, head-on 4, sphere 8 UAVs; 10 random scenarios each of
 5 and 8 UAVs), optimizer seeds 1..N, at one evaluation budget. Prints the
 median final cost per family, a cell marked `**worse**` where it is above
-random search's median, and the list of those cells. Deterministic.
+random search's median, and the list of those cells. `--only` runs just the
+optimizers named (and `random`, the reference). Deterministic.
 """
 import argparse
 import os
@@ -27,11 +29,14 @@ def main(argv):
     ap.add_argument("--seeds", type=int, default=5)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--skip", default="", help="optimizers left out, comma-separated")
+    ap.add_argument("--only", default="", help="only these optimizers (and random), comma-separated")
     a = ap.parse_args(argv)
     a.which = "targets"
     os.makedirs(a.out, exist_ok=True)
     skip = set(filter(None, a.skip.split(",")))
-    names = [n for n in compare_optimizers.optimizers(a.build) if "+" not in n and n not in skip]
+    only = set(filter(None, a.only.split(",")))
+    names = [n for n in compare_optimizers.optimizers(a.build)
+             if "+" not in n and n not in skip and (not only or n in only or n == "random")]
     rows = pso_sweep.run_study(a, [(n, {}) for n in names], a.evaluations)
     families = list(dict.fromkeys(pso_sweep.family(r["problem"]) for r in rows))
     cost = {}  # cost[config][family] = [final costs]

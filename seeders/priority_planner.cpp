@@ -94,9 +94,10 @@ std::vector<double> leg_starts(const UavSpec& uav) {
 // The windows of one family for displacement `amount`. `conflict` is the
 // arc-length interval of the route (flown nominally) that meets others.
 std::vector<std::optional<Window>> windows_of(const UavSpec& uav, Stretch stretch, double amount,
-                                              const std::optional<std::pair<double, double>>& conflict, double margin) {
+                                              const std::optional<std::pair<double, double>>& conflict, double margin,
+                                              double slope) {
   const std::vector<double> starts = leg_starts(uav);
-  const double ramp = std::abs(amount);
+  const double ramp = slope * std::abs(amount);
   std::vector<std::optional<Window>> windows(uav.waypoints.size() - 1);
   for (std::size_t l = 0; l + 1 < uav.waypoints.size(); ++l) {
     const double leg = starts[l + 1] - starts[l];
@@ -219,7 +220,7 @@ std::vector<Path> paths_of(const Scenario& scenario, int i, const PriorityOption
     if (stretch == Stretch::conflicts && !conflict) return;
     for (int k = 1; k <= count; ++k)
       for (const double amount : {k * step, -k * step}) {
-        Path p = detoured(uav, windows_of(uav, stretch, amount, conflict, margin), amount, vertical);
+        Path p = detoured(uav, windows_of(uav, stretch, amount, conflict, margin, o.ramp), amount, vertical);
         if (inside(p)) paths.push_back(std::move(p));
       }
   };
@@ -251,8 +252,13 @@ void on_time_candidates(const Scenario& scenario, int i, const std::vector<Path>
         out.add(timed(uav, path, {{0.0, s}, {length, e - delay}}, e));  // earlier arrival, hover at the goal
       }
     const double v = length / duration;
+    std::vector<double> first_speeds{0.5 * (uav.speed_min + v), 0.5 * (v + uav.speed_max)};
+    for (const double shift : o.fine_speeds) {
+      first_speeds.push_back(v * (1.0 - shift));
+      first_speeds.push_back(v * (1.0 + shift));
+    }
     for (const double f : {0.25, 0.5, 0.75})
-      for (const double u1 : {0.5 * (uav.speed_min + v), 0.5 * (v + uav.speed_max)}) {
+      for (const double u1 : first_speeds) {
         const double split = s + f * length / u1;
         if (split < e) out.add(timed(uav, path, {{0.0, s}, {f * length, split}, {length, e}}, e));
       }

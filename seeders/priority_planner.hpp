@@ -61,6 +61,12 @@ struct PriorityOptions {
   int offsets = 4;           // lateral offsets tried on each side
   int delays = 4;            // on-time departure delays (and early arrivals), evenly spread over the slack
   int late_steps = 24;       // late departures tried, evenly spread up to after every placed UAV has arrived
+  // Two-speed candidates also fly their first part this fraction slower and
+  // faster than the path's mean speed: small timing shifts, cheap in J.
+  std::vector<double> fine_speeds;
+  // A displacement around a conflict is reached and left over this many
+  // times its size along the route (1: at 45 degrees; longer is cheaper).
+  double ramp = 1.0;
   // Give up (no plan, a note) at this instant; none: no limit.
   std::optional<std::chrono::steady_clock::time_point> deadline;
   // Give up the same way once this much work is done, in units of one UAV's

@@ -1,0 +1,110 @@
+#!/usr/bin/python3
+"""Cost against time of `pso`, `lns` and the seed on the dense structured cases.
+
+usage: cost_time_figure.py BUILD_DIR OUT.png [--time 10] [--work DIR]
+
+Generates circle-20 (20 m), circle-50 (50 m), crossing-12 and crossing-24
+(20 m) with `deconflict generate`, solves each with `deconflict solve --time T`
+as `pso` alone (`--lns-parts 0`: one PSO over the whole part), `lns` (size 4,
+its default) and `lns` with 8 UAVs freed per repair, and draws each run's
+trace (best cost against wall time) with the best seed's cost and the bound
+(Σ route lengths). Prints the final costs as a Markdown table. The solution
+files stay in --work (default: OUT's folder, `cost-time/`).
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+import plotlib
+
+PROGRAM = "cost_time_figure.py"
+SCENARIOS = [("circle", 20, 20), ("circle", 50, 50), ("crossing", 12, 20), ("crossing", 24, 20)]
+CONFIGS = [("pso (one PSO per part)", ["--optimizer", "pso", "--lns-parts", "0"]),
+           ("lns, size 4", ["--optimizer", "lns"]),
+           ("lns, size 8", ["--optimizer", "lns", "--set", "lns.size=8"])]
+
+
+def scenario_file(cli, work, family, uavs, size):
+    folder = os.path.join(work, f"{family}-{uavs}")
+    subprocess.run([cli, "generate", family, "--uavs", str(uavs), "--size", str(size), "--out", folder],
+                   check=True, stdout=subprocess.DEVNULL)
+    return os.path.join(folder, f"{family}-{uavs}u-s1-000.json")
+
+
+def bound(path):
+    """Σ route lengths: the nominal plan's cost without conflicts."""
+    total = 0.0
+    for u in plotlib.read_json(path)["uavs"]:
+        w = u["waypoints"]
+        total += sum(sum((b[k] - a[k]) ** 2 for k in range(3)) ** 0.5 for a, b in zip(w, w[1:]))
+    return total
+
+
+def solve(cli, scenario, args, time_s, out):
+    done = subprocess.run([cli, "solve", scenario, "--time", str(time_s), "--json", "--out", out] + args,
+                          check=True, capture_output=True, text=True)
+    summary = json.loads(done.stdout)
+    solution = plotlib.read_json(out)
+    return summary, [(e["wall_s"], e["cost"]) for e in solution["trace"] if e["feasible"]]
+
+
+def main(argv):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build")
+    ap.add_argument("out")
+    ap.add_argument("--time", type=float, default=10.0)
+    ap.add_argument("--work")
+    a = ap.parse_args(argv)
+    cli = os.path.join(a.build, "apps", "deconflict")
+    work = a.work or os.path.join(os.path.dirname(os.path.abspath(a.out)), "cost-time")
+    os.makedirs(work, exist_ok=True)
+    plt = plotlib.pyplot()
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
+    colour = plotlib.colours(len(CONFIGS))
+    rows = []
+    for ax, (family, uavs, size) in zip(axes.flat, SCENARIOS):
+        path = scenario_file(cli, work, family, uavs, size)
+        low = bound(path)
+        seed = None
+        finals = []
+        for k, (label, args) in enumerate(CONFIGS):
+            out = os.path.join(work, f"{family}-{uavs}-{plotlib.slug(label)}.sol.json")
+            summary, trace = solve(cli, path, args, a.time, out)
+            seed = summary.get("seed_cost") if seed is None else seed
+            xs = [max(t, 1e-3) for t, _ in trace] + [a.time]
+            ys = [c for _, c in trace] + [trace[-1][1]]
+            ax.step(xs, ys, where="post", color=colour[k], label=label)
+            finals.append(summary["cost"])
+        if seed is not None:
+            ax.axhline(seed, color="grey", linestyle="--", label="best seed")
+        ax.axhline(low, color="black", linestyle=":", label="bound (Σ route lengths)")
+        top = (seed if seed is not None else max(finals)) * 1.05
+        ax.set_ylim(low * 0.99, top)
+        ax.set_xscale("log")
+        ax.set_xlim(1e-2, a.time)
+        ax.set_title(f"{family} {uavs} UAVs on {size} m")
+        ax.set_xlabel("wall time (s)")
+        ax.set_ylabel("best cost J")
+        rows.append((f"{family} {uavs} on {size} m", low, seed, finals))
+    axes.flat[0].legend(fontsize=8)
+    fig.tight_layout()
+    staged = plotlib.StagedOutput(os.path.dirname(os.path.abspath(a.out)))
+    staged.save_figure(fig, os.path.basename(a.out))
+    staged.commit()
+    print("| scenario | bound | seed | " + " | ".join(label for label, _ in CONFIGS) + " |")
+    print("|---|---|---|" + "---|" * len(CONFIGS))
+    for name, low, seed, finals in rows:
+        seed_cell = f"{seed:.1f}" if seed is not None else "-"
+        print(f"| {name} | {low:.1f} | {seed_cell} | " + " | ".join(f"{c:.1f}" for c in finals) + " |")
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except plotlib.InputError as e:
+        sys.exit(plotlib.fail(PROGRAM, str(e)))
+    except subprocess.CalledProcessError as e:
+        sys.exit(plotlib.fail(PROGRAM, f"{' '.join(e.cmd[:3])} ended with status {e.returncode}"))
