@@ -18,6 +18,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <utility>
 
 namespace deconflict {
 namespace {
@@ -169,9 +170,9 @@ Scenario dense60() {
   return generate_scenario("random", family_options("random", {{"uavs", 60}, {"size", 40}, {"seed", 2}}), 0);
 }
 
-TEST(Lns, ParallelRepairsOfDisjointNeighbourhoodsDoNotDependOnTheThreads) {
-  const Scenario s = dense60();
-  SolveOptions o = lns_for(25);
+// The scenario solved by `o` with four repairs per iteration, on one thread
+// and on two.
+std::pair<SolveResult, SolveResult> on_one_thread_and_two(const Scenario& s, SolveOptions o) {
   o.decompose = "off";
   o.params["lns"]["batch"] = 4;
   std::optional<SolveResult> one;
@@ -180,7 +181,13 @@ TEST(Lns, ParallelRepairsOfDisjointNeighbourhoodsDoNotDependOnTheThreads) {
     one = solve(s, o);
   }
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-  const SolveResult two = solve(s, o);
+  return {std::move(*one), solve(s, o)};
+}
+
+TEST(Lns, ParallelRepairsOfDisjointNeighbourhoodsDoNotDependOnTheThreads) {
+  const Scenario s = dense60();
+  const auto [first, two] = on_one_thread_and_two(s, lns_for(25));
+  const SolveResult* one = &first;
   EXPECT_TRUE(test::same_trajectories(one->record.solution, two.record.solution));
   EXPECT_EQ(one->record.cost.total(), two.record.cost.total());
   EXPECT_EQ(one->summary.evaluations, two.summary.evaluations);
@@ -195,19 +202,11 @@ TEST(Lns, ParallelRepairsOfDisjointNeighbourhoodsDoNotDependOnTheThreads) {
 TEST(Lns, UnderAnEvaluationBudgetParallelRepairsDoNotDependOnTheThreads) {
   // Each repair's share of the work left is fixed before the repairs start,
   // so where a repair is cut does not depend on which thread ran it.
-  const Scenario s = dense60();
   SolveOptions o;
   o.optimizer = "lns";
   o.budget.evaluations = 1500;
-  o.decompose = "off";
-  o.params["lns"]["batch"] = 4;
-  std::optional<SolveResult> one;
-  {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = solve(s, o);
-  }
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-  const SolveResult two = solve(s, o);
+  const auto [first, two] = on_one_thread_and_two(dense60(), o);
+  const SolveResult* one = &first;
   EXPECT_TRUE(test::same_trajectories(one->record.solution, two.record.solution));
   EXPECT_EQ(one->summary.evaluations, two.summary.evaluations);
   EXPECT_LE(one->summary.evaluations, 1500 + 4);
