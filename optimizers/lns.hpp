@@ -3,7 +3,10 @@
 // place them again against all the others held fixed, and keep the result
 // when the whole plan costs less. The repair operator is the prioritized
 // planner (seeders/priority_planner.hpp), the neighbourhood freed in a
-// random order. Neighbourhoods, of `size` UAVs among the problem's
+// random order, with more candidates than a seed gets: two-speed profiles
+// within 3-15 % of the mean speed (small timing shifts, cheap in J) and
+// displacements ramped over five times their size (a cruise level costs
+// little length), what dense swaps and crossings need near their bound. Neighbourhoods, of `size` UAVs among the problem's
 // variables:
 //   random   UAVs drawn uniformly;
 //   worst    one of the three UAVs whose share of J exceeds its route length

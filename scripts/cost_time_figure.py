@@ -4,9 +4,9 @@
 usage: cost_time_figure.py BUILD_DIR OUT.png [--time 10] [--work DIR]
 
 Generates circle-20 (20 m), circle-50 (50 m), crossing-12 and crossing-24
-(20 m) with `deconflict generate`, solves each with `deconflict solve --time T`
-as `pso` alone (`--lns-parts 0`: one PSO over the whole part), `lns` (size 4,
-its default) and `lns` with 8 UAVs freed per repair, and draws each run's
+(20 m) with `deconflict generate`, solves each as one problem
+(`deconflict solve --time T --decompose off`) with `pso`, `lns` (size 4, its
+default) and `lns` with 8 UAVs freed per repair, and draws each run's
 trace (best cost against wall time) with the best seed's cost and the bound
 (Σ route lengths). Prints the final costs as a Markdown table. The solution
 files stay in --work (default: OUT's folder, `cost-time/`).
@@ -21,9 +21,11 @@ import plotlib
 
 PROGRAM = "cost_time_figure.py"
 SCENARIOS = [("circle", 20, 20), ("circle", 50, 50), ("crossing", 12, 20), ("crossing", 24, 20)]
-CONFIGS = [("pso (one PSO per part)", ["--optimizer", "pso", "--lns-parts", "0"]),
-           ("lns, size 4", ["--optimizer", "lns"]),
-           ("lns, size 8", ["--optimizer", "lns", "--set", "lns.size=8"])]
+# Solved whole (--decompose off): a resolution by parts reports a part's
+# improvements only once the part has ended.
+CONFIGS = [("pso", ["--optimizer", "pso", "--decompose", "off"]),
+           ("lns, size 4", ["--optimizer", "lns", "--decompose", "off"]),
+           ("lns, size 8", ["--optimizer", "lns", "--set", "lns.size=8", "--decompose", "off"])]
 
 
 def scenario_file(cli, work, family, uavs, size):

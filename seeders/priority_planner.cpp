@@ -474,7 +474,6 @@ class Planner {
     return o_.max_work ? *o_.max_work - 2 * checks_ : std::numeric_limits<long long>::max();
   }
 
-
   Pass run_pass(const std::vector<int>& order, bool sequential) const {
     Pass pass;
     Solution plan = base_;
