@@ -3,7 +3,10 @@
 // place them again against all the others held fixed, and keep the result
 // when the whole plan costs less. The repair operator is the prioritized
 // planner (seeders/priority_planner.hpp), the neighbourhood freed in a
-// random order. Neighbourhoods, of `size` UAVs among the problem's
+// random order, with more candidates than a seed gets: two-speed profiles
+// within 3-15 % of the mean speed (small timing shifts, cheap in J) and
+// displacements ramped over five times their size (a cruise level costs
+// little length), what dense swaps and crossings need near their bound. Neighbourhoods, of `size` UAVs among the problem's
 // variables:
 //   random   UAVs drawn uniformly;
 //   worst    one of the three UAVs whose share of J exceeds its route length
@@ -27,12 +30,18 @@
 //
 // When the neighbourhood holds every variable, repairs differ only in their
 // order (one per iteration), and the search ends once as many as there are
-// orders (at most 24) in a row brought nothing. One evaluation is one
-// repaired plan judged (the repair's own detector tests are not counted as
-// evaluations, so compare it with others at equal time, not at equal
-// evaluations). Driven by its own seed, with draws and acceptance in a fixed
-// order: the same seed and iteration budget give the same result on any
-// number of threads.
+// orders (at most 24) in a row brought nothing.
+//
+// Evaluations: each repaired plan judged is one, and the planner's work is
+// charged too, in UAV units (Run::charge_uav_work): a candidate trajectory
+// of one UAV built and priced is 1/n of an evaluation of the n-UAV plan, a
+// candidate tested against the UAVs it must avoid 2/n. Under an evaluation
+// budget each repair of an iteration gets an equal share of the work left
+// and gives up when it is spent, so a run ends at its budget (plus at most
+// one evaluation per repair of the last iteration) and uses CPU of the order
+// of PSO's at the same budget. Driven by its own seed, with draws, shares
+// and acceptance in a fixed order: the same seed and evaluation or
+// iteration budget give the same result on any number of threads.
 #pragma once
 
 #include "optimizers/registry.hpp"
