@@ -57,7 +57,7 @@ def run_group(exe, out, index, key, names, study_name, instances, jobs):
         return {row["problem"]: float(row["cost"]) for row in csv.DictReader(f)}
 
 
-def replace_entries(exe, path, table, names, folders):
+def replace_entries(exe, path, names, folders):
     """Clears the entries that moved, then lets refresh-best fill them from the runs."""
     backup = path.read_text()
     cleared = json.loads(backup)
@@ -113,16 +113,17 @@ def main():
             want = table["instances"][name]["cost"]
             got = found.get(name)
             same = got is not None and abs(got - want) <= TOLERANCE * abs(want)
-            verdicts[name] = {"config": key[0], "table": want, "found": got,
-                              "verdict": "reproduced" if same else ("better" if got < want else "worse")}
+            verdict = "reproduced" if same else "no run" if got is None else "better" if got < want else "worse"
+            verdicts[name] = {"config": key[0], "table": want, "found": got, "verdict": verdict}
             if not same:
-                print(f"  {name}: table {want:.10g}, found {got:.10g} ({verdicts[name]['verdict']})", flush=True)
+                print(f"  {name}: table {want:.10g}, found {got if got is None else f'{got:.10g}'} ({verdict})",
+                      flush=True)
     for name in timed:
         verdicts[name] = {"verdict": "time budget"}
 
     moved = [n for n, v in verdicts.items() if v["verdict"] in ("better", "worse")]
     if a.replace and moved:
-        replace_entries(exe, Path(a.table), table, moved, folders)
+        replace_entries(exe, Path(a.table), moved, folders)
         print(f"replaced {len(moved)} entries of {a.table} by the runs just made")
     (out / "check.json").write_text(json.dumps(verdicts, indent=1, sort_keys=True) + "\n")
     counts = {}
