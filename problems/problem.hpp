@@ -30,6 +30,9 @@ class Problem {
   const Scenario& scenario() const { return *scenario_; }
   const Encoding& encoding() const { return *encoding_; }
   const Detector& detector() const { return *detector_; }
+  // The detector as shared, for problems built around this one's (a
+  // sub-problem judged by the same detector).
+  const std::shared_ptr<const Detector>& shared_detector() const { return detector_; }
   std::size_t dimension() const { return encoding_->dimension(); }
   const Bounds& bounds() const { return encoding_->bounds(); }
 
