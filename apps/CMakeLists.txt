@@ -1,9 +1,10 @@
 # The command-line plumbing shared by the CLI and the study programs in bench/.
-add_library(deconflict_cli STATIC progress.cpp solve_options.cpp)
-target_link_libraries(deconflict_cli PUBLIC deconflict_solver CLI11::CLI11 PRIVATE deconflict_warnings)
+# (The catalog of every component: --set looks a named choice up in it.)
+add_library(deconflict_cli STATIC progress.cpp solve_options.cpp catalog.cpp)
+target_link_libraries(deconflict_cli PUBLIC deconflict_solver deconflict_generators CLI11::CLI11
+                      PRIVATE deconflict_warnings)
 
-file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/catalog.cpp)
+file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(deconflict ${app_sources})
 target_link_libraries(deconflict PRIVATE deconflict_cli deconflict_generators deconflict_warnings)
 # TBB is loaded at the first parallel call (tbb_on_demand.cpp defines its

@@ -15,6 +15,7 @@ namespace deconflict::cli {
 namespace {
 
 std::string range_of(const ParamSpec& p) {
+  if (!p.choices.empty()) return "one of " + joined_names(p.choices);
   std::ostringstream out;
   out << "[" << p.min << ", " << p.max << "]" << (p.integer ? " integer" : "");
   return out.str();
@@ -25,9 +26,7 @@ void print_section(const std::string& title, const std::vector<ComponentInfo>& i
   for (const ComponentInfo& info : items) {
     std::cout << "  " << std::left << std::setw(24) << info.name << " " << info.doc << "\n";
     for (const ParamSpec& p : info.params) {
-      std::ostringstream def;
-      def << p.default_value;
-      std::cout << "      " << std::setw(22) << p.name << " = " << std::setw(8) << def.str() << " "
+      std::cout << "      " << std::setw(22) << p.name << " = " << std::setw(8) << param_text(p, p.default_value) << " "
                 << std::setw(22) << range_of(p) << " " << p.doc << "\n";
     }
   }
@@ -42,6 +41,11 @@ nlohmann::json parameter_json(const ParamSpec& p) {
   j["default"] = p.integer ? nlohmann::json(static_cast<long long>(p.default_value)) : nlohmann::json(p.default_value);
   j["min"] = bound(p.min);
   j["max"] = bound(p.max);
+  // A named choice: the value may be given by name or by its index.
+  if (!p.choices.empty()) {
+    j["choices"] = p.choices;
+    j["default_name"] = p.choices[static_cast<std::size_t>(p.default_value)];
+  }
   return j;
 }
 

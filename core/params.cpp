@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 namespace deconflict {
@@ -44,9 +45,19 @@ double ParamValues::get(const std::string& name) const {
 
 long long ParamValues::get_int(const std::string& name) const { return std::llround(get(name)); }
 
+ParamSpec choice_param(std::string name, std::vector<std::string> names, int default_index, std::string doc) {
+  const double last = static_cast<double>(names.size()) - 1.0;
+  return ParamSpec{std::move(name), static_cast<double>(default_index), 0.0, last, std::move(doc), true, std::move(names)};
+}
+
 void check_param(const std::string& owner, const ParamSpec& spec, double value) {
   const std::string who = owner.empty() ? spec.name : owner + "." + spec.name;
   if (!std::isfinite(value)) throw InputError("parameter " + who + ": value must be a finite number");
+  if (!spec.choices.empty() && (value != std::floor(value) || value < 0 ||
+                                value >= static_cast<double>(spec.choices.size())))
+    throw InputError("parameter " + who + " = " + format_number(value) + " is none of " +
+                     joined_names(spec.choices) + " (nor their indices 0-" +
+                     std::to_string(spec.choices.size() - 1) + ")");
   if (value < spec.min || value > spec.max)
     throw InputError("parameter " + who + " = " + format_number(value) + " is out of range [" +
                      format_number(spec.min) + ", " + format_number(spec.max) + "]");
@@ -54,22 +65,57 @@ void check_param(const std::string& owner, const ParamSpec& spec, double value) 
     throw InputError("parameter " + who + " = " + format_number(value) + " must be a whole number");
 }
 
-std::pair<std::string, double> parse_assignment(const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    throw InputError("'" + text + "' is not KEY=VALUE");
-  const std::string key = text.substr(0, eq);
-  const std::string raw = text.substr(eq + 1);
+std::optional<double> finite_number(const std::string& raw) {
   std::size_t used = 0;
   double value = 0.0;
   try {
     value = std::stod(raw, &used);
   } catch (const std::exception&) {
-    used = 0;
+    return std::nullopt;
   }
-  if (used != raw.size() || !std::isfinite(value))
-    throw InputError("value of " + key + " is not a finite number: '" + raw + "'");
-  return {key, value};
+  if (used != raw.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+std::pair<std::string, std::string> split_assignment(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw InputError("'" + text + "' is not KEY=VALUE");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+std::pair<std::string, double> parse_assignment(const std::string& text) {
+  const auto [key, raw] = split_assignment(text);
+  const std::optional<double> value = finite_number(raw);
+  if (!value) throw InputError("value of " + key + " is not a finite number: '" + raw + "'");
+  return {key, *value};
+}
+
+double param_value(const ParamSpec& spec, const std::string& owner, const std::string& text) {
+  if (const std::optional<double> value = finite_number(text)) return *value;
+  const std::string who = owner.empty() ? spec.name : owner + "." + spec.name;
+  if (spec.choices.empty()) throw InputError("value of " + who + " is not a finite number: '" + text + "'");
+  const auto it = std::find(spec.choices.begin(), spec.choices.end(), text);
+  if (it == spec.choices.end())
+    throw InputError("value of " + who + " is none of its choices: '" + text + "' (known: " +
+                     joined_names(spec.choices) + ")");
+  return static_cast<double>(it - spec.choices.begin());
+}
+
+std::string param_text(const ParamSpec& spec, double value) {
+  if (!spec.choices.empty() && value >= 0 && value < static_cast<double>(spec.choices.size()) &&
+      value == std::floor(value))
+    return spec.choices[static_cast<std::size_t>(value)];
+  return format_number(value);
+}
+
+const ParamSpec* find_param(const std::vector<ComponentInfo>& catalog, const std::string& name,
+                            const std::string& key) {
+  for (const ComponentInfo& info : catalog)
+    if (info.name == name)
+      for (const ParamSpec& p : info.params)
+        if (p.name == key) return &p;
+  return nullptr;
 }
 
 const ComponentInfo& component_of(const std::vector<ComponentInfo>& catalog, const std::string& kind,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -18,7 +19,13 @@ struct ParamSpec {
   double max = 0.0;
   std::string doc;
   bool integer = false;
+  // A named choice: the value is the index of one of these names (integer,
+  // min 0, max the last index), written and read by name.
+  std::vector<std::string> choices = {};
 };
+
+// A named choice among `names`, the first `default_index`.
+ParamSpec choice_param(std::string name, std::vector<std::string> names, int default_index, std::string doc);
 
 // Values by name; get() falls back to the spec's default.
 class ParamValues {
@@ -59,8 +66,18 @@ std::string joined_names(const std::vector<Named>& items) {
 // the parameter, the value and the allowed range otherwise.
 void check_param(const std::string& owner, const ParamSpec& spec, double value);
 
+// The whole of `text` read as a finite number, if it is one.
+std::optional<double> finite_number(const std::string& text);
+// Splits "KEY=VALUE" into its two texts; InputError when either is empty.
+std::pair<std::string, std::string> split_assignment(const std::string& text);
 // Parses "KEY=VALUE" (value a finite number); InputError otherwise.
 std::pair<std::string, double> parse_assignment(const std::string& text);
+
+// The value `text` gives `spec`: a number, or for a named choice one of its
+// names; InputError naming owner.NAME (and the names) otherwise.
+double param_value(const ParamSpec& spec, const std::string& owner, const std::string& text);
+// A value of spec as written: the name for a named choice, else the number.
+std::string param_text(const ParamSpec& spec, double value);
 
 // Parameter values by component name: {"pso": {"swarm": 40}, "chain": {"share": 0.7}}.
 using ComponentParams = std::map<std::string, std::map<std::string, double>>;
@@ -74,6 +91,9 @@ struct ComponentInfo {
   std::string doc;
   std::vector<ParamSpec> params;
 };
+
+// The parameter `key` of the component `name` of `catalog`, or null.
+const ParamSpec* find_param(const std::vector<ComponentInfo>& catalog, const std::string& name, const std::string& key);
 
 // The entry called `name` of `catalog` (a reference into it); InputError
 // "unknown KIND 'NAME' (known: A, B, ...)", KIND being "optimizer", "seeder",

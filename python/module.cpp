@@ -181,6 +181,19 @@ PySolution evaluated(const py::handle& scenario_h, const py::handle& solution_h)
 
 // ---- Options as the CLI and the study files have them
 
+// A parameter's value: a number, or for a named choice one of its names
+// ({"lns.inner": "pso"}).
+double param_number_of(const py::handle& v, const std::string& component, const std::string& parameter) {
+  const std::string what = "parameter " + component + "." + parameter;
+  if (!py::isinstance<py::str>(v)) return number_of(v, what);
+  const std::string text = py::str(v);
+  for (const std::vector<ComponentInfo>& catalog :
+       {optimizer_catalog(), seeder_catalog(), encoding_catalog(), detector_catalog()})
+    if (const ParamSpec* spec = find_param(catalog, component, parameter); spec && !spec->choices.empty())
+      return param_value(*spec, component, text);
+  throw InputError(what + ": value must be a finite number");
+}
+
 // {"pso": {"swarm": 40}} or {"pso.swarm": 40}, as --set takes them.
 ComponentParams params_arg(const py::handle& params) {
   ComponentParams out;
@@ -192,14 +205,14 @@ ComponentParams params_arg(const py::handle& params) {
     if (py::isinstance<py::dict>(value)) {
       for (const auto& [k, v] : value.cast<py::dict>()) {
         const std::string parameter = py::str(k);
-        out[name][parameter] = number_of(v, "parameter " + name + "." + parameter);
+        out[name][parameter] = param_number_of(v, name, parameter);
       }
       continue;
     }
     const auto dot = name.rfind('.');
     if (dot == std::string::npos || dot == 0 || dot + 1 == name.size())
       throw InputError("params: '" + name + "' must be COMPONENT.PARAMETER (e.g. pso.swarm) or a component with a dict");
-    out[name.substr(0, dot)][name.substr(dot + 1)] = number_of(value, "parameter " + name);
+    out[name.substr(0, dot)][name.substr(dot + 1)] = param_number_of(value, name.substr(0, dot), name.substr(dot + 1));
   }
   return out;
 }
@@ -524,6 +537,7 @@ py::list catalog_list(const std::vector<ComponentInfo>& catalog) {
       d["max"] = p.max;
       d["integer"] = p.integer;
       d["doc"] = p.doc;
+      if (!p.choices.empty()) d["choices"] = p.choices;  // a named choice: the value is a name's index
       params.append(d);
     }
     py::dict d;

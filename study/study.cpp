@@ -278,6 +278,54 @@ struct Entry {
   std::vector<Protocol> protocols;                     // empty: the study's
 };
 
+// The named choice a parameter key of `optimizer` stands for ("inner" of
+// lns, "lns.inner"), or null: looked up without failing, for labels and
+// for reading names.
+std::optional<ParamSpec> named_choice(const std::string& optimizer, const std::string& key) {
+  std::vector<std::string> owners;
+  std::string name = key;
+  if (const auto dot = key.rfind('.'); dot != std::string::npos) {
+    owners = {key.substr(0, dot)};
+    name = key.substr(dot + 1);
+  } else {
+    try {
+      owners = optimizer_stages(optimizer);
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+  }
+  const std::vector<ComponentInfo> catalog = optimizer_catalog();
+  for (const std::string& owner : owners)
+    if (const ParamSpec* spec = find_param(catalog, owner, name); spec && !spec->choices.empty()) return *spec;
+  return std::nullopt;
+}
+
+// A parameter's value as written in a study: a number, or a name of a
+// named choice.
+double setting_number(const Reader& r, const std::string& field, const std::string& optimizer, const std::string& key,
+                      const std::string& text) {
+  if (const std::optional<double> value = finite_number(text)) return *value;
+  const std::optional<ParamSpec> spec = named_choice(optimizer, key);
+  if (!spec) r.fail(field, "'" + text + "' is not a number");
+  try {
+    return param_value(*spec, key, text);
+  } catch (const InputError& e) {
+    r.fail(field, e.what());
+  }
+}
+
+std::vector<double> setting_numbers(const Reader& r, const json& j, const std::string& field,
+                                    const std::string& optimizer, const std::string& key) {
+  const auto one = [&](const json& v, const std::string& f) {
+    return v.is_string() ? setting_number(r, f, optimizer, key, v.get<std::string>()) : r.number(v, f);
+  };
+  if (!j.is_array()) return {one(j, field)};
+  if (j.empty()) r.fail(field, "the list is empty");
+  std::vector<double> values;
+  for (std::size_t k = 0; k < j.size(); ++k) values.push_back(one(j[k], field + "[" + std::to_string(k) + "]"));
+  return values;
+}
+
 // "pso[encoding=speed-only,phi_g=0.5]": every setting given, choices first.
 // An entry with a label of its own shows only what its sweep varies.
 std::string label_of(const Entry& e, const std::map<std::string, double>& values, Protocol protocol) {
@@ -288,7 +336,10 @@ std::string label_of(const Entry& e, const std::map<std::string, double>& values
       if (const auto it = e.choices.find(key); it != e.choices.end())
         items.push_back(std::string(key) + "=" + it->second);
   for (const auto& [key, value] : values)
-    if (e.label.empty() || e.params.at(key).size() > 1) items.push_back(key + "=" + csv::number(value));
+    if (e.label.empty() || e.params.at(key).size() > 1) {
+      const std::optional<ParamSpec> named = named_choice(e.optimizer, key);
+      items.push_back(key + "=" + (named ? param_text(*named, value) : csv::number(value)));
+    }
   const std::string& base = e.label.empty() ? e.optimizer : e.label;
   if (items.empty()) return base;
   std::string label = base + "[";
@@ -336,10 +387,9 @@ void add_setting(const Reader& r, const std::string& field, Entry& e, const std:
     e.choices[key] = text;
     return;
   }
-  const auto value = csv::to_double(text);
-  if (!value || !std::isfinite(*value)) r.fail(field, "'" + text + "' is not a number");
+  const double value = setting_number(r, field, e.optimizer, key, text);
   if (e.params.count(key) != 0) r.fail(field, "'" + key + "' is given twice");
-  e.params[key] = {*value};
+  e.params[key] = {value};
 }
 
 Entry read_entry(const Reader& r, const json& j, const std::string& field) {
@@ -394,7 +444,7 @@ Entry read_entry(const Reader& r, const json& j, const std::string& field) {
       const std::string f = field + ".params." + key;
       if (e.params.count(key) != 0) r.fail(f, "also given in the name");
       if (kChoiceKeys.count(key) != 0) r.fail(f, "'" + key + "' is a field of the entry, not a parameter");
-      e.params[key] = r.numbers(value, f);
+      e.params[key] = setting_numbers(r, value, f, e.optimizer, key);
     }
   return e;
 }

@@ -152,6 +152,27 @@ TEST_F(StudyTest, AnEntryMayResolveTheWholePlanAtOnce) {
   EXPECT_THAT(refusal(search), HasSubstr("the search protocol runs the whole plan at once"));
 }
 
+TEST_F(StudyTest, ANamedChoiceIsGivenAndLabelledByName) {
+  json j = tiny_study();
+  j["optimizers"] = json::parse(R"(["lns[inner=pso]", {"name": "lns", "params": {"inner": ["planner", "ga"]}},
+                                     "lns[lns.inner=1]"])");
+  const Study s = study_of(j);
+  ASSERT_EQ(s.configs.size(), 4u);
+  EXPECT_EQ(s.configs[0].label, "lns[inner=pso]");
+  EXPECT_EQ(s.configs[0].options.params.at("lns").at("inner"), 1);  // its index among LnsParams::inner_choices()
+  EXPECT_EQ(s.configs[1].label, "lns[inner=planner]");
+  EXPECT_EQ(s.configs[2].label, "lns[inner=ga]");
+  EXPECT_EQ(s.configs[3].label, "lns[lns.inner=pso]");
+  for (const char* bad : {R"(["lns[inner=nosuch]"])", R"(["pso[swarm=many]"])", R"(["lns[inner=9]"])"}) {
+    json k = tiny_study();
+    k["optimizers"] = json::parse(bad);
+    EXPECT_THAT(refusal(k), HasSubstr("optimizers[0]")) << bad;
+  }
+  json k = tiny_study();
+  k["optimizers"] = json::parse(R"(["lns[inner=nosuch]"])");
+  EXPECT_THAT(refusal(k), HasSubstr("planner, pso"));
+}
+
 TEST_F(StudyTest, ChainParametersGoToTheStageThatHasThem) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"([{"name": "pso+none", "params": {"swarm": 12, "chain.share": 0.5}}])");
