@@ -1,5 +1,8 @@
 #include "optimizers/lns.hpp"
 
+#include "core/error.hpp"
+#include "optimizers/neighbourhood_repair.hpp"
+
 #include "core/cost.hpp"
 #include "seeders/priority_planner.hpp"
 #include "problems/incremental.hpp"
@@ -150,22 +153,53 @@ PriorityOptions planner_options(const Run& run, std::size_t repairs) {
 
 }  // namespace
 
+const std::vector<std::string>& LnsParams::inner_choices() {
+  // Not the Ceres polish: its smooth surrogate models the sub-problem's
+  // obstacles where they are parked, not where they fly.
+  static const std::vector<std::string> names{"planner", "pso", "ga", "random", "nlopt:LN_SBPLX", "pagmo:cmaes"};
+  return names;
+}
+
 std::vector<ParamSpec> LnsParams::specs() {
   const LnsParams d;
   return {{"size", static_cast<double>(d.size), 1, 1000, "UAVs freed and placed again per repair", true},
           {"batch", static_cast<double>(d.batch), 1, 64,
-           "disjoint neighbourhoods repaired at once per iteration (in parallel on TBB), accepted in turn", true}};
+           "disjoint neighbourhoods repaired at once per iteration (in parallel on TBB), accepted in turn", true},
+          choice_param("inner", inner_choices(), 0,
+                       "repair operator: the prioritized planner, or the planner then this optimizer on the freed "
+                       "UAVs alone (from the planner's repair and the incumbent)"),
+          {"inner_evaluations", static_cast<double>(d.inner_evaluations), 1, 1e6,
+           "evaluations of the inner optimizer per repair (on the neighbourhood's own problem)", true}};
 }
 
 LnsParams LnsParams::from(const ParamValues& v) {
   LnsParams p;
   p.size = static_cast<int>(v.get_int("size"));
   p.batch = static_cast<int>(v.get_int("batch"));
+  p.inner = inner_choices().at(static_cast<std::size_t>(v.get_int("inner")));
+  p.inner_evaluations = v.get_int("inner_evaluations");
   return p;
 }
 
-Lns::Lns(LnsParams params, std::uint64_t seed) : params_(params), seed_(seed) {
-  const ParamValues checked(LnsParams::specs(), {{"size", params_.size}, {"batch", params_.batch}}, "lns");
+namespace {
+
+double inner_index(const std::string& name) {
+  const std::vector<std::string>& names = LnsParams::inner_choices();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end())
+    throw InputError("lns.inner: unknown repair operator '" + name + "' (known: " + joined_names(names) + ")");
+  return static_cast<double>(it - names.begin());
+}
+
+}  // namespace
+
+Lns::Lns(LnsParams params, std::uint64_t seed) : params_(std::move(params)), seed_(seed) {
+  const ParamValues checked(LnsParams::specs(),
+                            {{"size", params_.size},
+                             {"batch", params_.batch},
+                             {"inner", inner_index(params_.inner)},
+                             {"inner_evaluations", static_cast<double>(params_.inner_evaluations)}},
+                            "lns");
 }
 
 namespace {
@@ -214,6 +248,23 @@ Repairs draw_repairs(const Problem& problem, const Current& in, const std::vecto
 
 }  // namespace
 
+std::optional<Solution> Lns::search_from(const Problem& problem, const Solution& plan, const std::vector<int>& freed,
+                                         const std::optional<Solution>& planned, const PriorityOptions& options,
+                                         std::uint64_t seed, long long& work) const {
+  NeighbourhoodSearch search{params_.inner, params_.inner_evaluations, options.deadline, seed};
+  // Under an evaluation budget: what is left of the repair's share.
+  if (options.max_work) {
+    const long long units = *options.max_work - work;
+    const long long per_evaluation = 3 * static_cast<long long>(freed.size());
+    if (units < per_evaluation) return planned;
+    search.evaluations = std::min(search.evaluations, units / per_evaluation);
+  }
+  std::vector<const Solution*> starts{&plan};
+  if (planned) starts.push_back(&*planned);
+  std::optional<Solution> found = search_neighbourhood(problem, plan, freed, starts, search, work);
+  return found ? found : planned;
+}
+
 void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the run*/) const {
   run.set_optimizer_name(name());
   const Problem& problem = run.problem();
@@ -241,6 +292,7 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
   long long orders = 1;
   for (std::size_t k = 2; k <= size && orders < 24; ++k) orders *= static_cast<long long>(k);
   const bool whole = size == variables.size();
+  const bool numeric = params_.inner != "planner";
   const std::size_t batch = whole ? 1 : static_cast<std::size_t>(params_.batch);
   // The incremental evaluation follows the incumbent: built from the first
   // one, moved by every repair accepted.
@@ -255,8 +307,12 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
     const PriorityOptions options = planner_options(run, repairs.freed.size());
     std::vector<std::optional<Solution>> plans(repairs.freed.size());
     std::vector<long long> work(repairs.freed.size(), 0);
+    std::vector<std::uint64_t> inner_seeds;
+    if (numeric)
+      for (std::size_t b = 0; b < plans.size(); ++b) inner_seeds.push_back(rng());
     const auto repair = [&](std::size_t b) {
       plans[b] = replan_uavs(sc, problem.detector(), *in.plan, repairs.freed[b], options, in.index(), &work[b]);
+      if (numeric) plans[b] = search_from(problem, *in.plan, repairs.freed[b], plans[b], options, inner_seeds[b], work[b]);
     };
     if (plans.size() == 1) repair(0);
     else tbb::parallel_for(std::size_t{0}, plans.size(), repair);
@@ -299,7 +355,8 @@ void Lns::accept(Run& run, std::optional<IncrementalEvaluator>& fast, const std:
 OptimizerEntry lns_entry() {
   return {{"lns",
            "large-neighbourhood search: frees a few UAVs (random, worst, spatial; chosen adaptively) and places "
-           "them again with the prioritized planner against the rest, keeping what lowers the cost",
+           "them again with the prioritized planner (then lns.inner's optimizer) against the rest, keeping what "
+           "lowers the cost",
            LnsParams::specs()},
           [](const ParamValues& v, std::uint64_t seed) { return std::make_unique<Lns>(LnsParams::from(v), seed); }};
 }

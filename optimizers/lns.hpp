@@ -28,6 +28,12 @@
 // iteration costs what the freed UAVs' surroundings cost, not what the
 // plan's size does.
 //
+// With `inner` set to an optimizer, each repair is the planner's followed
+// by that optimizer on the neighbourhood alone (optimizers/
+// neighbourhood_repair.hpp), started from the planner's repair and from the
+// incumbent, on `inner_evaluations` evaluations (or its share of what the
+// budget has left), each repair with a seed of its own drawn in order.
+//
 // When the neighbourhood holds every variable, repairs differ only in their
 // order (one per iteration), and the search ends once as many as there are
 // orders (at most 24) in a row brought nothing.
@@ -46,6 +52,7 @@
 
 #include "optimizers/registry.hpp"
 #include "problems/incremental.hpp"
+#include "seeders/priority_planner.hpp"
 
 #include <optional>
 
@@ -54,6 +61,13 @@ namespace deconflict {
 struct LnsParams {
   int size = 4;   // UAVs freed per repair
   int batch = 2;  // disjoint neighbourhoods repaired at once per iteration
+  // The repair operator: the planner alone, or the planner and then this
+  // optimizer on the neighbourhood (optimizers/neighbourhood_repair.hpp).
+  std::string inner = "planner";
+  long long inner_evaluations = 300;  // the inner optimizer's budget per repair
+
+  // The names `inner` may take, the first the default.
+  static const std::vector<std::string>& inner_choices();
 
   static std::vector<ParamSpec> specs();
   static LnsParams from(const ParamValues& values);
@@ -71,6 +85,11 @@ class Lns final : public Optimizer {
   // evaluated incrementally when `fast` is there (and moved along if taken).
   void accept(Run& run, std::optional<IncrementalEvaluator>& fast, const std::vector<int>& freed,
               const Solution& repaired) const;
+  // The inner optimizer's repair of `freed` in `plan`, from the planner's
+  // repair too when there is one; the planner's when it cannot run.
+  std::optional<Solution> search_from(const Problem& problem, const Solution& plan, const std::vector<int>& freed,
+                                      const std::optional<Solution>& planned, const PriorityOptions& options,
+                                      std::uint64_t seed, long long& work) const;
 
   LnsParams params_;
   std::uint64_t seed_;

@@ -70,16 +70,19 @@ void check_solve_options(const SolveOptions& o) {
   // Building every component checks its name and parameters; nothing runs.
   const std::vector<std::string> stages = optimizer_stages(o.optimizer);
   make_optimizer(o.optimizer, o.params, o.seed);
+  // Parts of lns_parts_from UAVs or more run lns, which reads its own parameters.
+  const bool lns_parts = o.lns_parts_from > 0 && o.optimizer != "none";
+  if (lns_parts) make_optimizer("lns", o.params, o.seed);
   ParamValues(seeder_component(o.seeder).params, params_for(o.params, o.seeder), o.seeder);  // no catalogue copy
   params_of(encoding_catalog(), "encoding", o.encoding, params_for(o.params, o.encoding));
   params_of(detector_catalog(), "detector", o.detector, params_for(o.params, o.detector));
   for (const auto& [component, values] : o.params) {
     bool used = component == o.seeder || component == o.encoding || component == o.detector ||
-                (component == "chain" && stages.size() > 1);
+                (component == "chain" && stages.size() > 1) || (component == "lns" && lns_parts);
     for (const std::string& stage : stages) used = used || component == stage;
     if (!used)
       throw InputError("--set " + component + ".…: '" + component +
-                       "' is none of the chosen optimizer, seeder, encoding or detector");
+                       "' is none of the chosen optimizer, seeder, encoding or detector (nor lns, with --lns-parts)");
   }
 }
 

@@ -78,12 +78,34 @@ TEST_F(Cli, UsageErrorsAreExitTwo) {
 
 TEST_F(Cli, BadSetIsExitTwoAndWritesNothing) {
   const std::string out = (dir_ / "s.json").string();
-  for (const std::string set : {"pso.nosuch=1", "pso.swarm=0", "pso.swarm=abc", "swarm=3", "ga.swarm=3"}) {
+  for (const std::string set : {"pso.nosuch=1", "pso.swarm=0", "pso.swarm=abc", "swarm=3", "ga.swarm=3",
+                                "lns.inner=nosuch", "lns.inner=7", "lns.size=pso"}) {
     const Result r = run("solve '" + example("crossing-2.json") + "' --set " + set + " --out '" + out + "'");
     EXPECT_EQ(r.status, 2) << set;
     EXPECT_EQ(lines(r.err), 1) << set << ": " << r.err;
     EXPECT_FALSE(fs::exists(out)) << set;
   }
+}
+
+TEST_F(Cli, ANamedChoiceIsSetByName) {
+  const std::string out = (dir_ / "s.json").string();
+  const Result r = run("solve '" + example("star-4.json") + "' --optimizer lns --set lns.inner=pso --evaluations 2000 --out '" +
+                       out + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(slurp(out))["feasible"].get<bool>());
+  const Result listed = run("list --json");
+  ASSERT_EQ(listed.status, 0) << listed.err;
+  const auto catalog = nlohmann::json::parse(listed.out);
+  bool found = false;
+  for (const auto& o : catalog["optimizers"])
+    if (o["name"] == "lns")
+      for (const auto& p : o["parameters"])
+        if (p["name"] == "inner") {
+          found = true;
+          EXPECT_EQ(p["default_name"], "planner");
+          EXPECT_EQ(p["choices"][1], "pso");
+        }
+  EXPECT_TRUE(found);
 }
 
 TEST_F(Cli, SolveWritesAFeasibleOnTimeSolutionThatEvaluateAgreesWith) {

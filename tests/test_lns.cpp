@@ -4,6 +4,8 @@
 // seed on one thread and on two.
 #include "optimizers/lns.hpp"
 
+#include "optimizers/neighbourhood_repair.hpp"
+
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
 #include "optimizers/registry.hpp"
@@ -212,6 +214,76 @@ TEST(Lns, UnderAnEvaluationBudgetParallelRepairsDoNotDependOnTheThreads) {
   EXPECT_LE(one->summary.evaluations, 1500 + 4);
   ASSERT_TRUE(one->summary.seed_cost.has_value());
   EXPECT_LT(one->record.cost.total(), *one->summary.seed_cost);
+}
+
+// The index of `name` among lns.inner's choices.
+double inner(const std::string& name) {
+  const std::vector<std::string>& names = LnsParams::inner_choices();
+  return static_cast<double>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+TEST(Lns, AnInnerOptimizerKeepsTheBudgetAndDoesNotDependOnTheThreads) {
+  // Each repair's inner run has its seed drawn in order and its share of
+  // the evaluations fixed before the repairs start.
+  SolveOptions o;
+  o.optimizer = "lns";
+  o.budget.evaluations = 1500;
+  o.params["lns"]["inner"] = inner("pso");
+  o.params["lns"]["inner_evaluations"] = 60;
+  const auto [first, two] = on_one_thread_and_two(dense60(), o);
+  const SolveResult* one = &first;
+  EXPECT_TRUE(test::same_trajectories(one->record.solution, two.record.solution));
+  EXPECT_EQ(one->summary.evaluations, two.summary.evaluations);
+  EXPECT_LE(one->summary.evaluations, 1500 + 4);
+  ASSERT_TRUE(one->summary.seed_cost.has_value());
+  EXPECT_LT(one->record.cost.total(), *one->summary.seed_cost);
+  EXPECT_TRUE(ExactDetector().report(dense60(), one->record.solution).empty());
+}
+
+TEST(Lns, TheInnerOptimizerLowersWhatThePlannerLeaves) {
+  // On the crossing, PSO on each freed neighbourhood (from the planner's
+  // repair and the incumbent) ends lower than the planner alone at the
+  // same evaluation budget: the inner search is run and its result used.
+  SolveOptions planner = lns_for(1000000);
+  planner.budget.iterations.reset();
+  planner.budget.evaluations = 100000;
+  planner.lns_parts_from = 0;
+  SolveOptions pso = planner;
+  pso.params["lns"]["inner"] = inner("pso");
+  const SolveResult a = solve(crossing12(), planner);
+  const SolveResult b = solve(crossing12(), pso);
+  EXPECT_TRUE(b.record.feasible);
+  EXPECT_LT(b.record.cost.total(), a.record.cost.total() - 0.2);
+}
+
+TEST(NeighbourhoodSearch, NeverEndsAboveAConflictFreeStartAndCountsItsWork) {
+  // The neighbourhood's problem holds every UAV over its region as an
+  // obstacle, so a plan it finds conflict-free is conflict-free in the
+  // whole, and the rest of the cost does not change.
+  const auto s = std::make_shared<const Scenario>(crossing12());
+  const Problem problem = make_problem(s, std::make_shared<const ExactDetector>(), ProblemSpec{});
+  const SeedResult seed = PriorityPlannerSeeder().seed(*s, ExactDetector());
+  ASSERT_TRUE(seed.solution.has_value());
+  const Solution& start = *seed.solution;
+  const double before = problem.evaluate(start).cost;
+  int lower = 0;
+  for (const std::vector<int>& freed : {std::vector<int>{0, 3, 6, 9}, {1, 2, 7}, {4, 5, 10, 11}}) {
+    long long work = 0;
+    const std::optional<Solution> found = search_neighbourhood(problem, start, freed, {&start},
+                                                               NeighbourhoodSearch{"pso", 400, std::nullopt, 5}, work);
+    ASSERT_TRUE(found.has_value());
+    const Evaluation e = problem.evaluate(*found);
+    EXPECT_TRUE(e.feasible);
+    EXPECT_LE(e.cost, before + 1e-9);
+    lower += e.cost < before - 1e-6 ? 1 : 0;
+    EXPECT_EQ(work, 3 * static_cast<long long>(freed.size()) * 400);
+    for (int i = 0; i < s->size(); ++i) {
+      if (std::find(freed.begin(), freed.end(), i) != freed.end()) continue;
+      EXPECT_TRUE(test::same_trajectories(Solution{{found->trajectories[static_cast<std::size_t>(i)]}},
+                                          Solution{{start.trajectories[static_cast<std::size_t>(i)]}}));
+    }
+  }
+  EXPECT_GE(lower, 2);
 }
 
 TEST(Lns, TheIndexedRepairPlacesAsTheRepairThatTestsEveryUav) {
