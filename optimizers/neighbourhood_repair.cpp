@@ -66,14 +66,19 @@ std::optional<Solution> search_neighbourhood(const Problem& problem, const Solut
   const Problem local(sub.scenario, encoding, sub.detector);
 
   std::vector<Seed> seeds;
+  bool held = false;
   for (const Solution* start : starts) {
     std::vector<Trajectory4D> own;
     for (const int i : freed) own.push_back(with_corners(start->trajectories[static_cast<std::size_t>(i)], m));
     Solution s = sub.with(own);
     std::optional<std::vector<double>> x = encoding->encode(s);
+    held = held || x.has_value();
     if (!x) x = nearest_vector(sub, *encoding, s, m + 1);
     seeds.push_back(Seed{"lns", std::move(s), std::move(x), std::nullopt});
   }
+  // A late or waiting UAV in every start: the search would begin from
+  // routes the planner had to leave, which rarely beats its repair.
+  if (!held) return std::nullopt;
   Run run(local, Budget{time_left, search.evaluations, std::nullopt, std::nullopt});
   for (const Seed& seed : seeds) run.offer(seed);
   make_optimizer(search.optimizer, {}, search.seed)->run(run, seeds);

@@ -30,7 +30,8 @@ struct NeighbourhoodSearch {
 // `plan` with the UAVs of `freed` flying the best the optimizer found from
 // `starts` (whole plans; the first is the incumbent), or nullopt when the
 // encoding cannot hold the neighbourhood (a route of more than two
-// waypoints) or no time is left. `work` grows by the UAV units spent
+// waypoints), holds none of the starts as they are (a freed UAV late or
+// waiting in each: the search is then not run), or no time is left. `work` grows by the UAV units spent
 // (Run::charge_uav_work): three per freed UAV per evaluation, a trajectory
 // built and priced and then tested, as the planner counts its candidates.
 std::optional<Solution> search_neighbourhood(const Problem& problem, const Solution& plan, std::vector<int> freed,

@@ -1,12 +1,14 @@
 #!/usr/bin/python3
-"""Cost against time of `pso`, `lns` and the seed on the dense structured cases.
+"""Cost against time of `pso`, `lns` with three repair operators and the seed on the dense structured cases.
 
 usage: cost_time_figure.py BUILD_DIR OUT.png [--time 10] [--work DIR]
 
 Generates circle-20 (20 m), circle-50 (50 m), crossing-12 and crossing-24
 (20 m) with `deconflict generate`, solves each as one problem
-(`deconflict solve --time T --decompose off`) with `pso`, `lns` (size 4, its
-default) and `lns` with 8 UAVs freed per repair, and draws each run's
+(`deconflict solve --time T --decompose off`) with `pso` and with `lns`
+whose repairs are the planner alone, the planner then PSO on the freed
+UAVs, and the planner then Subplex on them (`--set lns.inner=...`), and
+draws each run's
 trace (best cost against wall time) with the best seed's cost and the bound
 (Σ route lengths). Prints the final costs as a Markdown table. The solution
 files stay in --work (default: OUT's folder, `cost-time/`).
@@ -23,9 +25,9 @@ PROGRAM = "cost_time_figure.py"
 SCENARIOS = [("circle", 20, 20), ("circle", 50, 50), ("crossing", 12, 20), ("crossing", 24, 20)]
 # Solved whole (--decompose off): a resolution by parts reports a part's
 # improvements only once the part has ended.
-CONFIGS = [("pso", ["--optimizer", "pso", "--decompose", "off"]),
-           ("lns, size 4", ["--optimizer", "lns", "--decompose", "off"]),
-           ("lns, size 8", ["--optimizer", "lns", "--set", "lns.size=8", "--decompose", "off"])]
+CONFIGS = [("pso", ["--optimizer", "pso", "--decompose", "off"])] + [
+    ("lns, inner " + inner, ["--optimizer", "lns", "--set", "lns.inner=" + inner, "--decompose", "off"])
+    for inner in ("planner", "pso", "nlopt:LN_SBPLX")]
 
 
 def scenario_file(cli, work, family, uavs, size):

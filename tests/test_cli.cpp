@@ -106,6 +106,7 @@ TEST_F(Cli, ANamedChoiceIsSetByName) {
           EXPECT_EQ(p["choices"][1], "pso");
         }
   EXPECT_TRUE(found);
+  EXPECT_THAT(run("list").out, HasSubstr("= planner  one of planner, pso, "));
 }
 
 TEST_F(Cli, SolveWritesAFeasibleOnTimeSolutionThatEvaluateAgreesWith) {
@@ -193,12 +194,6 @@ std::vector<std::pair<std::string, std::vector<ListedComponent>>> parse_list(con
   return sections;
 }
 
-std::string printed(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 TEST_F(Cli, ListShowsEveryKindOfComponent) {
   const Result r = run("list");
   ASSERT_EQ(r.status, 0);
@@ -223,7 +218,8 @@ TEST_F(Cli, ListShowsEveryKindOfComponent) {
       ASSERT_EQ(listed[c].params.size(), info.params.size()) << info.name;
       for (std::size_t p = 0; p < info.params.size(); ++p) {
         EXPECT_EQ(listed[c].params[p].first, info.params[p].name) << info.name;
-        EXPECT_EQ(listed[c].params[p].second, printed(info.params[p].default_value)) << info.name;
+        EXPECT_EQ(listed[c].params[p].second, deconflict::param_text(info.params[p], info.params[p].default_value))
+            << info.name;
       }
     }
   }

@@ -155,14 +155,14 @@ TEST_F(StudyTest, AnEntryMayResolveTheWholePlanAtOnce) {
 TEST_F(StudyTest, ANamedChoiceIsGivenAndLabelledByName) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"(["lns[inner=pso]", {"name": "lns", "params": {"inner": ["planner", "ga"]}},
-                                     "lns[lns.inner=1]"])");
+                                     "lns[lns.inner=1,size=8]"])");
   const Study s = study_of(j);
   ASSERT_EQ(s.configs.size(), 4u);
   EXPECT_EQ(s.configs[0].label, "lns[inner=pso]");
   EXPECT_EQ(s.configs[0].options.params.at("lns").at("inner"), 1);  // its index among LnsParams::inner_choices()
   EXPECT_EQ(s.configs[1].label, "lns[inner=planner]");
   EXPECT_EQ(s.configs[2].label, "lns[inner=ga]");
-  EXPECT_EQ(s.configs[3].label, "lns[lns.inner=pso]");
+  EXPECT_EQ(s.configs[3].label, "lns[lns.inner=pso,size=8]");
   for (const char* bad : {R"(["lns[inner=nosuch]"])", R"(["pso[swarm=many]"])", R"(["lns[inner=9]"])"}) {
     json k = tiny_study();
     k["optimizers"] = json::parse(bad);
