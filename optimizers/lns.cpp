@@ -28,6 +28,7 @@ constexpr double kReaction = 0.2;
 constexpr double kFloor = 0.05;
 constexpr int kSamples = 16;
 constexpr std::size_t kWorstPool = 3;
+constexpr double kOnTime = 1e-6;  // an ETA term below this: every UAV on time
 
 using Engine = std::mt19937_64;
 
@@ -153,10 +154,15 @@ PriorityOptions planner_options(const Run& run, std::size_t repairs) {
 
 }  // namespace
 
+const std::vector<std::string>& LnsParams::kind_choices() {
+  static const std::vector<std::string> names{"adaptive", "random", "worst", "spatial"};
+  return names;
+}
+
 const std::vector<std::string>& LnsParams::inner_choices() {
   // Not the Ceres polish: its smooth surrogate models the sub-problem's
   // obstacles where they are parked, not where they fly.
-  static const std::vector<std::string> names{"planner", "pso", "ga", "random", "nlopt:LN_SBPLX", "pagmo:cmaes"};
+  static const std::vector<std::string> names{"pso", "planner", "ga", "random", "nlopt:LN_SBPLX", "pagmo:cmaes"};
   return names;
 }
 
@@ -165,9 +171,12 @@ std::vector<ParamSpec> LnsParams::specs() {
   return {{"size", static_cast<double>(d.size), 1, 1000, "UAVs freed and placed again per repair", true},
           {"batch", static_cast<double>(d.batch), 1, 64,
            "disjoint neighbourhoods repaired at once per iteration (in parallel on TBB), accepted in turn", true},
+          choice_param("kinds", kind_choices(), 0,
+                       "neighbourhoods: random, worst or spatial alone, or all three drawn by recent success"),
           choice_param("inner", inner_choices(), 0,
-                       "repair operator: the prioritized planner, or the planner then this optimizer on the freed "
-                       "UAVs alone (from the planner's repair and the incumbent)"),
+                       "repair operator: the prioritized planner then this optimizer on the freed UAVs alone (from "
+                       "the planner's repair and the incumbent), once the plan is conflict-free and on time; or the "
+                       "planner alone"),
           {"inner_evaluations", static_cast<double>(d.inner_evaluations), 1, 1e6,
            "evaluations of the inner optimizer per repair (on the neighbourhood's own problem)", true}};
 }
@@ -176,6 +185,7 @@ LnsParams LnsParams::from(const ParamValues& v) {
   LnsParams p;
   p.size = static_cast<int>(v.get_int("size"));
   p.batch = static_cast<int>(v.get_int("batch"));
+  p.kinds = kind_choices().at(static_cast<std::size_t>(v.get_int("kinds")));
   p.inner = inner_choices().at(static_cast<std::size_t>(v.get_int("inner")));
   p.inner_evaluations = v.get_int("inner_evaluations");
   return p;
@@ -183,11 +193,11 @@ LnsParams LnsParams::from(const ParamValues& v) {
 
 namespace {
 
-double inner_index(const std::string& name) {
-  const std::vector<std::string>& names = LnsParams::inner_choices();
+// The index of `name` among a named choice's names.
+double index_in(const std::vector<std::string>& names, const std::string& name, const std::string& what) {
   const auto it = std::find(names.begin(), names.end(), name);
   if (it == names.end())
-    throw InputError("lns.inner: unknown repair operator '" + name + "' (known: " + joined_names(names) + ")");
+    throw InputError("lns." + what + ": unknown value '" + name + "' (known: " + joined_names(names) + ")");
   return static_cast<double>(it - names.begin());
 }
 
@@ -197,7 +207,8 @@ Lns::Lns(LnsParams params, std::uint64_t seed) : params_(std::move(params)), see
   const ParamValues checked(LnsParams::specs(),
                             {{"size", params_.size},
                              {"batch", params_.batch},
-                             {"inner", inner_index(params_.inner)},
+                             {"kinds", index_in(LnsParams::kind_choices(), params_.kinds, "kinds")},
+                             {"inner", index_in(LnsParams::inner_choices(), params_.inner, "inner")},
                              {"inner_evaluations", static_cast<double>(params_.inner_evaluations)}},
                             "lns");
 }
@@ -222,9 +233,11 @@ Kind draw_kind(const std::array<double, kKinds>& weight, Engine& rng) {
 }
 
 // Up to `batch` disjoint neighbourhoods (a few draws each to miss the
-// others), each in a random order.
+// others), each in a random order; `kinds` is the index among
+// LnsParams::kind_choices() (0: adaptive, then the kinds in Kind's order).
 Repairs draw_repairs(const Problem& problem, const Current& in, const std::vector<int>& variables, std::size_t size,
-                     std::size_t batch, const std::array<double, kKinds>& weight, bool feasible, Engine& rng) {
+                     std::size_t batch, const std::array<double, kKinds>& weight, std::size_t kinds, bool feasible,
+                     Engine& rng) {
   constexpr int kAttempts = 4;
   Repairs r;
   for (std::size_t b = 0; b < batch; ++b) {
@@ -233,7 +246,7 @@ Repairs draw_repairs(const Problem& problem, const Current& in, const std::vecto
       Kind kind = kRandom;
       if (!feasible) freed = conflict_neighbourhood(problem, in, variables, size, rng);
       if (freed.empty()) {
-        kind = draw_kind(weight, rng);
+        kind = kinds == 0 ? draw_kind(weight, rng) : static_cast<Kind>(kinds - 1);
         freed = neighbourhood(kind, problem.scenario(), in, variables, size, rng);
       }
       if (overlaps(freed, r.freed)) continue;
@@ -293,6 +306,7 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
   for (std::size_t k = 2; k <= size && orders < 24; ++k) orders *= static_cast<long long>(k);
   const bool whole = size == variables.size();
   const bool numeric = params_.inner != "planner";
+  const auto kinds = static_cast<std::size_t>(index_in(LnsParams::kind_choices(), params_.kinds, "kinds"));
   const std::size_t batch = whole ? 1 : static_cast<std::size_t>(params_.batch);
   // The incremental evaluation follows the incumbent: built from the first
   // one, moved by every repair accepted.
@@ -303,16 +317,21 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
     const Current in{fast ? &fast->plan() : &run.best().solution, fast ? &*fast : nullptr,
                        fast ? &fast->index().conflicts() : nullptr};
     const Repairs repairs =
-        draw_repairs(problem, in, variables, size, batch, weight, run.best().evaluation.feasible, rng);
+        draw_repairs(problem, in, variables, size, batch, weight, kinds, run.best().evaluation.feasible, rng);
     const PriorityOptions options = planner_options(run, repairs.freed.size());
     std::vector<std::optional<Solution>> plans(repairs.freed.size());
     std::vector<long long> work(repairs.freed.size(), 0);
+    // The inner optimizer polishes a plan that is conflict-free and on
+    // time; until then every repair is the planner's, whose candidates
+    // reach what the encoding cannot (late, waiting, detoured UAVs).
+    const Evaluation& now = run.best().evaluation;
+    const bool polish = numeric && now.feasible && now.breakdown.eta < kOnTime;
     std::vector<std::uint64_t> inner_seeds;
-    if (numeric)
+    if (polish)
       for (std::size_t b = 0; b < plans.size(); ++b) inner_seeds.push_back(rng());
     const auto repair = [&](std::size_t b) {
       plans[b] = replan_uavs(sc, problem.detector(), *in.plan, repairs.freed[b], options, in.index(), &work[b]);
-      if (numeric) plans[b] = search_from(problem, *in.plan, repairs.freed[b], plans[b], options, inner_seeds[b], work[b]);
+      if (polish) plans[b] = search_from(problem, *in.plan, repairs.freed[b], plans[b], options, inner_seeds[b], work[b]);
     };
     if (plans.size() == 1) repair(0);
     else tbb::parallel_for(std::size_t{0}, plans.size(), repair);

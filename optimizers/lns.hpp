@@ -15,7 +15,7 @@
 // "Nearest" is the closest approach of two trajectories sampled at 16
 // instants of the plan's span. The kind is drawn with probability
 // proportional to a weight that follows its recent success (adaptive
-// choice, as in ALNS). While the incumbent has conflicts, the neighbourhood
+// choice, as in ALNS), unless `kinds` names one of them alone. While the incumbent has conflicts, the neighbourhood
 // is drawn from the UAVs in them (repair to conflict-free first); without
 // an incumbent the first repair places every variable from the nominal plan.
 //
@@ -28,11 +28,12 @@
 // iteration costs what the freed UAVs' surroundings cost, not what the
 // plan's size does.
 //
-// With `inner` set to an optimizer, each repair is the planner's followed
-// by that optimizer on the neighbourhood alone (optimizers/
-// neighbourhood_repair.hpp), started from the planner's repair and from the
-// incumbent, on `inner_evaluations` evaluations (or its share of what the
-// budget has left), each repair with a seed of its own drawn in order.
+// With `inner` set to an optimizer, once the incumbent is conflict-free
+// and on time each repair is the planner's followed by that optimizer on
+// the neighbourhood alone (optimizers/neighbourhood_repair.hpp), started
+// from the planner's repair and from the incumbent, on `inner_evaluations`
+// evaluations (or its share of what the budget has left), each repair with
+// a seed of its own drawn in order.
 //
 // When the neighbourhood holds every variable, repairs differ only in their
 // order (one per iteration), and the search ends once as many as there are
@@ -61,12 +62,14 @@ namespace deconflict {
 struct LnsParams {
   int size = 4;   // UAVs freed per repair
   int batch = 2;  // disjoint neighbourhoods repaired at once per iteration
+  std::string kinds = "adaptive";  // or one kind alone: random, worst, spatial
   // The repair operator: the planner alone, or the planner and then this
   // optimizer on the neighbourhood (optimizers/neighbourhood_repair.hpp).
-  std::string inner = "planner";
+  std::string inner = "pso";
   long long inner_evaluations = 300;  // the inner optimizer's budget per repair
 
-  // The names `inner` may take, the first the default.
+  // The names `kinds` and `inner` may take, the first the default.
+  static const std::vector<std::string>& kind_choices();
   static const std::vector<std::string>& inner_choices();
 
   static std::vector<ParamSpec> specs();

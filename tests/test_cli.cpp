@@ -102,11 +102,11 @@ TEST_F(Cli, ANamedChoiceIsSetByName) {
       for (const auto& p : o["parameters"])
         if (p["name"] == "inner") {
           found = true;
-          EXPECT_EQ(p["default_name"], "planner");
-          EXPECT_EQ(p["choices"][1], "pso");
+          EXPECT_EQ(p["default_name"], "pso");
+          EXPECT_EQ(p["choices"][1], "planner");
         }
   EXPECT_TRUE(found);
-  EXPECT_THAT(run("list").out, HasSubstr("= planner  one of planner, pso, "));
+  EXPECT_THAT(run("list").out, HasSubstr("= pso      one of pso, planner, "));
 }
 
 TEST_F(Cli, SolveWritesAFeasibleOnTimeSolutionThatEvaluateAgreesWith) {

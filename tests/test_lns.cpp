@@ -249,11 +249,28 @@ TEST(Lns, TheInnerOptimizerLowersWhatThePlannerLeaves) {
   planner.budget.evaluations = 100000;
   planner.lns_parts_from = 0;
   SolveOptions pso = planner;
+  planner.params["lns"]["inner"] = inner("planner");
   pso.params["lns"]["inner"] = inner("pso");
   const SolveResult a = solve(crossing12(), planner);
   const SolveResult b = solve(crossing12(), pso);
   EXPECT_TRUE(b.record.feasible);
   EXPECT_LT(b.record.cost.total(), a.record.cost.total() - 0.2);
+}
+
+TEST(Lns, EachNeighbourhoodKindAloneSearchesOnItsOwn) {
+  // kinds=random|worst|spatial draws every neighbourhood of that kind: each
+  // lowers the seed's cost, and ends elsewhere than the adaptive choice.
+  SolveOptions o = lns_for(40);
+  const SolveResult adaptive = solve(crossing12(), o);
+  for (const char* kind : {"random", "worst", "spatial"}) {
+    const std::vector<std::string>& names = LnsParams::kind_choices();
+    o.params["lns"]["kinds"] = static_cast<double>(std::find(names.begin(), names.end(), kind) - names.begin());
+    const SolveResult r = solve(crossing12(), o);
+    EXPECT_TRUE(r.record.feasible) << kind;
+    ASSERT_TRUE(r.summary.seed_cost.has_value());
+    EXPECT_LT(r.record.cost.total(), *r.summary.seed_cost) << kind;
+    EXPECT_NE(r.record.cost.total(), adaptive.record.cost.total()) << kind;
+  }
 }
 
 TEST(NeighbourhoodSearch, NeverEndsAboveAConflictFreeStartAndCountsItsWork) {

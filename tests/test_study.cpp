@@ -159,10 +159,10 @@ TEST_F(StudyTest, ANamedChoiceIsGivenAndLabelledByName) {
   const Study s = study_of(j);
   ASSERT_EQ(s.configs.size(), 4u);
   EXPECT_EQ(s.configs[0].label, "lns[inner=pso]");
-  EXPECT_EQ(s.configs[0].options.params.at("lns").at("inner"), 1);  // its index among LnsParams::inner_choices()
+  EXPECT_EQ(s.configs[0].options.params.at("lns").at("inner"), 0);  // its index among LnsParams::inner_choices()
   EXPECT_EQ(s.configs[1].label, "lns[inner=planner]");
   EXPECT_EQ(s.configs[2].label, "lns[inner=ga]");
-  EXPECT_EQ(s.configs[3].label, "lns[lns.inner=pso,size=8]");
+  EXPECT_EQ(s.configs[3].label, "lns[lns.inner=planner,size=8]");
   for (const char* bad : {R"(["lns[inner=nosuch]"])", R"(["pso[swarm=many]"])", R"(["lns[inner=9]"])"}) {
     json k = tiny_study();
     k["optimizers"] = json::parse(bad);
@@ -170,7 +170,7 @@ TEST_F(StudyTest, ANamedChoiceIsGivenAndLabelledByName) {
   }
   json k = tiny_study();
   k["optimizers"] = json::parse(R"(["lns[inner=nosuch]"])");
-  EXPECT_THAT(refusal(k), HasSubstr("planner, pso"));
+  EXPECT_THAT(refusal(k), HasSubstr("pso, planner"));
 }
 
 TEST_F(StudyTest, ChainParametersGoToTheStageThatHasThem) {

@@ -156,14 +156,14 @@ def test_the_catalogue_is_data_a_tuner_can_read():
     assert "random" in {c["name"] for c in kinds["families"]}
     lns = next(c for c in deconflict.optimizer_catalog() if c["name"] == "lns")
     inner = next(p for p in lns["params"] if p["name"] == "inner")
-    assert inner["choices"][inner["default"]] == "planner" and "pso" in inner["choices"]
+    assert inner["choices"][inner["default"]] == "pso" and "planner" in inner["choices"]
 
 
 def test_a_named_choice_is_given_by_name():
-    by_name = deconflict.solve(five(), optimizer="lns", params={"lns.inner": "pso"}, budget={"evaluations": 2000})
+    by_name = deconflict.solve(five(), optimizer="lns", params={"lns.inner": "planner"}, budget={"evaluations": 2000})
     by_index = deconflict.solve(five(), optimizer="lns", params={"lns": {"inner": 1}}, budget={"evaluations": 2000})
     assert by_name.cost == by_index.cost
-    with pytest.raises(ValueError, match="planner, pso"):
+    with pytest.raises(ValueError, match="pso, planner"):
         deconflict.solve(five(), optimizer="lns", params={"lns.inner": "nosuch"})
     with pytest.raises(ValueError):
         deconflict.solve(five(), params={"pso.swarm": "many"})
