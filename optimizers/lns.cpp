@@ -344,8 +344,14 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
       weight[repairs.kinds[b]] =
           std::max(kFloor, (1.0 - kReaction) * weight[repairs.kinds[b]] + kReaction * (improved ? 1.0 : 0.0));
     }
-    // Charged once judged, so that the last repairs the budget allowed are kept.
-    for (const long long w : work) run.charge_uav_work(w);
+    // Charged once judged, so that the last repairs the budget allowed are
+    // kept. The planner looks at its share between candidates, so its last
+    // ones may pass it by a few units: what passes the budget is not
+    // charged, and the run ends within it.
+    for (const long long w : work) {
+      const std::optional<long long> left = run.uav_work_left();
+      run.charge_uav_work(left ? std::min(w, *left) : w);
+    }
     stalled = run.best().evaluation.cost < before ? 0 : stalled + 1;
     run.end_iteration();
   }

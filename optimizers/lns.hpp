@@ -42,11 +42,12 @@
 // Evaluations: each repaired plan judged is one, and the planner's work is
 // charged too, in UAV units (Run::charge_uav_work): a candidate trajectory
 // of one UAV built and priced is 1/n of an evaluation of the n-UAV plan, a
-// candidate tested against the UAVs it must avoid 2/n. Under an evaluation
-// budget each repair of an iteration gets an equal share of the work left
-// and gives up when it is spent, so a run ends at its budget (plus at most
-// one evaluation per repair of the last iteration) and uses CPU of the order
-// of PSO's at the same budget. Driven by its own seed, with draws, shares
+// candidate tested against the UAVs it must avoid 2/n, an evaluation of
+// the inner optimizer 3k/n for k freed UAVs. Under an evaluation budget
+// each repair of an iteration gets an equal share of the work left and
+// gives up when it is spent (the planner looks between candidates, and a
+// few units past the budget are not charged), so a run ends within its
+// budget and uses CPU of the order of PSO's at the same budget. Driven by its own seed, with draws, shares
 // and acceptance in a fixed order: the same seed and evaluation or
 // iteration budget give the same result on any number of threads.
 #pragma once

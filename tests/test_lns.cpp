@@ -160,7 +160,7 @@ TEST(Lns, AnEvaluationBudgetBoundsItsPlannersWorkAsItBoundsPsos) {
   const auto [lns_evaluations, lns_pairs] = work_under(s, "lns", kBudget);
   const auto [pso_evaluations, pso_pairs] = work_under(s, "pso", kBudget);
   const long long batch = LnsParams{}.batch;
-  EXPECT_LE(lns_evaluations, kBudget + batch);
+  EXPECT_LE(lns_evaluations, kBudget);
   EXPECT_GE(lns_evaluations, kBudget - batch);
   EXPECT_EQ(pso_evaluations, kBudget);
   EXPECT_LT(lns_pairs, 3 * pso_pairs) << "pso " << pso_pairs;
@@ -211,7 +211,7 @@ TEST(Lns, UnderAnEvaluationBudgetParallelRepairsDoNotDependOnTheThreads) {
   const SolveResult* one = &first;
   EXPECT_TRUE(test::same_trajectories(one->record.solution, two.record.solution));
   EXPECT_EQ(one->summary.evaluations, two.summary.evaluations);
-  EXPECT_LE(one->summary.evaluations, 1500 + 4);
+  EXPECT_LE(one->summary.evaluations, 1500);
   ASSERT_TRUE(one->summary.seed_cost.has_value());
   EXPECT_LT(one->record.cost.total(), *one->summary.seed_cost);
 }
@@ -234,7 +234,7 @@ TEST(Lns, AnInnerOptimizerKeepsTheBudgetAndDoesNotDependOnTheThreads) {
   const SolveResult* one = &first;
   EXPECT_TRUE(test::same_trajectories(one->record.solution, two.record.solution));
   EXPECT_EQ(one->summary.evaluations, two.summary.evaluations);
-  EXPECT_LE(one->summary.evaluations, 1500 + 4);
+  EXPECT_LE(one->summary.evaluations, 1500);
   ASSERT_TRUE(one->summary.seed_cost.has_value());
   EXPECT_LT(one->record.cost.total(), *one->summary.seed_cost);
   EXPECT_TRUE(ExactDetector().report(dense60(), one->record.solution).empty());
