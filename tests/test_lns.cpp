@@ -201,35 +201,19 @@ TEST(Lns, ParallelRepairsOfDisjointNeighbourhoodsDoNotDependOnTheThreads) {
   EXPECT_TRUE(ExactDetector().report(s, one->record.solution).empty());
 }
 
-TEST(Lns, UnderAnEvaluationBudgetParallelRepairsDoNotDependOnTheThreads) {
-  // Each repair's share of the work left is fixed before the repairs start,
-  // so where a repair is cut does not depend on which thread ran it.
-  SolveOptions o;
-  o.optimizer = "lns";
-  o.budget.evaluations = 1500;
-  const auto [first, two] = on_one_thread_and_two(dense60(), o);
-  const SolveResult* one = &first;
-  EXPECT_TRUE(test::same_trajectories(one->record.solution, two.record.solution));
-  EXPECT_EQ(one->summary.evaluations, two.summary.evaluations);
-  EXPECT_LE(one->summary.evaluations, 1500);
-  ASSERT_TRUE(one->summary.seed_cost.has_value());
-  EXPECT_LT(one->record.cost.total(), *one->summary.seed_cost);
-}
-
 // The index of `name` among lns.inner's choices.
 double inner(const std::string& name) {
   const std::vector<std::string>& names = LnsParams::inner_choices();
   return static_cast<double>(std::find(names.begin(), names.end(), name) - names.begin());
 }
 
-TEST(Lns, AnInnerOptimizerKeepsTheBudgetAndDoesNotDependOnTheThreads) {
-  // Each repair's inner run has its seed drawn in order and its share of
-  // the evaluations fixed before the repairs start.
+// lns with `values` under 1,500 evaluations on dense60: the same run on one
+// thread and on two, within the budget, conflict-free and below the seed.
+void expect_the_same_on_any_threads(const std::map<std::string, double>& values) {
   SolveOptions o;
   o.optimizer = "lns";
   o.budget.evaluations = 1500;
-  o.params["lns"]["inner"] = inner("pso");
-  o.params["lns"]["inner_evaluations"] = 60;
+  o.params["lns"] = values;
   const auto [first, two] = on_one_thread_and_two(dense60(), o);
   const SolveResult* one = &first;
   EXPECT_TRUE(test::same_trajectories(one->record.solution, two.record.solution));
@@ -238,6 +222,18 @@ TEST(Lns, AnInnerOptimizerKeepsTheBudgetAndDoesNotDependOnTheThreads) {
   ASSERT_TRUE(one->summary.seed_cost.has_value());
   EXPECT_LT(one->record.cost.total(), *one->summary.seed_cost);
   EXPECT_TRUE(ExactDetector().report(dense60(), one->record.solution).empty());
+}
+
+TEST(Lns, UnderAnEvaluationBudgetParallelRepairsDoNotDependOnTheThreads) {
+  // Each repair's share of the work left is fixed before the repairs start,
+  // so where a repair is cut does not depend on which thread ran it.
+  expect_the_same_on_any_threads({{"inner", inner("planner")}});
+}
+
+TEST(Lns, AnInnerOptimizerKeepsTheBudgetAndDoesNotDependOnTheThreads) {
+  // Each repair's inner run has its seed drawn in order and its share of
+  // the evaluations fixed before the repairs start.
+  expect_the_same_on_any_threads({{"inner", inner("pso")}, {"inner_evaluations", 60}});
 }
 
 TEST(Lns, TheInnerOptimizerLowersWhatThePlannerLeaves) {
