@@ -1,11 +1,10 @@
 #include "optimizers/lns.hpp"
 
+#include "core/cost.hpp"
 #include "core/error.hpp"
 #include "optimizers/neighbourhood_repair.hpp"
-
-#include "core/cost.hpp"
-#include "seeders/priority_planner.hpp"
 #include "problems/incremental.hpp"
+#include "seeders/priority_planner.hpp"
 #include "seeders/seed_tools.hpp"
 
 #include <tbb/parallel_for.h>

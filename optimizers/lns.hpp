@@ -6,8 +6,9 @@
 // random order, with more candidates than a seed gets: two-speed profiles
 // within 3-15 % of the mean speed (small timing shifts, cheap in J) and
 // displacements ramped over five times their size (a cruise level costs
-// little length), what dense swaps and crossings need near their bound. Neighbourhoods, of `size` UAVs among the problem's
-// variables:
+// little length), what dense swaps and crossings need near their bound;
+// then, by default, PSO on the freed UAVs (`inner`, below).
+// Neighbourhoods, of `size` UAVs among the problem's variables:
 //   random   UAVs drawn uniformly;
 //   worst    one of the three UAVs whose share of J exceeds its route length
 //            most (late, detoured, speed changes), with its nearest UAVs;
@@ -28,12 +29,13 @@
 // iteration costs what the freed UAVs' surroundings cost, not what the
 // plan's size does.
 //
-// With `inner` set to an optimizer, once the incumbent is conflict-free
-// and on time each repair is the planner's followed by that optimizer on
-// the neighbourhood alone (optimizers/neighbourhood_repair.hpp), started
-// from the planner's repair and from the incumbent, on `inner_evaluations`
-// evaluations (or its share of what the budget has left), each repair with
-// a seed of its own drawn in order.
+// With `inner` an optimizer (not "planner"), once the incumbent is
+// conflict-free and on time each repair is the planner's followed by that
+// optimizer, with its default parameters, on the neighbourhood alone
+// (optimizers/neighbourhood_repair.hpp), started from the planner's repair
+// and from the incumbent, on `inner_evaluations` evaluations (or its share
+// of what the budget has left), each repair with a seed of its own drawn
+// in order.
 //
 // When the neighbourhood holds every variable, repairs differ only in their
 // order (one per iteration), and the search ends once as many as there are
