@@ -16,10 +16,6 @@ namespace {
 
 constexpr double kMaxTimeBudget = 1e6;  // s, as a study's budget.time
 
-}  // namespace
-
-namespace {
-
 // A value given by name ("lns.inner=pso") is looked up among the
 // components' named choices; the catalog is gathered only then.
 double set_value(const std::string& component, const std::string& param, const std::string& text) {
