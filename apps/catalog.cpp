@@ -6,6 +6,8 @@
 #include "problems/catalog.hpp"
 #include "seeders/catalog.hpp"
 
+#include <optional>
+
 namespace deconflict::cli {
 
 std::vector<CatalogSection> full_catalog() {
@@ -16,6 +18,16 @@ std::vector<CatalogSection> full_catalog() {
       {"detectors", "detectors (--detector)", detector_catalog()},
       {"families", "scenario families (generate FAMILY, parameters with --set or --uavs/--size/--seed)", family_catalog()},
   };
+}
+
+double component_param_value(const std::string& component, const std::string& param, const std::string& text) {
+  if (const std::optional<double> value = finite_number(text)) return *value;
+  for (const CatalogSection& section : full_catalog())
+    if (const ParamSpec* spec = find_param(section.items, component, param); spec && !spec->choices.empty())
+      return param_value(*spec, component, text);
+  ParamSpec plain;
+  plain.name = param;
+  return param_value(plain, component, text);  // the error for a number
 }
 
 }  // namespace deconflict::cli

@@ -17,4 +17,9 @@ struct CatalogSection {
 
 std::vector<CatalogSection> full_catalog();
 
+// The value `text` gives parameter `param` of `component`: a number, or a
+// name of that parameter's named choice (`lns.inner=pso`); InputError
+// otherwise. The catalog is gathered only for a name.
+double component_param_value(const std::string& component, const std::string& param, const std::string& text);
+
 }  // namespace deconflict::cli

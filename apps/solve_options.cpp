@@ -16,18 +16,6 @@ namespace {
 
 constexpr double kMaxTimeBudget = 1e6;  // s, as a study's budget.time
 
-// A value given by name ("lns.inner=pso") is looked up among the
-// components' named choices; the catalog is gathered only then.
-double set_value(const std::string& component, const std::string& param, const std::string& text) {
-  if (const std::optional<double> value = finite_number(text)) return *value;
-  for (const CatalogSection& section : full_catalog())
-    if (const ParamSpec* spec = find_param(section.items, component, param); spec && !spec->choices.empty())
-      return param_value(*spec, component, text);
-  ParamSpec plain;
-  plain.name = param;
-  return param_value(plain, component, text);  // the error for a number
-}
-
 }  // namespace
 
 void apply_sets(const std::vector<std::string>& sets, SolveOptions& options) {
@@ -36,7 +24,7 @@ void apply_sets(const std::vector<std::string>& sets, SolveOptions& options) {
     const auto dot = key.rfind('.');
     if (dot == std::string::npos || dot == 0 || dot + 1 == key.size())
       throw InputError("--set " + text + ": the key must be COMPONENT.PARAMETER, e.g. pso.swarm=40");
-    options.params[key.substr(0, dot)][key.substr(dot + 1)] = set_value(key.substr(0, dot), key.substr(dot + 1), raw);
+    options.params[key.substr(0, dot)][key.substr(dot + 1)] = component_param_value(key.substr(0, dot), key.substr(dot + 1), raw);
   }
 }
 

@@ -7,6 +7,7 @@
 // so TBB and Python optimizers on other threads can run meanwhile.
 #include "python/bindings.hpp"
 
+#include "apps/catalog.hpp"
 #include "apps/progress.hpp"
 #include "core/error.hpp"
 #include "core/json_io.hpp"
@@ -182,16 +183,10 @@ PySolution evaluated(const py::handle& scenario_h, const py::handle& solution_h)
 // ---- Options as the CLI and the study files have them
 
 // A parameter's value: a number, or for a named choice one of its names
-// ({"lns.inner": "pso"}).
+// ({"lns.inner": "pso"}), as --set takes it.
 double param_number_of(const py::handle& v, const std::string& component, const std::string& parameter) {
-  const std::string what = "parameter " + component + "." + parameter;
-  if (!py::isinstance<py::str>(v)) return number_of(v, what);
-  const std::string text = py::str(v);
-  for (const std::vector<ComponentInfo>& catalog :
-       {optimizer_catalog(), seeder_catalog(), encoding_catalog(), detector_catalog()})
-    if (const ParamSpec* spec = find_param(catalog, component, parameter); spec && !spec->choices.empty())
-      return param_value(*spec, component, text);
-  throw InputError(what + ": value must be a finite number");
+  if (!py::isinstance<py::str>(v)) return number_of(v, "parameter " + component + "." + parameter);
+  return cli::component_param_value(component, parameter, py::str(v));
 }
 
 // {"pso": {"swarm": 40}} or {"pso.swarm": 40}, as --set takes them.
