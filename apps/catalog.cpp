@@ -23,7 +23,7 @@ std::vector<CatalogSection> full_catalog() {
 double component_param_value(const std::string& component, const std::string& param, const std::string& text) {
   if (const std::optional<double> value = finite_number(text)) return *value;
   for (const CatalogSection& section : full_catalog())
-    if (const ParamSpec* spec = find_param(section.items, component, param); spec && !spec->choices.empty())
+    if (const ParamSpec* spec = find_param(section.items, component, param); spec && is_choice(*spec))
       return param_value(*spec, component, text);
   ParamSpec plain;
   plain.name = param;

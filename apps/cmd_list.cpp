@@ -15,7 +15,7 @@ namespace deconflict::cli {
 namespace {
 
 std::string range_of(const ParamSpec& p) {
-  if (!p.choices.empty()) return "one of " + joined_names(p.choices);
+  if (is_choice(p)) return "one of " + joined_names(choice_names(p));
   std::ostringstream out;
   out << "[" << p.min << ", " << p.max << "]" << (p.integer ? " integer" : "");
   return out.str();
@@ -42,9 +42,11 @@ nlohmann::json parameter_json(const ParamSpec& p) {
   j["min"] = bound(p.min);
   j["max"] = bound(p.max);
   // A named choice: the value may be given by name or by its index.
-  if (!p.choices.empty()) {
-    j["choices"] = p.choices;
-    j["default_name"] = p.choices[static_cast<std::size_t>(p.default_value)];
+  if (is_choice(p)) {
+    const std::vector<std::string> names = choice_names(p);
+    j["choices"] = names;
+    j["max"] = static_cast<double>(names.size()) - 1.0;
+    j["default_name"] = names[static_cast<std::size_t>(p.default_value)];
   }
   return j;
 }

@@ -53,7 +53,10 @@ void add_solve_options(CLI::App& cmd, SolveOptions& s) {
       ->check(CLI::Range(0.0, 9007199254740991.0))
       ->capture_default_str();
   cmd.add_flag("--all-uavs", s.all_uavs, "make every UAV a variable, not only those in conflict");
-  cmd.add_flag("--parallel", s.parallel, "evaluate batches on all cores (results identical to serial)");
+  // On all cores unless told otherwise: the same results either way.
+  s.parallel = true;
+  cmd.add_flag("--parallel", s.parallel, "evaluate batches and lns's repairs on all cores (the default)");
+  cmd.add_flag("--serial{false}", s.parallel, "evaluate on one core (the same results, more slowly)");
   cmd.add_option("--decompose", s.decompose,
                  "resolve by parts (the conflict graph's components, in parallel): auto (from " +
                      std::to_string(kDecomposeMinUavs) + " UAVs on), on or off")

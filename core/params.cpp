@@ -50,14 +50,28 @@ ParamSpec choice_param(std::string name, std::vector<std::string> names, int def
   return ParamSpec{std::move(name), static_cast<double>(default_index), 0.0, last, std::move(doc), true, std::move(names)};
 }
 
+ParamSpec open_choice_param(std::string name, std::function<std::vector<std::string>()> source, std::string doc) {
+  // No bound of its own: the names known when a value is checked are.
+  ParamSpec spec{std::move(name), 0.0, 0.0, 1e9, std::move(doc), true};
+  spec.choice_source = std::move(source);
+  return spec;
+}
+
+bool is_choice(const ParamSpec& spec) { return !spec.choices.empty() || spec.choice_source; }
+
+std::vector<std::string> choice_names(const ParamSpec& spec) {
+  return spec.choice_source ? spec.choice_source() : spec.choices;
+}
+
 void check_param(const std::string& owner, const ParamSpec& spec, double value) {
   const std::string who = owner.empty() ? spec.name : owner + "." + spec.name;
   if (!std::isfinite(value)) throw InputError("parameter " + who + ": value must be a finite number");
-  if (!spec.choices.empty() && (value != std::floor(value) || value < 0 ||
-                                value >= static_cast<double>(spec.choices.size())))
-    throw InputError("parameter " + who + " = " + format_number(value) + " is none of " +
-                     joined_names(spec.choices) + " (nor their indices 0-" +
-                     std::to_string(spec.choices.size() - 1) + ")");
+  if (is_choice(spec)) {
+    const std::vector<std::string> names = choice_names(spec);
+    if (value != std::floor(value) || value < 0 || value >= static_cast<double>(names.size()))
+      throw InputError("parameter " + who + " = " + format_number(value) + " is none of " + joined_names(names) +
+                       " (nor their indices 0-" + std::to_string(names.size() - 1) + ")");
+  }
   if (value < spec.min || value > spec.max)
     throw InputError("parameter " + who + " = " + format_number(value) + " is out of range [" +
                      format_number(spec.min) + ", " + format_number(spec.max) + "]");
@@ -94,18 +108,20 @@ std::pair<std::string, double> parse_assignment(const std::string& text) {
 double param_value(const ParamSpec& spec, const std::string& owner, const std::string& text) {
   if (const std::optional<double> value = finite_number(text)) return *value;
   const std::string who = owner.empty() ? spec.name : owner + "." + spec.name;
-  if (spec.choices.empty()) throw InputError("value of " + who + " is not a finite number: '" + text + "'");
-  const auto it = std::find(spec.choices.begin(), spec.choices.end(), text);
-  if (it == spec.choices.end())
-    throw InputError("value of " + who + " is none of its choices: '" + text + "' (known: " +
-                     joined_names(spec.choices) + ")");
-  return static_cast<double>(it - spec.choices.begin());
+  if (!is_choice(spec)) throw InputError("value of " + who + " is not a finite number: '" + text + "'");
+  const std::vector<std::string> names = choice_names(spec);
+  const auto it = std::find(names.begin(), names.end(), text);
+  if (it == names.end())
+    throw InputError("value of " + who + " is none of its choices: '" + text + "' (known: " + joined_names(names) +
+                     ")");
+  return static_cast<double>(it - names.begin());
 }
 
 std::string param_text(const ParamSpec& spec, double value) {
-  if (!spec.choices.empty() && value >= 0 && value < static_cast<double>(spec.choices.size()) &&
-      value == std::floor(value))
-    return spec.choices[static_cast<std::size_t>(value)];
+  if (is_choice(spec) && value >= 0 && value == std::floor(value)) {
+    const std::vector<std::string> names = choice_names(spec);
+    if (value < static_cast<double>(names.size())) return names[static_cast<std::size_t>(value)];
+  }
   return format_number(value);
 }
 

@@ -4,6 +4,7 @@
 // ParamValues holds the values actually set, always checked against specs.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -22,10 +23,22 @@ struct ParamSpec {
   // A named choice: the value is the index of one of these names (integer,
   // min 0, max the last index), written and read by name.
   std::vector<std::string> choices = {};
+  // A named choice whose names are known only when asked (every optimizer
+  // registered by then, plugins' and Python's too): when set, its names are
+  // what it returns, and `choices` is unused. The names it returns keep
+  // their places (new ones only come after), so an index read once stays
+  // the same name.
+  std::function<std::vector<std::string>()> choice_source = {};
 };
 
 // A named choice among `names`, the first `default_index`.
 ParamSpec choice_param(std::string name, std::vector<std::string> names, int default_index, std::string doc);
+// A named choice among the names `source` gives when asked, the first the default.
+ParamSpec open_choice_param(std::string name, std::function<std::vector<std::string>()> source, std::string doc);
+
+// Whether spec is a named choice, and its names (choice_source's, when it has one).
+bool is_choice(const ParamSpec& spec);
+std::vector<std::string> choice_names(const ParamSpec& spec);
 
 // Values by name; get() falls back to the spec's default.
 class ParamValues {

@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "optimizers/neighbourhood_repair.hpp"
 #include "problems/incremental.hpp"
+#include "seeders/planner_candidates.hpp"
 #include "seeders/priority_planner.hpp"
 #include "seeders/seed_tools.hpp"
 
@@ -136,9 +137,11 @@ bool overlaps(const std::vector<int>& freed, const std::vector<std::vector<int>>
 }
 
 // The planner's options for `repairs` repairs at once: the time budget's
-// end, and each an equal share of the work the evaluation budget has left.
-PriorityOptions planner_options(const Run& run, std::size_t repairs) {
+// end, each an equal share of the work the evaluation budget has left, and
+// the hubs of the nominal plan's conflicts to go round.
+PriorityOptions planner_options(const Run& run, std::size_t repairs, const std::vector<Vec3>& hubs) {
   PriorityOptions o;
+  o.hubs = hubs;
   o.max_orders = 1;
   o.fine_speeds = {0.03, 0.06, 0.1, 0.15};
   o.ramp = 5.0;
@@ -151,6 +154,13 @@ PriorityOptions planner_options(const Run& run, std::size_t repairs) {
   return o;
 }
 
+// The two first choices of `inner` are fixed; only another name needs the
+// whole registry (NLopt's and pagmo's entries are built on demand).
+std::string inner_name(std::size_t index) {
+  if (index < 2) return index == 0 ? "pso" : "planner";
+  return LnsParams::inner_choices().at(index);
+}
+
 }  // namespace
 
 const std::vector<std::string>& LnsParams::kind_choices() {
@@ -158,10 +168,10 @@ const std::vector<std::string>& LnsParams::kind_choices() {
   return names;
 }
 
-const std::vector<std::string>& LnsParams::inner_choices() {
-  // Not the Ceres polish: its smooth surrogate models the sub-problem's
-  // obstacles where they are parked, not where they fly.
-  static const std::vector<std::string> names{"pso", "planner", "ga", "random", "nlopt:LN_SBPLX", "pagmo:cmaes"};
+std::vector<std::string> LnsParams::inner_choices() {
+  std::vector<std::string> names{"pso", "planner"};
+  for (const OptimizerEntry& e : optimizer_registry())
+    if (e.info.name != "pso" && e.info.name != "lns" && e.info.name != "auto") names.push_back(e.info.name);
   return names;
 }
 
@@ -172,10 +182,10 @@ std::vector<ParamSpec> LnsParams::specs() {
            "disjoint neighbourhoods repaired at once per iteration (in parallel on TBB), accepted in turn", true},
           choice_param("kinds", kind_choices(), 0,
                        "neighbourhoods: random, worst or spatial alone, or all three drawn by recent success"),
-          choice_param("inner", inner_choices(), 0,
-                       "repair operator: the prioritized planner then this optimizer on the freed UAVs alone (from "
-                       "the planner's repair and the incumbent), once the plan is conflict-free and on time; or the "
-                       "planner alone"),
+          open_choice_param("inner", inner_choices,
+                            "repair operator: the prioritized planner then this optimizer (any registered one but lns) "
+                            "on the freed UAVs alone (from the planner's repair and the incumbent), once the plan is "
+                            "conflict-free and on time; or the planner alone"),
           {"inner_evaluations", static_cast<double>(d.inner_evaluations), 1, 1e6,
            "evaluations of the inner optimizer per repair (on the neighbourhood's own problem)", true}};
 }
@@ -185,7 +195,7 @@ LnsParams LnsParams::from(const ParamValues& v) {
   p.size = static_cast<int>(v.get_int("size"));
   p.batch = static_cast<int>(v.get_int("batch"));
   p.kinds = kind_choices().at(static_cast<std::size_t>(v.get_int("kinds")));
-  p.inner = inner_choices().at(static_cast<std::size_t>(v.get_int("inner")));
+  p.inner = inner_name(static_cast<std::size_t>(v.get_int("inner")));
   p.inner_evaluations = v.get_int("inner_evaluations");
   return p;
 }
@@ -200,6 +210,11 @@ double index_in(const std::vector<std::string>& names, const std::string& name, 
   return static_cast<double>(it - names.begin());
 }
 
+double inner_index(const std::string& name) {
+  if (name == "pso" || name == "planner") return name == "pso" ? 0.0 : 1.0;
+  return index_in(LnsParams::inner_choices(), name, "inner");
+}
+
 }  // namespace
 
 Lns::Lns(LnsParams params, std::uint64_t seed) : params_(std::move(params)), seed_(seed) {
@@ -207,7 +222,7 @@ Lns::Lns(LnsParams params, std::uint64_t seed) : params_(std::move(params)), see
                             {{"size", params_.size},
                              {"batch", params_.batch},
                              {"kinds", index_in(LnsParams::kind_choices(), params_.kinds, "kinds")},
-                             {"inner", index_in(LnsParams::inner_choices(), params_.inner, "inner")},
+                             {"inner", inner_index(params_.inner)},
                              {"inner_evaluations", static_cast<double>(params_.inner_evaluations)}},
                             "lns");
 }
@@ -288,11 +303,14 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
   const std::size_t size = std::min(static_cast<std::size_t>(params_.size), variables.size());
   std::array<double, kKinds> weight{1.0, 1.0, 1.0};
 
+  // Where the nominal plan's conflicts gather: repairs may go round them.
+  const Solution nominal = nominal_plan(sc);
+  const std::vector<Vec3> hubs = planner::conflict_hubs(sc, nominal, problem.detector().report(sc, nominal));
   if (!run.has_best()) {
     // No seed: every variable placed from the nominal plan.
     long long work = 0;
     std::optional<Solution> plan =
-        replan_uavs(sc, problem.detector(), nominal_plan(sc), variables, planner_options(run, 1), nullptr, &work);
+        replan_uavs(sc, problem.detector(), nominal, variables, planner_options(run, 1, hubs), nullptr, &work);
     if (plan) run.offer(Seed{name(), std::move(*plan), std::nullopt, std::nullopt});
     run.charge_uav_work(work);
     run.end_iteration();
@@ -317,7 +335,7 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
                        fast ? &fast->index().conflicts() : nullptr};
     const Repairs repairs =
         draw_repairs(problem, in, variables, size, batch, weight, kinds, run.best().evaluation.feasible, rng);
-    const PriorityOptions options = planner_options(run, repairs.freed.size());
+    const PriorityOptions options = planner_options(run, repairs.freed.size(), hubs);
     std::vector<std::optional<Solution>> plans(repairs.freed.size());
     std::vector<long long> work(repairs.freed.size(), 0);
     // The inner optimizer polishes a plan that is conflict-free and on
@@ -332,8 +350,12 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
       plans[b] = replan_uavs(sc, problem.detector(), *in.plan, repairs.freed[b], options, in.index(), &work[b]);
       if (polish) plans[b] = search_from(problem, *in.plan, repairs.freed[b], plans[b], options, inner_seeds[b], work[b]);
     };
-    if (plans.size() == 1) repair(0);
-    else tbb::parallel_for(std::size_t{0}, plans.size(), repair);
+    // In parallel only when the run may use more than one core (a study's
+    // run does not: its wall time and CPU stay its own).
+    if (plans.size() == 1 || !run.parallel())
+      for (std::size_t b = 0; b < plans.size(); ++b) repair(b);
+    else
+      tbb::parallel_for(std::size_t{0}, plans.size(), repair);
     // Accepted in turn, each judged against the incumbent the earlier ones
     // left (they were planned around the others' old trajectories).
     for (std::size_t b = 0; b < plans.size(); ++b) {

@@ -21,9 +21,9 @@
 // an incumbent the first repair places every variable from the nominal plan.
 //
 // Each iteration draws `batch` disjoint neighbourhoods and repairs them at
-// once (in parallel on TBB), against the same incumbent; the repaired plans
-// are then judged in turn, each against the incumbent the earlier ones
-// left, and kept when the whole plan costs less. With the exact detector
+// once (in parallel on TBB when the run may be parallel), against the same
+// incumbent; the repaired plans are then judged in turn, each against the
+// incumbent the earlier ones left, and kept when the whole plan costs less. With the exact detector
 // the repairs look the fixed UAVs up in an index of the incumbent and are
 // judged by incremental evaluation (problems/incremental.hpp), so an
 // iteration costs what the freed UAVs' surroundings cost, not what the
@@ -67,13 +67,17 @@ struct LnsParams {
   int batch = 2;  // disjoint neighbourhoods repaired at once per iteration
   std::string kinds = "adaptive";  // or one kind alone: random, worst, spatial
   // The repair operator: the planner alone, or the planner and then this
-  // optimizer on the neighbourhood (optimizers/neighbourhood_repair.hpp).
+  // optimizer on the neighbourhood (optimizers/neighbourhood_repair.hpp):
+  // any registered one but lns itself (and `auto`, which runs lns),
+  // plugins' and Python's included.
   std::string inner = "pso";
   long long inner_evaluations = 300;  // the inner optimizer's budget per repair
 
-  // The names `kinds` and `inner` may take, the first the default.
+  // The names `kinds` and `inner` may take, the first the default: for
+  // `inner` "pso", "planner", then every other optimizer registered now,
+  // in the registry's order.
   static const std::vector<std::string>& kind_choices();
-  static const std::vector<std::string>& inner_choices();
+  static std::vector<std::string> inner_choices();
 
   static std::vector<ParamSpec> specs();
   static LnsParams from(const ParamValues& values);

@@ -9,6 +9,7 @@
 #include "optimizers/nlopt_adapter.hpp"
 #include "optimizers/none.hpp"
 #include "optimizers/pagmo_adapter.hpp"
+#include "optimizers/portfolio.hpp"
 #include "optimizers/pso.hpp"
 #include "optimizers/random_search.hpp"
 
@@ -32,6 +33,7 @@ std::vector<OptimizerEntry> own_entries() {
   own.push_back(ga_entry());
   own.push_back(random_search_entry());
   own.push_back(lns_entry());
+  own.push_back(portfolio_entry());
   return own;
 }
 

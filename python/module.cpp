@@ -532,7 +532,11 @@ py::list catalog_list(const std::vector<ComponentInfo>& catalog) {
       d["max"] = p.max;
       d["integer"] = p.integer;
       d["doc"] = p.doc;
-      if (!p.choices.empty()) d["choices"] = p.choices;  // a named choice: the value is a name's index
+      if (is_choice(p)) {  // a named choice: the value is a name's index
+        const std::vector<std::string> names = choice_names(p);
+        d["choices"] = names;
+        d["max"] = static_cast<double>(names.size()) - 1.0;
+      }
       params.append(d);
     }
     py::dict d;
@@ -644,7 +648,7 @@ void bind_solve_and_study(py::module_& m) {
           return solve_py(scenario, {optimizer, seeder, encoding, detector}, params, budget, seed, callback, all_uavs,
                           parallel, decompose);
         },
-        py::arg("scenario"), py::kw_only(), py::arg("optimizer") = "pso", py::arg("params") = py::none(),
+        py::arg("scenario"), py::kw_only(), py::arg("optimizer") = SolveOptions{}.optimizer, py::arg("params") = py::none(),
         py::arg("budget") = py::none(), py::arg("seed") = 1, py::arg("callback") = py::none(),
         py::arg("seeder") = "auto", py::arg("encoding") = "waypoint-speed", py::arg("detector") = "exact",
         py::arg("all_uavs") = false, py::arg("parallel") = false, py::arg("decompose") = "auto");

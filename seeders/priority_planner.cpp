@@ -1,6 +1,8 @@
 #include "seeders/priority_planner.hpp"
 
 #include "core/cost.hpp"
+#include "seeders/planner_candidates.hpp"
+#include "seeders/planner_orders.hpp"
 #include "seeders/seed_tools.hpp"
 
 #include <algorithm>
@@ -13,11 +15,11 @@ namespace deconflict {
 
 namespace {
 
+using namespace planner;
+
 constexpr const char* kName = "priority";
 using Clock = std::chrono::steady_clock;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// Shorter than this (m) is no stretch at all.
-constexpr double kTiny = 1e-9;
 // Candidates tested between two looks at the clock.
 constexpr int kClockEvery = 32;
 // Displacing placed UAVs: the candidates considered, the most UAVs one may
@@ -25,278 +27,12 @@ constexpr int kClockEvery = 32;
 constexpr std::size_t kBumpCandidates = 48;
 constexpr std::size_t kMaxVictims = 3;
 constexpr int kMaxBumps = 3;
+// A sequential pass places two UAVs that must fly together as a pair: the
+// first one's clear candidates tried, at most this many, for one the
+// second can avoid.
+constexpr int kPairTries = 24;
 
 const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
-
-// A path through every route waypoint, in order.
-using Path = std::vector<Vec3>;
-
-double path_length(const Path& path) {
-  double length = 0.0;
-  for (std::size_t k = 1; k < path.size(); ++k) length += (path[k] - path[k - 1]).norm();
-  return length;
-}
-
-// The stretch [in, out] (arc length from the leg's start) of one leg flown
-// displaced, reached over `ramp` before it and left over `ramp` after it.
-struct Window {
-  double in = 0.0;
-  double out = 0.0;
-  double ramp = 0.0;
-};
-
-// Which windows a family of paths displaces.
-enum class Stretch {
-  whole_leg,  // every leg, ramps of one displacement at both ends
-  exit,       // every leg, displaced straight up (or sideways) at its start and back at its end
-  conflicts,  // the legs of the UAV's conflicts, around them
-};
-
-// Horizontal unit vector to the left of a leg (x if the leg is vertical).
-Vec3 left_of(const Vec3& a, const Vec3& b) {
-  const Vec3 d(b.x() - a.x(), b.y() - a.y(), 0.0);
-  const double n = d.norm();
-  return n > kTiny ? Vec3(-d.y() / n, d.x() / n, 0.0) : Vec3(1.0, 0.0, 0.0);
-}
-
-// The route with the window of each leg (if it has one) displaced by
-// `amount`: up (vertical) or to the left of the leg (negative: down, right).
-Path detoured(const UavSpec& uav, const std::vector<std::optional<Window>>& windows, double amount, bool vertical) {
-  Path path{uav.waypoints.front()};
-  for (std::size_t l = 0; l + 1 < uav.waypoints.size(); ++l) {
-    const Vec3& a = uav.waypoints[l];
-    const Vec3& b = uav.waypoints[l + 1];
-    const double leg = (b - a).norm();
-    if (windows[l] && leg > kTiny) {
-      const Window& w = *windows[l];
-      const Vec3 e = (b - a) / leg;
-      const Vec3 shift = vertical ? Vec3(0.0, 0.0, amount) : amount * left_of(a, b);
-      const double s1 = std::max(0.0, w.in - w.ramp);
-      const double s4 = std::min(leg, w.out + w.ramp);
-      if (s1 > kTiny) path.push_back(a + s1 * e);
-      path.push_back(a + w.in * e + shift);
-      if (w.out > w.in + kTiny) path.push_back(a + w.out * e + shift);
-      if (s4 < leg - kTiny) path.push_back(a + s4 * e);
-    }
-    path.push_back(b);
-  }
-  return path;
-}
-
-// Arc length along the route at which each leg starts (and the total last).
-std::vector<double> leg_starts(const UavSpec& uav) {
-  std::vector<double> starts{0.0};
-  for (std::size_t l = 0; l + 1 < uav.waypoints.size(); ++l)
-    starts.push_back(starts.back() + (uav.waypoints[l + 1] - uav.waypoints[l]).norm());
-  return starts;
-}
-
-// The windows of one family for displacement `amount`. `conflict` is the
-// arc-length interval of the route (flown nominally) that meets others.
-std::vector<std::optional<Window>> windows_of(const UavSpec& uav, Stretch stretch, double amount,
-                                              const std::optional<std::pair<double, double>>& conflict, double margin,
-                                              double slope) {
-  const std::vector<double> starts = leg_starts(uav);
-  const double ramp = slope * std::abs(amount);
-  std::vector<std::optional<Window>> windows(uav.waypoints.size() - 1);
-  for (std::size_t l = 0; l + 1 < uav.waypoints.size(); ++l) {
-    const double leg = starts[l + 1] - starts[l];
-    if (stretch == Stretch::exit) {
-      windows[l] = Window{0.0, leg, 0.0};
-    } else if (stretch == Stretch::whole_leg) {
-      windows[l] = leg > 2.0 * ramp ? Window{ramp, leg - ramp, ramp} : Window{0.5 * leg, 0.5 * leg, 0.5 * leg};
-    } else if (conflict) {
-      const double in = std::max(conflict->first - margin, starts[l]) - starts[l];
-      const double out = std::min(conflict->second + margin, starts[l + 1]) - starts[l];
-      if (in <= out) windows[l] = Window{in, out, ramp};
-    }
-  }
-  return windows;
-}
-
-// A path timed: hover at the start until `depart`, then fly it so as to pass
-// arc length knots[k].first at time knots[k].second (the first knot (0,
-// depart), the last (L, arrive)), then hover at the goal until `end` if it is
-// later. Nothing when a moving segment breaks the speed bounds.
-std::optional<Trajectory4D> timed(const UavSpec& uav, const Path& path, const std::vector<std::pair<double, double>>& knots,
-                                  double end) {
-  TrajectoryBuilder b(uav.start_time, path.front());
-  b.hover_until(knots.front().second);
-  const auto time_at = [&](double s) {
-    std::size_t k = 1;
-    while (k + 1 < knots.size() && knots[k].first < s) ++k;
-    const auto& [s0, t0] = knots[k - 1];
-    const auto& [s1, t1] = knots[k];
-    return s1 > s0 ? t0 + (s - s0) / (s1 - s0) * (t1 - t0) : t1;
-  };
-  double arc = 0.0;
-  std::size_t next_knot = 1;
-  for (std::size_t k = 1; k < path.size(); ++k) {
-    const double piece = (path[k] - path[k - 1]).norm();
-    // Knots strictly inside this piece become points of their own.
-    while (next_knot + 1 < knots.size() && knots[next_knot].first < arc + piece) {
-      const double s = knots[next_knot].first;
-      if (s > arc) b.fly_to_at(path[k - 1] + ((s - arc) / piece) * (path[k] - path[k - 1]), knots[next_knot].second);
-      ++next_knot;
-    }
-    arc += piece;
-    const double t = k + 1 == path.size() ? knots.back().second : time_at(arc);
-    if (!(t > b.time()) && (path[k] - b.position()).norm() > TrajectoryBuilder::kMergeDistance) return std::nullopt;
-    b.fly_to_at(path[k], t);
-  }
-  b.hover_until(end);
-  if (b.size() == 1) b.hover_until(uav.eta);  // a route of one place
-  Trajectory4D traj = b.build();
-  if (!within_speed_bounds(uav, traj)) return std::nullopt;
-  return traj;
-}
-
-// UAV i's share of J apart from the penalty.
-double own_cost(const Scenario& scenario, int i, const Trajectory4D& traj) {
-  const UavSpec& uav = uav_at(scenario, i);
-  return trajectory_length(traj) + scenario.cost.k * speed_change_squared(uav, traj) +
-         scenario.cost.eta_weight * std::abs(traj.end_time() - uav.eta);
-}
-
-bool same_points(const Trajectory4D& a, const Trajectory4D& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t k = 0; k < a.size(); ++k)
-    if (a.points()[k].t != b.points()[k].t || a.points()[k].p != b.points()[k].p) return false;
-  return true;
-}
-
-struct Candidate {
-  double cost = 0.0;
-  Trajectory4D trajectory;
-};
-
-// Builds and prices the candidates of one UAV, counting them into *built;
-// full once *built reaches `stop_at` (the planner's work is spent).
-class Candidates {
- public:
-  Candidates(const Scenario& scenario, int i, long long* built, long long stop_at)
-      : scenario_(&scenario), i_(i), built_(built), stop_at_(stop_at) {}
-
-  bool full() const { return *built_ >= stop_at_; }
-
-  void add(const std::optional<Trajectory4D>& traj) {
-    ++*built_;
-    if (traj) list_.push_back(Candidate{own_cost(*scenario_, i_, *traj), *traj});
-  }
-  // Cheapest first; equal costs keep the order they were made in.
-  std::vector<Candidate> sorted() {
-    std::vector<std::size_t> rank(list_.size());
-    std::iota(rank.begin(), rank.end(), std::size_t{0});
-    std::stable_sort(rank.begin(), rank.end(), [&](std::size_t a, std::size_t b) { return list_[a].cost < list_[b].cost; });
-    std::vector<Candidate> out;
-    out.reserve(list_.size());
-    for (const std::size_t k : rank) out.push_back(std::move(list_[k]));
-    return out;
-  }
-
- private:
-  const Scenario* scenario_;
-  int i_;
-  long long* built_;
-  long long stop_at_;
-  std::vector<Candidate> list_;
-};
-
-// The places a UAV's paths go: the route, then each family's displacements,
-// least first, up before down and left before right.
-std::vector<Path> paths_of(const Scenario& scenario, int i, const PriorityOptions& o,
-                           const std::optional<std::pair<double, double>>& conflict, int levels, int offsets) {
-  const UavSpec& uav = uav_at(scenario, i);
-  const Box& bounds = uav.envelope.bounds();
-  const double dz = o.level_step * 2.0 * bounds.half_size.z();
-  const double dxy = o.offset_step * 2.0 * std::max(bounds.half_size.x(), bounds.half_size.y());
-  const double margin = 2.0 * std::max(bounds.half_size.x(), bounds.half_size.y());
-  std::vector<Path> paths{uav.waypoints};
-  const auto inside = [&](const Path& p) {
-    return std::all_of(p.begin(), p.end(), [&](const Vec3& q) { return scenario.workspace.contains(q); });
-  };
-  const auto family = [&](Stretch stretch, bool vertical, double step, int count) {
-    if (!(step > 0.0)) return;
-    if (stretch == Stretch::conflicts && !conflict) return;
-    for (int k = 1; k <= count; ++k)
-      for (const double amount : {k * step, -k * step}) {
-        Path p = detoured(uav, windows_of(uav, stretch, amount, conflict, margin, o.ramp), amount, vertical);
-        if (inside(p)) paths.push_back(std::move(p));
-      }
-  };
-  family(Stretch::conflicts, true, dz, levels);
-  family(Stretch::whole_leg, true, dz, levels);
-  family(Stretch::exit, true, dz, levels);
-  family(Stretch::conflicts, false, dxy, offsets);
-  family(Stretch::whole_leg, false, dxy, offsets);
-  family(Stretch::exit, false, dxy, offsets);
-  return paths;
-}
-
-// Candidates that arrive at the ETA.
-void on_time_candidates(const Scenario& scenario, int i, const std::vector<Path>& paths, const PriorityOptions& o,
-                        Candidates& out) {
-  const UavSpec& uav = uav_at(scenario, i);
-  const double s = uav.start_time;
-  const double e = uav.eta;
-  const double duration = e - s;
-  for (const Path& path : paths) {
-    if (out.full()) return;
-    const double length = path_length(path);
-    out.add(timed(uav, path, {{0.0, s}, {length, e}}, e));
-    const double slack = duration - length / uav.speed_max;
-    if (slack > 0.0)
-      for (int j = 1; j <= o.delays; ++j) {
-        const double delay = slack * j / o.delays;
-        out.add(timed(uav, path, {{0.0, s + delay}, {length, e}}, e));  // later departure, faster
-        out.add(timed(uav, path, {{0.0, s}, {length, e - delay}}, e));  // earlier arrival, hover at the goal
-      }
-    const double v = length / duration;
-    std::vector<double> first_speeds{0.5 * (uav.speed_min + v), 0.5 * (v + uav.speed_max)};
-    for (const double shift : o.fine_speeds) {
-      first_speeds.push_back(v * (1.0 - shift));
-      first_speeds.push_back(v * (1.0 + shift));
-    }
-    for (const double f : {0.25, 0.5, 0.75})
-      for (const double u1 : first_speeds) {
-        const double split = s + f * length / u1;
-        if (split < e) out.add(timed(uav, path, {{0.0, s}, {f * length, split}, {length, e}}, e));
-      }
-  }
-}
-
-// Candidates that leave later than they can arrive on time: departures on a
-// grid reaching past `all_arrived` (every UAV placed has arrived), and that
-// instant itself (the sequential turn), at nominal and at top speed.
-void late_candidates(const Scenario& scenario, int i, const std::vector<Path>& paths, const PriorityOptions& o,
-                     double all_arrived, Candidates& out) {
-  const UavSpec& uav = uav_at(scenario, i);
-  const double s = uav.start_time;
-  const double reach = std::max(all_arrived - s, 0.0) + uav.duration();
-  std::vector<double> delays;
-  for (int j = 1; j <= o.late_steps; ++j) delays.push_back(reach * j / o.late_steps);
-  if (all_arrived > s) delays.push_back(all_arrived - s);
-  const double cruise = std::clamp(uav.nominal_speed(), uav.speed_min, uav.speed_max);
-  for (const Path& path : paths) {
-    if (out.full()) return;
-    const double length = path_length(path);
-    for (const double delay : delays)
-      for (const double speed : {cruise, uav.speed_max}) {
-        const double arrive = s + delay + length / speed;
-        out.add(timed(uav, path, {{0.0, s + delay}, {length, arrive}}, uav.eta));
-      }
-  }
-}
-
-// The arc-length interval of the UAV's route, flown nominally, between the
-// instants first and last (none when first > last).
-std::optional<std::pair<double, double>> arc_between(const UavSpec& uav, double first, double last) {
-  if (!(first <= last)) return std::nullopt;
-  const double v = uav.nominal_speed();
-  const double length = uav.route_length();
-  const auto arc = [&](double t) { return std::clamp((t - uav.start_time) * v, 0.0, length); };
-  return std::make_pair(arc(first), arc(last));
-}
 
 // The first and last instants at which UAV i, flying `nominal`, meets the
 // UAVs of `placed` (their trajectories in plan), folded into [first, last].
@@ -319,61 +55,6 @@ void meeting_times(const Scenario& scenario, const Detector& detector, const Sol
 std::vector<int> sorted(std::vector<int> v) {
   std::sort(v.begin(), v.end());
   return v;
-}
-
-// Least time to spare first, ties by index.
-std::vector<int> slack_order(const Scenario& scenario, std::vector<int> uavs) {
-  const auto slack = [&](int i) {
-    const UavSpec& u = uav_at(scenario, i);
-    return u.duration() - u.route_length() / u.speed_max;
-  };
-  std::stable_sort(uavs.begin(), uavs.end(), [&](int a, int b) { return slack(a) < slack(b); });
-  return uavs;
-}
-
-// Whether UAV a standing at pa and UAV b standing at pb overlap (some box
-// of one strictly overlaps some box of the other on every axis).
-bool standing_overlap(const UavSpec& a, const Vec3& pa, const UavSpec& b, const Vec3& pb) {
-  for (const Box& x : a.envelope.boxes())
-    for (const Box& y : b.envelope.boxes()) {
-      const Vec3 d = (pa + x.center) - (pb + y.center);
-      const Vec3 h = x.half_size + y.half_size;
-      if (std::abs(d.x()) < h.x() && std::abs(d.y()) < h.y() && std::abs(d.z()) < h.z()) return true;
-    }
-  return false;
-}
-
-// `order` (a priority order) made to respect what taking turns needs: a
-// UAV whose goal overlaps another's start flies after that one has left.
-// Kahn's algorithm, taking the earliest UAV of `order` that is free; on a
-// cycle, the earliest one left.
-std::vector<int> turn_order(const Scenario& scenario, const std::vector<int>& order) {
-  const std::size_t m = order.size();
-  std::vector<std::vector<std::size_t>> after(m);  // after[k]: those that must wait for k
-  std::vector<int> waiting_for(m, 0);
-  for (std::size_t a = 0; a < m; ++a)
-    for (std::size_t b = 0; b < m; ++b) {
-      if (a == b) continue;
-      const UavSpec& ua = uav_at(scenario, order[a]);
-      const UavSpec& ub = uav_at(scenario, order[b]);
-      if (standing_overlap(ua, ua.waypoints.back(), ub, ub.waypoints.front())) {  // a lands where b starts
-        after[b].push_back(a);
-        ++waiting_for[a];
-      }
-    }
-  std::vector<char> done(m, 0);
-  std::vector<int> out;
-  for (std::size_t step = 0; step < m; ++step) {
-    std::size_t next = m;
-    for (std::size_t k = 0; k < m && next == m; ++k)
-      if (!done[k] && waiting_for[k] == 0) next = k;
-    for (std::size_t k = 0; k < m && next == m; ++k)
-      if (!done[k]) next = k;
-    done[next] = 1;
-    out.push_back(order[next]);
-    for (const std::size_t w : after[next]) --waiting_for[w];
-  }
-  return out;
 }
 
 struct Pass {
@@ -408,6 +89,7 @@ class Planner {
   SeedResult run() {
     const std::vector<Conflict> conflicts = detector_.report(sc_, nominal_);
     if (conflicts.empty()) return finish_seed(kName, sc_, detector_, nominal_, "the nominal plan is conflict-free");
+    if (o_.hubs.empty()) o_.hubs = conflict_hubs(sc_, nominal_, conflicts);
     const std::vector<int> variables = conflicting_uavs(conflicts);
     fixed_ = fixed_uavs(sc_, variables);
     far_ = 1.0;
@@ -420,7 +102,7 @@ class Planner {
     const int passes = 2 * std::max(o_.max_orders, 1);
     for (int pass = 0; pass < passes; ++pass) {
       const bool sequential = pass >= passes / 2;
-      if (pass == passes / 2) order = turn_order(sc_, first_order);
+      if (pass == passes / 2) order = turn_order(sc_, first_order, group_);
       const Pass result = run_pass(order, sequential);
       if (result.plan) return finish(improved(*result.plan, order), pass, sequential);
       if (result.out_of_time) {
@@ -489,12 +171,17 @@ class Planner {
         return pass;
       }
       const int i = queue[k];
+      if (sequential && std::find(placed.begin(), placed.end(), i) != placed.end()) continue;  // placed with its partner
       PairwiseChecker checker = checker_for(plan, i, placed);
-      if (sequential)
-        for (std::size_t later = k + 1; later < queue.size(); ++later) {
-          const UavSpec& u = uav_at(sc_, queue[later]);
-          checker.add_other(queue[later], parked_at(u.waypoints.front(), u.start_time, far_));
-        }
+      if (sequential) park_later(checker, queue, k, i);
+      const std::optional<std::size_t> partner = sequential ? partner_after(queue, k) : std::nullopt;
+      if (partner) {
+        if (place_with_partner(plan, placed, queue, k, *partner, checker, all_arrived, pass)) continue;
+        if (pass.out_of_time) return pass;
+        pass.failed = queue[*partner];
+        pass.blocker = i;
+        return pass;
+      }
       const Trajectory4D& nominal = nominal_.trajectories[static_cast<std::size_t>(i)];
       if (checker.clear(nominal)) {
         all_arrived = std::max(all_arrived, nominal.end_time());
@@ -528,6 +215,64 @@ class Planner {
     }
     pass.plan = std::move(plan);
     return pass;
+  }
+
+  // The later UAVs of `queue` (after position k) parked at their starts in
+  // i's checker, but those that fly with i.
+  void park_later(PairwiseChecker& checker, const std::vector<int>& queue, std::size_t k, int i) const {
+    for (std::size_t later = k + 1; later < queue.size(); ++later) {
+      if (flies_with(queue[later], i)) continue;  // in the air with i, not waiting
+      const UavSpec& u = uav_at(sc_, queue[later]);
+      checker.add_other(queue[later], parked_at(u.waypoints.front(), u.start_time, far_));
+    }
+  }
+
+  // The position after k of the next UAV of queue[k]'s flight group, if any.
+  std::optional<std::size_t> partner_after(const std::vector<int>& queue, std::size_t k) const {
+    for (std::size_t later = k + 1; later < queue.size(); ++later)
+      if (flies_with(queue[later], queue[k])) return later;
+    return std::nullopt;
+  }
+
+  // In a sequential pass, queue[k] and its partner queue[p] (who must be in
+  // the air together) placed as a pair: the first one's clear candidates
+  // in order of cost, the first for which the partner, planned against it,
+  // finds a clear one. Both are then in plan and placed; false when no pair
+  // is found among kPairTries candidates.
+  bool place_with_partner(Solution& plan, std::vector<int>& placed, const std::vector<int>& queue, std::size_t k,
+                          std::size_t p, PairwiseChecker& checker, double& all_arrived, Pass& pass) const {
+    const int i = queue[k];
+    const int j = queue[p];
+    const auto ui = static_cast<std::size_t>(i);
+    const Trajectory4D& nominal = nominal_.trajectories[ui];
+    const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, placed, i, nominal);
+    std::vector<Trajectory4D> firsts{nominal};
+    for (Candidate& c : on_time_list(i, conflict)) firsts.push_back(std::move(c.trajectory));
+    for (Candidate& c : late_list(i, conflict, all_arrived)) firsts.push_back(std::move(c.trajectory));
+    const Trajectory4D before = plan.trajectories[ui];
+    int tries = 0;
+    for (const Trajectory4D& first : firsts) {
+      if (tries >= kPairTries || past_deadline()) break;
+      if (!checker.clear(first)) continue;
+      ++tries;
+      plan.trajectories[ui] = first;
+      placed.push_back(i);
+      PairwiseChecker second = checker_for(plan, j, placed);
+      park_later(second, queue, p, j);
+      const std::optional<std::pair<double, double>> arc =
+          conflict_arc(plan, placed, j, nominal_.trajectories[static_cast<std::size_t>(j)]);
+      std::optional<Trajectory4D> found = place(j, second, arc, std::max(all_arrived, first.end_time()), pass);
+      if (found) {
+        all_arrived = std::max({all_arrived, first.end_time(), found->end_time()});
+        plan.trajectories[static_cast<std::size_t>(j)] = std::move(*found);
+        placed.push_back(j);
+        return true;
+      }
+      placed.pop_back();
+      if (pass.out_of_time) break;
+    }
+    plan.trajectories[ui] = before;
+    return false;
   }
 
   std::vector<Candidate> on_time_list(int i, const std::optional<std::pair<double, double>>& conflict) const {
@@ -653,6 +398,13 @@ class Planner {
 
   bool is_freed(int j) const { return std::binary_search(freed_.begin(), freed_.end(), j); }
 
+  // Whether UAVs a and b take their sequential turn together (one flight group).
+  bool flies_with(int a, int b) const {
+    if (group_.empty()) return false;
+    const int g = group_[static_cast<std::size_t>(a)];
+    return g >= 0 && g == group_[static_cast<std::size_t>(b)];
+  }
+
   // A checker for UAV i against the UAVs of `placed` (their trajectories in
   // plan): with an index, the UAVs not freed are its plan's, looked up
   // there, and only the freed ones are held one by one.
@@ -759,11 +511,12 @@ class Planner {
 
   const Scenario& sc_;
   const Detector& detector_;
-  const PriorityOptions& o_;
+  PriorityOptions o_;  // a copy: the seed finds its hubs
   const Solution nominal_;
   Solution base_;  // what the UAVs not being placed fly
   std::vector<int> fixed_;
   std::vector<int> freed_;             // a repair's UAVs, ascending
+  std::vector<int> group_;             // flight group by UAV index (sequential passes), -1 for none
   const PlanIndex* index_ = nullptr;  // a repair's index of base_
   double far_ = 1.0;  // after every plan this seeder can make: the end of a parked start
   mutable long long built_ = 0;   // candidates built and priced

@@ -67,6 +67,11 @@ struct PriorityOptions {
   // A displacement around a conflict is reached and left over this many
   // times its size along the route (1: at 45 degrees; longer is cheaper).
   double ramp = 1.0;
+  // Where many routes meet (planner::conflict_hubs, seeders/planner_candidates.hpp):
+  // paths also go round each counter-clockwise, every UAV the same way, as
+  // on a roundabout, at the route's altitude or a layer's. The seeder finds
+  // them in the nominal plan when none are given.
+  std::vector<Vec3> hubs;
   // Give up (no plan, a note) at this instant; none: no limit.
   std::optional<std::chrono::steady_clock::time_point> deadline;
   // Give up the same way once this much work is done, in units of one UAV's

@@ -317,7 +317,9 @@ class Decomposition {
   // A part of lns_parts_from UAVs or more goes to large-neighbourhood
   // search: one optimizer over all its variables does not move there.
   std::string optimizer_for(const Part& part) const {
-    const bool big = o_.lns_parts_from > 0 && part.members.size() >= static_cast<std::size_t>(o_.lns_parts_from);
+    // `auto` (the default pipeline) chooses lns for a large part itself.
+    const bool big = o_.lns_parts_from > 0 && o_.optimizer != "auto" &&
+                     part.members.size() >= static_cast<std::size_t>(o_.lns_parts_from);
     return big && o_.optimizer != "none" ? "lns" : o_.optimizer;
   }
 

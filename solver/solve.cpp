@@ -70,8 +70,9 @@ void check_solve_options(const SolveOptions& o) {
   // Building every component checks its name and parameters; nothing runs.
   const std::vector<std::string> stages = optimizer_stages(o.optimizer);
   make_optimizer(o.optimizer, o.params, o.seed);
-  // Parts of lns_parts_from UAVs or more run lns, which reads its own parameters.
-  const bool lns_parts = o.lns_parts_from > 0 && o.optimizer != "none";
+  // Parts of lns_parts_from UAVs or more run lns, which reads its own
+  // parameters (not under `auto`, which runs lns with its defaults).
+  const bool lns_parts = o.lns_parts_from > 0 && o.optimizer != "none" && o.optimizer != "auto";
   if (lns_parts) make_optimizer("lns", o.params, o.seed);
   ParamValues(seeder_component(o.seeder).params, params_for(o.params, o.seeder), o.seeder);  // no catalogue copy
   params_of(encoding_catalog(), "encoding", o.encoding, params_for(o.params, o.encoding));

@@ -25,7 +25,7 @@ namespace deconflict {
 inline constexpr int kLnsPartsFrom = 16;
 
 struct SolveOptions {
-  std::string optimizer = "pso";
+  std::string optimizer = "auto";  // the default pipeline (optimizers/portfolio.hpp)
   std::string seeder = "auto";
   std::string encoding = "waypoint-speed";
   std::string detector = "exact";
@@ -43,7 +43,7 @@ struct SolveOptions {
   // kDecomposeMinUavs UAVs on, monolithic below; "on"; "off".
   std::string decompose = "auto";
   // By parts: a part of at least this many UAVs is optimised by lns instead
-  // of `optimizer` (0: never).
+  // of `optimizer` (0: never; `auto` chooses for itself).
   int lns_parts_from = kLnsPartsFrom;
 };
 

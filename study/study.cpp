@@ -296,7 +296,7 @@ std::optional<ParamSpec> named_choice(const std::string& optimizer, const std::s
   }
   const std::vector<ComponentInfo> catalog = optimizer_catalog();
   for (const std::string& owner : owners)
-    if (const ParamSpec* spec = find_param(catalog, owner, name); spec && !spec->choices.empty()) return *spec;
+    if (const ParamSpec* spec = find_param(catalog, owner, name); spec && is_choice(*spec)) return *spec;
   return std::nullopt;
 }
 

@@ -116,7 +116,7 @@ TEST_F(Cli, SolveWritesAFeasibleOnTimeSolutionThatEvaluateAgreesWith) {
   const auto sol = nlohmann::json::parse(slurp(out));
   EXPECT_TRUE(sol["feasible"].get<bool>());
   EXPECT_TRUE(sol["on_time"].get<bool>());
-  EXPECT_EQ(sol["optimizer"], "pso");
+  EXPECT_EQ(sol["optimizer"], "auto");
   EXPECT_EQ(sol["uavs"].size(), 4u);
   EXPECT_FALSE(sol["trace"].empty());
   const Result e = run("evaluate '" + example("star-4.json") + "' '" + out + "' --json");
@@ -297,7 +297,7 @@ TEST_F(Cli, SolveJsonPrintsTheSummaryAsOneObject) {
   EXPECT_EQ(j["evaluations"].get<long long>(), 600);
   EXPECT_GT(j["wall_s"].get<double>(), 0.0);
   EXPECT_GE(j["seed_cost"].get<double>(), j["cost"].get<double>());
-  EXPECT_EQ(j["optimizer"], "pso");
+  EXPECT_EQ(j["optimizer"], "auto");
   EXPECT_EQ(j["out"], out);
 }
 
@@ -325,9 +325,16 @@ TEST_F(Cli, SolveReportsWhatEachStageOfAChainUsed) {
   EXPECT_NEAR(j["stages"].back()["best_cost"].get<double>(), j["cost"].get<double>(), 1e-9);
   const Result text = run("solve '" + example("star-4.json") + "' --optimizer pso+ceres --evaluations 600 --out '" + out + "'");
   EXPECT_THAT(text.out + text.err, HasSubstr("  stage   ceres  "));
-  const Result one = run("solve '" + example("star-4.json") + "' --evaluations 600 --json --out '" + out + "'");
+  const Result one = run("solve '" + example("star-4.json") + "' --optimizer pso --evaluations 600 --json --out '" +
+                         out + "'");
   EXPECT_FALSE(nlohmann::json::parse(one.out).contains("stages"));
   EXPECT_FALSE(nlohmann::json::parse(slurp(out)).contains("stages"));
+  // The default pipeline on a small problem: lns, then CMA-ES on the whole plan.
+  const Result auto_run = run("solve '" + example("star-4.json") + "' --evaluations 600 --json --out '" + out + "'");
+  const auto stages = nlohmann::json::parse(auto_run.out)["stages"];
+  ASSERT_GE(stages.size(), 2u) << auto_run.out;
+  EXPECT_EQ(stages[0]["name"], "lns");
+  EXPECT_EQ(stages[1]["name"], "pagmo:cmaes");
 }
 
 // --out -: the solution is all of stdout; the summary goes to stderr.
@@ -374,6 +381,35 @@ TEST_F(Cli, PluginsAddOptimizersEverywhere) {
   EXPECT_EQ(run("study run '" + study.string() + "' --out '" + (dir_ / "out2").string() + "'").status, 2);
   // Loading the same file twice registers it once.
   EXPECT_EQ(run_with("DECONFLICT_PLUGINS='" + plugin + ":" + plugin + "'", "--plugin '" + plugin + "' list").status, 0);
+}
+
+// The plugin's optimizer is lns's repair operator, from --set and in a
+// study's label; without the plugin the name is refused with the known ones.
+TEST_F(Cli, APluginOptimizerRepairsInsideLns) {
+  const std::string plugin = DECONFLICT_TEST_PLUGIN;
+  const Result listed = run("--plugin '" + plugin + "' list");
+  EXPECT_THAT(listed.out, HasSubstr(", compass"));
+  ASSERT_EQ(run("generate crossing --uavs 12 --size 20 --out '" + dir_.string() + "'").status, 0);
+  const fs::path generated = dir_ / "crossing-12u-s1-000.json";
+  const std::string args = " solve '" + generated.string() +
+                           "' --optimizer lns --set lns.inner=compass --set lns.inner_evaluations=40 --evaluations 1500 "
+                           "--json --out '" + (dir_ / "lns.json").string() + "'";
+  const Result solved = run("--plugin '" + plugin + "'" + args);
+  ASSERT_EQ(solved.status, 0) << solved.err;
+  const auto j = nlohmann::json::parse(solved.out);
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  EXPECT_LE(j["evaluations"].get<long long>(), 1500);
+  const Result unknown = run(args);
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("'compass'"));
+  EXPECT_THAT(unknown.err, HasSubstr("known: pso, planner,"));
+  const fs::path study = dir_ / "inner.json";
+  std::ofstream(study) << R"({"name": "inner", "problems": [{"family": "crossing", "uavs": 12, "count": 1, "size": 20}],
+                              "optimizers": ["lns[inner=compass]", "lns[inner=planner]"], "budget": {"evaluations": 600}})";
+  const Result ran = run("--plugin '" + plugin + "' study run '" + study.string() + "' --out '" +
+                         (dir_ / "inner-out").string() + "' --quiet");
+  ASSERT_EQ(ran.status, 0) << ran.err;
+  EXPECT_THAT(slurp(dir_ / "inner-out/runs.csv"), HasSubstr("lns[inner=compass]"));
 }
 
 TEST_F(Cli, BadPluginsAreOneLineAndExitTwo) {

@@ -108,6 +108,7 @@ std::set<std::string> ids_in_parts(const SolutionRecord& rec) {
 
 SolveOptions by_parts(long long iterations) {
   SolveOptions o;
+  o.optimizer = "pso";  // what these tests follow part by part
   o.decompose = "on";
   o.budget.iterations = iterations;
   o.seed = 7;

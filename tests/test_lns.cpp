@@ -17,9 +17,13 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
+#include <limits>
 #include <memory>
 #include <optional>
+#include <random>
 #include <utility>
 
 namespace deconflict {
@@ -172,16 +176,21 @@ Scenario dense60() {
   return generate_scenario("random", family_options("random", {{"uavs", 60}, {"size", 40}, {"seed", 2}}), 0);
 }
 
-// The scenario solved by `o` with four repairs per iteration, on one thread
-// and on two.
+// The scenario solved by `o` with four repairs per iteration, in parallel
+// on one thread and on two; the run that may not be parallel (a study's)
+// repairs one after the other and must give the same.
 std::pair<SolveResult, SolveResult> on_one_thread_and_two(const Scenario& s, SolveOptions o) {
   o.decompose = "off";
   o.params["lns"]["batch"] = 4;
+  o.parallel = true;
   std::optional<SolveResult> one;
   {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
     one = solve(s, o);
   }
+  SolveOptions serial = o;
+  serial.parallel = false;
+  EXPECT_TRUE(test::same_trajectories(one->record.solution, solve(s, serial).record.solution));
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
   return {std::move(*one), solve(s, o)};
 }
@@ -203,7 +212,7 @@ TEST(Lns, ParallelRepairsOfDisjointNeighbourhoodsDoNotDependOnTheThreads) {
 
 // The index of `name` among lns.inner's choices.
 double inner(const std::string& name) {
-  const std::vector<std::string>& names = LnsParams::inner_choices();
+  const std::vector<std::string> names = LnsParams::inner_choices();
   return static_cast<double>(std::find(names.begin(), names.end(), name) - names.begin());
 }
 
@@ -318,6 +327,94 @@ TEST(Lns, TheIndexedRepairPlacesAsTheRepairThatTestsEveryUav) {
     if (!test::same_trajectories(*plain, nominal)) ++changed;
   }
   EXPECT_GT(changed, 2);
+}
+
+// lns with `name` as its repair operator on the crossing, for 6 iterations
+// (12 repairs) of 40 of the inner optimizer's evaluations each, run twice:
+// the ways it breaks lns's contract (empty: none).
+std::vector<std::string> inner_violations(const std::string& name) {
+  SolveOptions o;
+  o.optimizer = "lns";
+  o.budget.iterations = 6;
+  o.params["lns"] = {{"inner", inner(name)}, {"inner_evaluations", 40}};
+  const Scenario s = crossing12();
+  const SolveResult a = solve(s, o);
+  const SolveResult b = solve(s, o);
+  std::vector<std::string> broken;
+  if (!a.record.feasible || !ExactDetector().report(s, a.record.solution).empty()) broken.push_back("not feasible");
+  if (a.summary.iterations > 6) broken.push_back("over the iteration budget");
+  if (a.record.cost.total() > *a.summary.seed_cost) broken.push_back("worse than its seed");
+  if (!test::same_trajectories(a.record.solution, b.record.solution) || a.summary.evaluations != b.summary.evaluations)
+    broken.push_back("not repeatable");
+  return broken;
+}
+
+std::string param_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string out;
+  for (const char c : info.param) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return out;
+}
+
+class EveryInner : public ::testing::TestWithParam<std::string> {};
+
+// Every registered optimizer (but lns) is a repair operator of lns: the run
+// stays feasible, within its budget, no worse than its seed, repeatable.
+TEST_P(EveryInner, RepairsWithinTheBudgetRepeatably) {
+  const std::vector<std::string> broken = inner_violations(GetParam());
+  std::string all;
+  for (const std::string& b : broken) all += b + "; ";
+  EXPECT_TRUE(broken.empty()) << all;
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, EveryInner, ::testing::ValuesIn(LnsParams::inner_choices()), param_name);
+
+// Small random steps around the best vector of the sub-problem, counting
+// its runs; from a `device` when `unrepeatable` (a run its seed does not fix).
+class Counting final : public Optimizer {
+ public:
+  Counting(std::string name, std::uint64_t seed, std::atomic<int>* runs, bool unrepeatable)
+      : name_(std::move(name)), seed_(seed), runs_(runs), unrepeatable_(unrepeatable) {}
+  std::string name() const override { return name_; }
+  void run(Run& run, const std::vector<Seed>& /*seeds*/) const override {
+    run.set_optimizer_name(name_);
+    ++*runs_;
+    if (!run.has_best() || !run.best().x) return;
+    std::random_device device;
+    std::mt19937_64 rng(unrepeatable_ ? device() : seed_);
+    // Unrepeatable, it also stops after a number of steps drawn afresh, as
+    // a run cut by the wall clock would.
+    const long long steps = unrepeatable_ ? 1 + device() % 30 : std::numeric_limits<long long>::max();
+    const Bounds& b = run.problem().bounds();
+    for (long long k = 0; k < steps && !run.done(); ++k) {
+      std::vector<double> x = *run.best().x;
+      for (std::size_t d = 0; d < x.size(); ++d)
+        x[d] = std::clamp(x[d] + 0.01 * (uniform01(rng) - 0.5) * (b.upper[d] - b.lower[d]), b.lower[d], b.upper[d]);
+      run.evaluate(x);
+      run.end_iteration();
+    }
+  }
+
+ private:
+  std::string name_;
+  std::uint64_t seed_;
+  std::atomic<int>* runs_;
+  bool unrepeatable_;
+};
+
+TEST(InnerChecks, AnOptimizerRegisteredAtRunTimeRepairsAndABrokenOneIsSeen) {
+  static std::atomic<int> runs{0};
+  for (const bool unrepeatable : {false, true}) {
+    const std::string name = unrepeatable ? "test:unrepeatable" : "test:counting";
+    register_optimizer({{name, "test only", {}}, [name, unrepeatable](const ParamValues&, std::uint64_t seed) {
+                          return std::make_unique<Counting>(name, seed, &runs, unrepeatable);
+                        }});
+    runs = 0;
+    const std::vector<std::string> broken = inner_violations(name);
+    unregister_optimizer(name);
+    EXPECT_GE(runs.load(), 6) << name << ": lns did not run it";
+    const bool seen = std::find(broken.begin(), broken.end(), "not repeatable") != broken.end();
+    EXPECT_EQ(seen, unrepeatable) << name;
+  }
 }
 
 }  // namespace

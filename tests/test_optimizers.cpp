@@ -81,15 +81,20 @@ std::vector<std::string> contract_violations(const std::string& optimizer) {
   const auto late = [](int index) {
     return generate_scenario("random", family_options("random", {{"uavs", 5}, {"seed", 1}}), index);
   };
-  const SolveResult on_late = solve(late(35), o);
-  bool repeats = same_run(a, solve(sc, o)) && same_run(on_late, solve(late(35), o));
-  for (const int index : {108, 142}) repeats = repeats && same_run(solve(late(index), o), solve(late(index), o));
+  // One-at-a-time's plan (taking turns) is always late; the planner, which
+  // `auto` runs when no other seed is on time, makes these on time.
+  SolveOptions on_turns = o;
+  on_turns.seeder = "one-at-a-time";
+  const SolveResult on_late = solve(late(35), on_turns);
+  bool repeats = same_run(a, solve(sc, o)) && same_run(on_late, solve(late(35), on_turns));
+  for (const int index : {108, 142})
+    repeats = repeats && same_run(solve(late(index), on_turns), solve(late(index), on_turns));
   if (!repeats) broken.push_back("not repeatable for the same seed");
-  SolveOptions other = o;
+  SolveOptions other = on_turns;
   other.seed = 10;
   bool seed_shows = kSeedFree.contains(optimizer) || !same_run(on_late, solve(late(35), other));
   for (const int index : {108, 142})
-    seed_shows = seed_shows || !same_run(solve(late(index), o), solve(late(index), other));
+    seed_shows = seed_shows || !same_run(solve(late(index), on_turns), solve(late(index), other));
   if (!seed_shows) broken.push_back("ignores its seed");
   SolveOptions iterations = o;
   iterations.budget = Budget{};
@@ -132,6 +137,7 @@ double median_on_late_seeds(const std::string& optimizer) {
     for (const std::uint64_t seed : {1, 2, 3}) {
       SolveOptions o;
       o.optimizer = optimizer;
+      o.seeder = "one-at-a-time";  // late: see contract_violations()
       o.budget.evaluations = 10000;
       o.seed = seed;
       costs.push_back(solve(sc, o).record.cost.total());

@@ -76,6 +76,7 @@ TEST(Solve, EvaluationBudgetIsExact) {
 
 TEST(Solve, IterationBudgetCountsSwarmUpdates) {
   SolveOptions o;
+  o.optimizer = "pso";
   o.budget.iterations = 10;
   o.params["pso"]["swarm"] = 20;
   const SolveResult r = solve(random_scenario(3, 2), o);

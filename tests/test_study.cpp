@@ -163,7 +163,7 @@ TEST_F(StudyTest, ANamedChoiceIsGivenAndLabelledByName) {
   EXPECT_EQ(s.configs[1].label, "lns[inner=planner]");
   EXPECT_EQ(s.configs[2].label, "lns[inner=ga]");
   EXPECT_EQ(s.configs[3].label, "lns[lns.inner=planner,size=8]");
-  for (const char* bad : {R"(["lns[inner=nosuch]"])", R"(["pso[swarm=many]"])", R"(["lns[inner=9]"])"}) {
+  for (const char* bad : {R"(["lns[inner=nosuch]"])", R"(["pso[swarm=many]"])", R"(["lns[inner=9999]"])"}) {
     json k = tiny_study();
     k["optimizers"] = json::parse(bad);
     EXPECT_THAT(refusal(k), HasSubstr("optimizers[0]")) << bad;

@@ -94,7 +94,7 @@ def test_solve_keeps_its_budget_and_repeats_itself(tmp_path):
     r = deconflict.solve(five(), optimizer="pso", budget={"evaluations": 1500}, seed=4)
     assert r.feasible and r.summary["evaluations"] == 1500
     assert r.cost <= r.summary["seed_cost"] and r.trace[-1]["cost"] == pytest.approx(r.cost, rel=1e-9)
-    assert deconflict.solve(five(), budget={"evaluations": 1500}, seed=4).cost == r.cost
+    assert deconflict.solve(five(), optimizer="pso", budget={"evaluations": 1500}, seed=4).cost == r.cost
     r.solution.save(tmp_path / "sol.json")
     checked = deconflict.evaluate(five(), tmp_path / "sol.json")
     assert checked.cost == pytest.approx(r.cost, rel=1e-12) and checked.feasible
@@ -222,6 +222,32 @@ def test_a_python_optimizer_runs_like_a_cpp_one(registered):
         deconflict.solve(five(), optimizer="py-steps", params={"py-steps": {"step": 2.0}})
     with pytest.raises(ValueError, match="already registered"):
         deconflict.register_optimizer("py-steps", Steps)
+
+
+def test_a_python_optimizer_is_lns_s_repair_operator(registered):
+    """lns.inner takes an optimizer registered from Python: lns runs it on its
+    neighbourhoods (from worker threads, taking the GIL), and a seed still
+    fixes the result."""
+    sizes = []
+
+    def counting(run, seeds):
+        sizes.append(run.dimension)
+        random_search(run, seeds)
+
+    deconflict.register_optimizer("py-counting", counting)
+    try:
+        lns = next(c for c in deconflict.optimizer_catalog() if c["name"] == "lns")
+        assert "py-counting" in next(p for p in lns["params"] if p["name"] == "inner")["choices"]
+        crossing = deconflict.Scenario.generate("crossing", uavs=12, size=20)
+        params = {"lns.inner": "py-counting", "lns.inner_evaluations": 40}
+        first = deconflict.solve(crossing, optimizer="lns", params=params, budget={"iterations": 6}, seed=3)
+        calls = len(sizes)
+        again = deconflict.solve(crossing, optimizer="lns", params=params, budget={"iterations": 6}, seed=3)
+        assert calls >= 6 and all(0 < d for d in sizes)
+        assert first.feasible and first.summary["iterations"] <= 6 and first.cost <= first.summary["seed_cost"]
+        assert again.cost == first.cost
+    finally:
+        deconflict.unregister_optimizer("py-counting")
 
 
 def test_errors_inside_a_python_optimizer_reach_the_caller(registered):

@@ -1,0 +1,39 @@
+// The default pipeline, `auto`: lns first, whose planner repairs conflicts
+// and lateness (which a numeric search rarely undoes) and whose
+// neighbourhoods go on lowering the cost where a search of the whole plan
+// stalls on the seed; then, on a problem of at most `whole_uavs` variable
+// UAVs, CMA-ES (pagmo) on the whole plan from lns's incumbent, which closes
+// the last per cent on swaps and crossings; on a larger problem lns to the
+// end. lns has `lns_share` of the budget and hands over early when it has
+// nothing more to try (every UAV freed at once, every order tried); when
+// CMA-ES converges with budget left, lns runs again from its plan (a
+// chain, optimizers/chain.hpp). Each stage runs with its default
+// parameters, seeded from this one's seed.
+#pragma once
+
+#include "optimizers/registry.hpp"
+
+namespace deconflict {
+
+struct PortfolioParams {
+  double lns_share = 0.5;  // of the budget, for lns before CMA-ES
+  int whole_uavs = 24;     // the most variable UAVs CMA-ES is run on
+
+  static std::vector<ParamSpec> specs();
+  static PortfolioParams from(const ParamValues& values);
+};
+
+class Portfolio final : public Optimizer {
+ public:
+  Portfolio(PortfolioParams params, std::uint64_t seed);
+  std::string name() const override { return "auto"; }
+  void run(Run& run, const std::vector<Seed>& seeds) const override;
+
+ private:
+  PortfolioParams params_;
+  std::uint64_t seed_;
+};
+
+OptimizerEntry portfolio_entry();
+
+}  // namespace deconflict
