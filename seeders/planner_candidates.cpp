@@ -100,7 +100,7 @@ std::vector<std::optional<Window>> windows_of(const UavSpec& uav, Stretch stretc
 
 // Rings round a hub: radii in multiples of the envelope's width, pieces of
 // the circumscribed polyline at most this angle, the most layers tried.
-constexpr double kRingRadii[] = {1.0, 1.5, 2.0, 3.0};
+constexpr double kRingRadii[] = {1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.5, 8.0};
 constexpr double kRingStep = std::numbers::pi / 12.0;
 constexpr int kRingLayers = 8;
 
