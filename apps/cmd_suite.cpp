@@ -1,4 +1,4 @@
-// `deconflict suite list | generate | refresh-best`: the named benchmark
+// `deconflict suite list | generate | refresh-best | check-best`: the named benchmark
 // suites (generators/suite.hpp) and their best-known tables
 // (study/best_known.hpp).
 #include "apps/cli.hpp"
@@ -80,20 +80,46 @@ int run_generate(const SuiteCli& o) {
   return kExitOk;
 }
 
+BestTable read_or_new_table(const SuiteCli& o) {
+  return fs::exists(o.table) ? best_table_from_json(read_json_file(o.table), o.table) : empty_best_table(o.suite);
+}
+
 int run_refresh(const SuiteCli& o) {
-  BestTable table = fs::exists(o.table) ? best_table_from_json(read_json_file(o.table), o.table)
-                                        : empty_best_table(o.suite);
-  int improved = 0;
+  BestTable table = read_or_new_table(o);
+  std::map<std::string, SolutionRecord> solutions;
+  std::size_t improved = 0;
+  std::size_t filled = 0;
   for (const std::string& dir : o.study_dirs) {
-    const RefreshSummary s = refresh_best(table, dir);
+    RefreshSummary s = refresh_best(table, dir, o.table);
     for (const std::string& line : s.improved) std::cout << "  " << line << "\n";
+    for (const std::string& line : s.filled) std::cout << "  " << line << " (a solution file for the entry)\n";
     std::cout << dir << ": " << s.considered << " instances of " << table.suite << " ran, " << s.improved.size()
-              << " improved (each solution re-checked with the exact detector)\n";
-    improved += static_cast<int>(s.improved.size());
+              << " improved, " << s.filled.size() << " given their solution file (each re-checked)\n";
+    improved += s.improved.size();
+    filled += s.filled.size();
+    for (auto& [name, record] : s.solutions) solutions[name] = std::move(record);
   }
-  write_file_atomically(o.table, best_table_to_json(table).dump(1) + "\n");
-  std::cout << "wrote " << o.table << " (" << improved << " improvements)\n";
+  write_best_table(table, o.table, solutions);
+  std::cout << "wrote " << o.table << " (" << improved << " improvements, " << filled
+            << " entries given their file; " << solutions.size() << " solution files written)\n";
+  // Entries an older table holds without a file stay until a run gives one.
+  const std::vector<std::string> problems = check_best_table(table, o.table);
+  if (!problems.empty())
+    std::cout << problems.size() << " entries fail `suite check-best` (the first: " << problems.front() << ")\n";
   return kExitOk;
+}
+
+int run_check(const SuiteCli& o) {
+  if (!fs::exists(o.table)) throw InputError(o.table + ": no such table");
+  const BestTable table = best_table_from_json(read_json_file(o.table), o.table);
+  const std::vector<std::string> problems = check_best_table(table, o.table);
+  int entries = 0;
+  for (const auto& [name, b] : table.instances) entries += b.cost ? 1 : 0;
+  for (const std::string& line : problems) std::cout << "  " << line << "\n";
+  std::cout << o.table << ": " << entries - static_cast<int>(problems.size()) << " of " << entries
+            << " entries hold (solution file present, conflict-free by the exact detector and by every pair, "
+               "within bounds, cost equal within 1e-9)\n";
+  return problems.empty() ? kExitOk : kExitNoFeasible;
 }
 
 }  // namespace
@@ -115,11 +141,17 @@ void add_suite(CLI::App& app, Action& action) {
   generate->callback([o, &action] { action = [o] { return run_generate(*o); }; });
 
   CLI::App* refresh = suite->add_subcommand(
-      "refresh-best", "improve a best-known table from study folders run with \"solutions\": true");
+      "refresh-best", "improve a best-known table from study folders run with \"solutions\": true, writing each entry's "
+      "checked solution file beside it (TABLE without .json, /NAME.sol.json)");
   refresh->add_option("STUDY_DIR", o->study_dirs, "study folders")->required();
   refresh->add_option("--table", o->table, "the table (created for --suite when missing)")->required();
   refresh->add_option("--suite", o->suite, "suite of a new table")->default_val("deconflict-v1");
   refresh->callback([o, &action] { action = [o] { return run_refresh(*o); }; });
+
+  CLI::App* check = suite->add_subcommand(
+      "check-best", "check every entry of a best-known table against its solution file (exit 1 when one fails)");
+  check->add_option("TABLE", o->table, "the table, e.g. bench/suite/deconflict-v1-best.json")->required();
+  check->callback([o, &action] { action = [o] { return run_check(*o); }; });
 }
 
 }  // namespace deconflict::cli

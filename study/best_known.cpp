@@ -11,7 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
-#include <set>
+#include <limits>
 
 namespace deconflict {
 
@@ -28,7 +28,8 @@ bool better(double candidate, const std::optional<double>& known) {
   return !known || candidate < *known - kCostTolerance * std::max(1.0, std::fabs(*known));
 }
 
-// One instance's cheapest feasible run of a study folder.
+// One instance's cheapest feasible run of a study folder, and the study's
+// effort on every instance it ran.
 struct Candidate {
   long long run_id = 0;
   double cost = 0.0;
@@ -36,30 +37,47 @@ struct Candidate {
   long long seed = 0;
 };
 
-std::map<std::string, Candidate> cheapest_runs(const std::string& dir, const BestTable& table) {
+struct FolderRuns {
+  std::map<std::string, Candidate> cheapest;
+  std::map<std::string, Effort> effort;
+};
+
+FolderRuns folder_runs(const std::string& dir, const BestTable& table) {
   TableNotes notes;
   const Table runs = read_table((fs::path(dir) / "runs.csv").string(), {}, notes);
   if (runs.header.empty()) throw InputError(dir + ": no runs.csv (not a study folder, or nothing has run)");
   const std::size_t problem = runs.column("problem"), config = runs.column("config"), seed = runs.column("seed"),
-                    cost = runs.column("cost"), feasible = runs.column("feasible");
-  std::map<std::string, Candidate> best;
+                    cost = runs.column("cost"), feasible = runs.column("feasible"), cpu = runs.column("cpu_s");
+  FolderRuns out;
   for (std::size_t r = 0; r < runs.rows.size(); ++r) {
     const auto fields = csv::split(runs.rows[r]);
     if (!fields || fields->size() != runs.header.size()) continue;
     const std::string& name = (*fields)[problem];
-    if ((*fields)[feasible] != "1" || table.instances.count(name) == 0) continue;
+    if (table.instances.count(name) == 0) continue;
+    Effort& effort = out.effort[name];
+    ++effort.runs;
+    effort.cpu_s += csv::to_double((*fields)[cpu]).value_or(0.0);
+    if ((*fields)[feasible] != "1") continue;
     const auto c = csv::to_double((*fields)[cost]);
     const auto s = csv::to_integer((*fields)[seed]);
     if (!c || !s) continue;
-    const auto it = best.find(name);
-    if (it == best.end() || *c < it->second.cost) best[name] = Candidate{runs.ids[r], *c, (*fields)[config], *s};
+    const auto it = out.cheapest.find(name);
+    if (it == out.cheapest.end() || *c < it->second.cost) out.cheapest[name] = Candidate{runs.ids[r], *c, (*fields)[config], *s};
   }
-  return best;
+  return out;
 }
 
-// The cost of `candidate`'s solution file on the suite's own scenario, or
+bool same_cost(double a, double b) { return std::fabs(a - b) <= kCostTolerance * std::max(1.0, std::fabs(b)); }
+
+// Pairs in conflict by the exact test of every pair, no broad phase: a
+// second opinion beside the detector the solver uses.
+int all_pairs_conflicts(const Scenario& scenario, const Solution& solution) {
+  return static_cast<int>(ExactDetector(std::numeric_limits<int>::max()).report(scenario, solution).size());
+}
+
+// `candidate`'s solution file on the suite's own scenario, checked; or
 // InputError saying why it cannot be taken.
-double checked_cost(const std::string& dir, const SuiteInstance& instance, const Candidate& candidate) {
+SolutionRecord checked_solution(const std::string& dir, const SuiteInstance& instance, const Candidate& candidate) {
   const std::string path = (fs::path(dir) / "solutions" / (std::to_string(candidate.run_id) + ".json")).string();
   const std::string what = instance.name + " (run " + std::to_string(candidate.run_id) + ", " + path + ")";
   if (!fs::is_regular_file(path))
@@ -69,17 +87,18 @@ double checked_cost(const std::string& dir, const SuiteInstance& instance, const
     throw InputError(what + ": the solution is not one of scenario " + instance.name);
   const Scenario scenario = suite_scenario(instance);
   const Solution solution = solution_from_json(j, scenario, path);
-  const std::vector<Conflict> conflicts = ExactDetector().report(scenario, solution);
-  if (!conflicts.empty())
-    throw InputError(what + ": the exact detector finds " + std::to_string(conflicts.size()) +
-                     " conflict(s) in the solution; nothing taken");
-  Violations v = kinematic_violations(scenario, solution);
-  if (v.any()) throw InputError(what + ": the solution breaks a speed bound, the workspace or its route; nothing taken");
-  const double cost = evaluate_cost(scenario, solution, v).total();
-  if (std::fabs(cost - candidate.cost) > kCostTolerance * std::max(1.0, std::fabs(cost)))
-    throw InputError(what + ": the solution costs " + csv::number(cost) + ", runs.csv says " +
-                     csv::number(candidate.cost) + "; nothing taken");
-  return cost;
+  if (const std::string problem = solution_problem(scenario, solution, candidate.cost); !problem.empty())
+    throw InputError(what + ": " + problem + "; nothing taken");
+  SolutionRecord record;
+  record.solution = solution;
+  record.feasible = true;
+  record.on_time = on_time(scenario, solution);
+  Violations none;
+  record.cost = evaluate_cost(scenario, solution, none);
+  record.optimizer = j.value("optimizer", "");
+  record.seeder = j.value("seeder", "");
+  record.seed = candidate.seed;
+  return record;
 }
 
 std::string protocol_of_label(const std::string& label) {
@@ -87,6 +106,9 @@ std::string protocol_of_label(const std::string& label) {
   const auto it = name.settings.find("protocol");
   return it == name.settings.end() ? "anytime" : it->second;
 }
+
+// The table's folder, where its solution paths start.
+fs::path table_folder(const std::string& table_path) { return fs::path(table_path).parent_path(); }
 
 }  // namespace
 
@@ -114,11 +136,34 @@ json best_table_to_json(const BestTable& table) {
       e["budget"] = b.budget;
       e["seed"] = b.seed;
       e["study"] = b.study;
+      if (!b.solution.empty()) e["solution"] = b.solution;
+    }
+    if (!b.effort.empty()) {
+      json studies = json::object();
+      double cpu_s = 0.0;
+      long long runs = 0;
+      for (const auto& [study, effort] : b.effort) {
+        studies[study] = {{"runs", effort.runs}, {"cpu_s", effort.cpu_s}};
+        cpu_s += effort.cpu_s;
+        runs += effort.runs;
+      }
+      e["effort"] = {{"runs", runs}, {"cpu_s", cpu_s}, {"studies", studies}};
     }
     instances[name] = e;
   }
   return {{"suite", table.suite}, {"instances", instances}};
 }
+
+namespace {
+
+std::map<std::string, Effort> effort_from_json(const json& e) {
+  std::map<std::string, Effort> out;
+  for (const auto& [study, x] : e.at("studies").items())
+    out[study] = Effort{x.at("runs").get<long long>(), x.at("cpu_s").get<double>()};
+  return out;
+}
+
+}  // namespace
 
 BestTable best_table_from_json(const json& j, const std::string& source) {
   const auto fail = [&](const std::string& why) -> void { throw InputError(source + ": " + why); };
@@ -135,15 +180,17 @@ BestTable best_table_from_json(const json& j, const std::string& source) {
     const auto it = table.instances.find(name);
     if (it == table.instances.end()) fail("instance '" + name + "' is not one of suite " + table.suite);
     if (!e.is_object()) fail(name + ": must be an object");
-    if (!e.contains("cost")) continue;
     try {
       BestKnown& b = it->second;
+      if (e.contains("effort")) b.effort = effort_from_json(e["effort"]);
+      if (!e.contains("cost")) continue;
       b.cost = e.at("cost").get<double>();
       b.config = e.at("config").get<std::string>();
       b.protocol = e.at("protocol").get<std::string>();
       b.budget = e.at("budget");
       b.seed = e.at("seed").get<long long>();
       b.study = e.at("study").get<std::string>();
+      b.solution = e.value("solution", "");
     } catch (const json::exception& err) {
       fail(name + ": " + err.what());
     }
@@ -151,7 +198,26 @@ BestTable best_table_from_json(const json& j, const std::string& source) {
   return table;
 }
 
-RefreshSummary refresh_best(BestTable& table, const std::string& study_dir) {
+std::string solution_entry_path(const std::string& table_path, const std::string& instance) {
+  const fs::path table(table_path);
+  return (fs::path(table.stem().string()) / (instance + ".sol.json")).generic_string();
+}
+
+std::string solution_problem(const Scenario& scenario, const Solution& solution, double cost) {
+  const std::vector<Conflict> conflicts = ExactDetector().report(scenario, solution);
+  if (!conflicts.empty())
+    return "the exact detector finds " + std::to_string(conflicts.size()) + " conflict(s) in the solution";
+  if (const int pairs = all_pairs_conflicts(scenario, solution); pairs > 0)
+    return "the all-pairs exact test finds " + std::to_string(pairs) + " conflict(s) in the solution";
+  Violations v = kinematic_violations(scenario, solution);
+  if (v.any()) return "the solution breaks a speed bound, the workspace or its route";
+  const double found = evaluate_cost(scenario, solution, v).total();
+  if (!same_cost(found, cost))
+    return "the solution costs " + csv::number(found) + ", not " + csv::number(cost);
+  return "";
+}
+
+RefreshSummary refresh_best(BestTable& table, const std::string& study_dir, const std::string& table_path) {
   const json study = read_json_file((fs::path(study_dir) / "study.json").string());
   const std::string study_name = study.value("name", fs::path(study_dir).filename().string());
   const json budget = study.value("budget", json::object());
@@ -161,24 +227,70 @@ RefreshSummary refresh_best(BestTable& table, const std::string& study_dir) {
 
   RefreshSummary summary;
   BestTable updated = table;
-  for (const auto& [name, candidate] : cheapest_runs(study_dir, table)) {
+  const FolderRuns runs = folder_runs(study_dir, table);
+  for (const auto& [name, effort] : runs.effort) updated.instances.at(name).effort[study_name] = effort;
+  for (const auto& [name, candidate] : runs.cheapest) {
     ++summary.considered;
     BestKnown& b = updated.instances.at(name);
-    if (!better(candidate.cost, b.cost)) continue;
-    const double cost = checked_cost(study_dir, instances.at(name), candidate);
+    const bool fills = b.cost && b.solution.empty() && same_cost(candidate.cost, *b.cost);
+    if (!better(candidate.cost, b.cost) && !fills) continue;
+    SolutionRecord record = checked_solution(study_dir, instances.at(name), candidate);
     ++summary.checked;
-    summary.improved.push_back(name + ": " + (b.cost ? csv::number(*b.cost) : std::string("none")) + " -> " +
-                               csv::number(cost) + " (" + candidate.config + ", seed " +
-                               std::to_string(candidate.seed) + ")");
-    b.cost = cost;
+    const std::string line = name + ": " + (b.cost ? csv::number(*b.cost) : std::string("none")) + " -> " +
+                             csv::number(record.cost.total()) + " (" + candidate.config + ", seed " +
+                             std::to_string(candidate.seed) + ")";
+    (fills ? summary.filled : summary.improved).push_back(line);
+    b.cost = record.cost.total();
     b.config = candidate.config;
     b.protocol = protocol_of_label(candidate.config);
     b.budget = budget;
     b.seed = candidate.seed;
     b.study = study_name;
+    b.solution = solution_entry_path(table_path, name);
+    record.extra = {{"config", b.config}, {"protocol", b.protocol}, {"budget", budget}, {"study", study_name}};
+    summary.solutions[name] = std::move(record);
   }
   table = std::move(updated);
   return summary;
+}
+
+void write_best_table(const BestTable& table, const std::string& table_path,
+                      const std::map<std::string, SolutionRecord>& solutions) {
+  std::map<std::string, SuiteInstance> instances;
+  for (const SuiteInstance& i : suite_instances(table.suite)) instances[i.name] = i;
+  const fs::path folder = table_folder(table_path);
+  for (const auto& [name, record] : solutions) {
+    const fs::path path = folder / table.instances.at(name).solution;
+    std::error_code ec;
+    fs::create_directories(path.parent_path(), ec);
+    if (ec) throw InputError(path.parent_path().string() + ": cannot create directory: " + ec.message());
+    write_solution(path.string(), suite_scenario(instances.at(name)), record);
+  }
+  write_file_atomically(table_path, best_table_to_json(table).dump(1) + "\n");
+}
+
+std::vector<std::string> check_best_table(const BestTable& table, const std::string& table_path) {
+  std::map<std::string, SuiteInstance> instances;
+  for (const SuiteInstance& i : suite_instances(table.suite)) instances[i.name] = i;
+  std::vector<std::string> problems;
+  for (const auto& [name, b] : table.instances) {
+    if (!b.cost) continue;
+    if (b.solution.empty()) {
+      problems.push_back(name + ": no solution file");
+      continue;
+    }
+    const std::string path = (table_folder(table_path) / b.solution).string();
+    try {
+      const Scenario scenario = suite_scenario(instances.at(name));
+      const json j = read_json_file(path);
+      if (!j.contains("scenario") || j["scenario"] != name) throw InputError("the solution is not one of " + name);
+      const std::string problem = solution_problem(scenario, solution_from_json(j, scenario, path), *b.cost);
+      if (!problem.empty()) problems.push_back(name + " (" + path + "): " + problem);
+    } catch (const InputError& e) {
+      problems.push_back(name + " (" + path + "): " + e.what());
+    }
+  }
+  return problems;
 }
 
 }  // namespace deconflict

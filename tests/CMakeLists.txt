@@ -59,6 +59,18 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME comparison_statistics COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_comparison.py)
 endif()
 
+# The best-known table's solution files, checked with code apart from the
+# library (an all-pairs exact test and the cost recomputed in Python), one
+# test per family so that they share the cores.
+if(EXISTS /usr/bin/python3)
+  foreach(family random random-dense loops circle sphere crossing grid head-on)
+    add_test(NAME best_known_files_${family}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_best_known.py $<TARGET_FILE:deconflict>
+                     ${PROJECT_SOURCE_DIR}/bench/suite/deconflict-v1-best.json
+                     ${CMAKE_CURRENT_BINARY_DIR}/best-known/${family} --family ${family})
+  endforeach()
+endif()
+
 # The page of `deconflict view` in headless Chromium: no script error, the
 # animation advances, a screenshot matches tests/data/view/reference.png.
 # Skipped (exit 77) where /usr/bin/chromium is not installed.

@@ -134,9 +134,11 @@ TEST_F(StudySuiteTest, RefreshTakesOnlyCheckedImprovements) {
   BestTable table = empty_best_table("deconflict-v1");
   EXPECT_EQ(table.instances.size(), 120u);
   EXPECT_FALSE(table.instances.at("circle-5u-i0").cost);
-  const RefreshSummary first = refresh_best(table, out);
+  const std::string path = (dir_ / "best.json").string();
+  const RefreshSummary first = refresh_best(table, out, path);
   EXPECT_EQ(first.considered, 6);
   EXPECT_EQ(first.improved.size(), 6u);
+  EXPECT_EQ(first.solutions.size(), 6u);
   const BestKnown& b = table.instances.at("random-5u-i1");
   ASSERT_TRUE(b.cost);
   EXPECT_GT(*b.cost, b.lower_bound);
@@ -144,11 +146,72 @@ TEST_F(StudySuiteTest, RefreshTakesOnlyCheckedImprovements) {
   EXPECT_EQ(b.budget, json({{"evaluations", 150}}));
   EXPECT_EQ(b.seed, 1);
   EXPECT_TRUE(b.protocol == "anytime" || b.protocol == "search");
+  EXPECT_EQ(b.solution, "best/random-5u-i1.sol.json");
+  // The study's effort on the instance: both protocols' runs, their CPU.
+  ASSERT_EQ(b.effort.count("suite-tiny"), 1u);
+  EXPECT_EQ(b.effort.at("suite-tiny").runs, 2);
+  EXPECT_GT(b.effort.at("suite-tiny").cpu_s, 0.0);
 
-  // Nothing to take twice; the table survives its JSON.
-  EXPECT_TRUE(refresh_best(table, out).improved.empty());
+  // Written beside the table, every entry holds against its file; the
+  // file is a solution `evaluate` reads, costing the entry.
+  write_best_table(table, path, first.solutions);
+  EXPECT_TRUE(check_best_table(table, path).empty());
+  const Scenario sc = suite_scenario(suite_instances("deconflict-v1", SuiteSubset{{"random"}, {5}})[1]);
+  const json file = read_json_file((dir_ / b.solution).string());
+  EXPECT_EQ(file["config"], b.config);
+  EXPECT_NEAR(file["cost"].get<double>(), *b.cost, 1e-12 * *b.cost);
+  EXPECT_TRUE(solution_problem(sc, solution_from_json(file, sc, "f"), *b.cost).empty());
+
+  // Nothing to take twice; the table survives its JSON; a second reading
+  // of the same study replaces its effort, it does not add to it.
+  const RefreshSummary again = refresh_best(table, out, path);
+  EXPECT_TRUE(again.improved.empty());
+  EXPECT_TRUE(again.solutions.empty());
+  EXPECT_EQ(table.instances.at("random-5u-i1").effort.at("suite-tiny").runs, 2);
   const BestTable back = best_table_from_json(best_table_to_json(table), "t");
   EXPECT_EQ(best_table_to_json(back), best_table_to_json(table));
+}
+
+// An entry without its file, or whose file no longer holds, fails the check;
+// a run of the same cost gives an entry without a file its file.
+TEST_F(StudySuiteTest, CheckRefusesAnEntryWithoutItsFileAndRefreshFillsIt) {
+  const std::string out = run(study_of(suite_study()));
+  const std::string path = (dir_ / "best.json").string();
+  BestTable table = empty_best_table("deconflict-v1");
+  const RefreshSummary first = refresh_best(table, out, path);
+  write_best_table(table, path, first.solutions);
+
+  BestTable bare = table;
+  bare.instances.at("circle-5u-i2").solution.clear();
+  const std::vector<std::string> missing = check_best_table(bare, path);
+  ASSERT_EQ(missing.size(), 1u);
+  EXPECT_THAT(missing[0], HasSubstr("circle-5u-i2: no solution file"));
+  const RefreshSummary filled = refresh_best(bare, out, path);
+  EXPECT_TRUE(filled.improved.empty());
+  ASSERT_EQ(filled.filled.size(), 1u);
+  EXPECT_THAT(filled.filled[0], HasSubstr("circle-5u-i2"));
+  EXPECT_EQ(bare.instances.at("circle-5u-i2").solution, "best/circle-5u-i2.sol.json");
+
+  // An entry claiming less than its plan costs, and a file whose plan was
+  // replaced by the nominal one (every pair of the circle in conflict).
+  BestTable cheaper = table;
+  *cheaper.instances.at("random-5u-i0").cost -= 1e-6;
+  const std::vector<std::string> cost = check_best_table(cheaper, path);
+  ASSERT_EQ(cost.size(), 1u);
+  EXPECT_THAT(cost[0], HasSubstr("random-5u-i0"));
+  EXPECT_THAT(cost[0], HasSubstr("the solution costs"));
+  const fs::path file = dir_ / table.instances.at("circle-5u-i0").solution;
+  json sol = read_json_file(file.string());
+  const Scenario sc = suite_scenario(suite_instances("deconflict-v1", SuiteSubset{{"circle"}, {5}}).front());
+  for (std::size_t i = 0; i < sc.uavs.size(); ++i) {
+    const Vec3 a = sc.uavs[i].waypoints.front(), z = sc.uavs[i].waypoints.back();
+    sol["uavs"][i]["trajectory"] = {{sc.uavs[i].start_time, a.x(), a.y(), a.z()}, {sc.uavs[i].eta, z.x(), z.y(), z.z()}};
+  }
+  std::ofstream(file) << sol.dump();
+  const std::vector<std::string> conflict = check_best_table(table, path);
+  ASSERT_EQ(conflict.size(), 1u);
+  EXPECT_THAT(conflict[0], HasSubstr("circle-5u-i0"));
+  EXPECT_THAT(conflict[0], HasSubstr("conflict"));
 }
 
 // A run whose solution file has a conflict is refused, and nothing is taken.
@@ -181,7 +244,7 @@ TEST_F(StudySuiteTest, RefreshRefusesASolutionWithAConflict) {
   BestTable table = empty_best_table("deconflict-v1");
   const json before = best_table_to_json(table);
   try {
-    refresh_best(table, out);
+    refresh_best(table, out, (dir_ / "best.json").string());
     ADD_FAILURE() << "a solution with conflicts was taken";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("circle-5u-i0"));
@@ -211,7 +274,7 @@ TEST_F(StudySuiteTest, RefreshRefusesACostRunsCsvDoesNotBackUp) {
   }
   std::ofstream(fs::path(out) / "runs.csv", std::ios::binary) << edited;
   BestTable table = empty_best_table("deconflict-v1");
-  EXPECT_THROW(refresh_best(table, out), InputError);
+  EXPECT_THROW(refresh_best(table, out, (dir_ / "best.json").string()), InputError);
   EXPECT_FALSE(table.instances.at("random-5u-i0").cost);
 }
 
@@ -225,17 +288,33 @@ TEST_F(StudySuiteTest, TableReaderRefusesInstancesOfNoSuite) {
 
 namespace {
 
-// Entries of the repository's best-known table are reproducible: the
-// recorded configuration, budget and seed, run again on the suite's
-// instance, give the recorded cost. A sample: the two smallest instances
-// with an entry, those without a Ceres polish first (the others take longer
-// than a unit test should).
+const std::string kRepositoryTable = std::string(DECONFLICT_SOURCE_DIR) + "/bench/suite/deconflict-v1-best.json";
+
+// Every entry of the repository's best-known table has its solution file,
+// and the file holds: conflict-free by the exact detector and by the test
+// of every pair, within bounds, costing the entry within 1e-9 relative.
+// (tests/test_best_known.py checks the same files with code of its own.)
+TEST_F(StudySuiteTest, RepositoryTableEntriesHoldAgainstTheirFiles) {
+  const BestTable table = best_table_from_json(read_json_file(kRepositoryTable), kRepositoryTable);
+  int entries = 0;
+  for (const auto& [name, b] : table.instances) entries += b.cost ? 1 : 0;
+  EXPECT_GE(entries, 117);
+  const std::vector<std::string> problems = check_best_table(table, kRepositoryTable);
+  for (const std::string& p : problems) ADD_FAILURE() << p;
+}
+
+// Entries of the repository's best-known table found under an evaluation
+// budget are reproducible: the recorded configuration, budget and seed, run
+// again on the suite's instance, give the recorded cost. A sample: the two
+// smallest instances with such an entry, those without a Ceres polish first
+// (the others take longer than a unit test should).
 TEST_F(StudySuiteTest, BestKnownEntriesAreReproducible) {
-  const std::string path = std::string(DECONFLICT_SOURCE_DIR) + "/bench/suite/deconflict-v1-best.json";
+  const std::string& path = kRepositoryTable;
   const BestTable table = best_table_from_json(read_json_file(path), path);
   std::vector<std::tuple<int, bool, std::string>> entries;
   for (const auto& [name, b] : table.instances)
-    if (b.cost) entries.emplace_back(b.uavs, b.config.find("ceres") != std::string::npos, name);
+    if (b.cost && b.budget.contains("evaluations") && !b.budget.contains("time"))
+      entries.emplace_back(b.uavs, b.config.find("ceres") != std::string::npos, name);
   ASSERT_GE(entries.size(), 2u) << "the table has fewer than two entries";
   std::sort(entries.begin(), entries.end());
   for (std::size_t k = 0; k < 2; ++k) {
