@@ -58,6 +58,43 @@ const std::vector<Field>& fields() {
        [](const FamilyOptions& o) { return o.spacing; }, [](FamilyOptions& o, double v) { o.spacing = v; }},
       {{"margin", 0, 0, 10, "clearance kept between the envelopes of starts and goals, and between lanes (m)", false},
        [](const FamilyOptions& o) { return o.margin; }, [](FamilyOptions& o, double v) { o.margin = v; }},
+      {{"hubs", 0, 0, 1000, "urban: vertiports and depots, spread over the area", true},
+       [](const FamilyOptions& o) { return static_cast<double>(o.hubs); },
+       [](FamilyOptions& o, double v) { o.hubs = static_cast<int>(v); }},
+      {{"hub_share", 0, 0, 1, "urban: chance that an end of a flight is a hub (else a random point of the area)", false},
+       [](const FamilyOptions& o) { return o.hub_share; }, [](FamilyOptions& o, double v) { o.hub_share = v; }},
+      {{"window", 0, 1, 1e6, "urban: departures uniform over [0, window] (s): uavs / window flights a second", false},
+       [](const FamilyOptions& o) { return o.window; }, [](FamilyOptions& o, double v) { o.window = v; }},
+      {{"headway", 0, 0, 3600, "urban: least time between two flights' uses of one pad or point (s)", false},
+       [](const FamilyOptions& o) { return o.headway; }, [](FamilyOptions& o, double v) { o.headway = v; }},
+      {{"trip_min", 0, 1, 1e6, "urban: shortest origin-destination distance along the ground (m)", false},
+       [](const FamilyOptions& o) { return o.trip_min; }, [](FamilyOptions& o, double v) { o.trip_min = v; }},
+      {{"trip_max", 0, 1, 1e6, "urban: longest origin-destination distance along the ground (m)", false},
+       [](const FamilyOptions& o) { return o.trip_max; }, [](FamilyOptions& o, double v) { o.trip_max = v; }},
+      {{"cruise_min", 0, 0, 1e4, "urban: lowest cruise level drawn (m above the ground)", false},
+       [](const FamilyOptions& o) { return o.cruise_min; }, [](FamilyOptions& o, double v) { o.cruise_min = v; }},
+      {{"cruise_max", 0, 0, 1e4, "urban: highest cruise level drawn (m above the ground)", false},
+       [](const FamilyOptions& o) { return o.cruise_max; }, [](FamilyOptions& o, double v) { o.cruise_max = v; }},
+      {{"ceiling", 0, 1, 1e4, "urban: top of the workspace (m above the ground)", false},
+       [](const FamilyOptions& o) { return o.ceiling; }, [](FamilyOptions& o, double v) { o.ceiling = v; }},
+      {{"climb_slope", 0, 0.01, 100, "urban: climb and descent gradient (m up per m along the ground)", false},
+       [](const FamilyOptions& o) { return o.climb_slope; }, [](FamilyOptions& o, double v) { o.climb_slope = v; }},
+      {{"cruise_speed_min", 0, 0.1, 1000, "urban: lowest nominal speed drawn (m/s)", false},
+       [](const FamilyOptions& o) { return o.cruise_speed_min; },
+       [](FamilyOptions& o, double v) { o.cruise_speed_min = v; }},
+      {{"cruise_speed_max", 0, 0.1, 1000, "urban: highest nominal speed drawn (m/s)", false},
+       [](const FamilyOptions& o) { return o.cruise_speed_max; },
+       [](FamilyOptions& o, double v) { o.cruise_speed_max = v; }},
+      {{"speed_min", 0, 0.1, 1000, "urban: every flight's lowest speed on a moving segment (m/s)", false},
+       [](const FamilyOptions& o) { return o.speed_min; }, [](FamilyOptions& o, double v) { o.speed_min = v; }},
+      {{"speed_max", 0, 0.1, 1000, "urban: every flight's highest speed (m/s)", false},
+       [](const FamilyOptions& o) { return o.speed_max; }, [](FamilyOptions& o, double v) { o.speed_max = v; }},
+      {{"separation", 0, 0.01, 1000, "urban: horizontal separation minimum (m): the envelope box's width", false},
+       [](const FamilyOptions& o) { return o.separation; }, [](FamilyOptions& o, double v) { o.separation = v; }},
+      {{"vertical_separation", 0, 0.01, 1000, "urban: vertical separation minimum (m): the envelope box's height",
+        false},
+       [](const FamilyOptions& o) { return o.vertical_separation; },
+       [](FamilyOptions& o, double v) { o.vertical_separation = v; }},
   };
   return table;
 }
@@ -74,6 +111,14 @@ FamilyOptions with(int uavs, double size) {
   FamilyOptions o;
   o.uavs = uavs;
   o.size = size;
+  return o;
+}
+
+// A city-sized area (20 km square, about Vienna's 415 km^2) and an hour of
+// 1,000 flights; urban_family.cpp says what the other defaults model.
+FamilyOptions urban_defaults() {
+  FamilyOptions o = with(1000, 20000.0);
+  o.margin = 1.0;
   return o;
 }
 
@@ -116,6 +161,14 @@ const std::vector<Family>& families() {
        generators::build_loops, loops_defaults(),
        {"uavs", "size", "seed", "nominal_speed_min", "nominal_speed_max", "altitude_min", "altitude_max", "spacing",
         "margin", "max_attempts"}},
+      {"urban",
+       "outdoor delivery traffic over a city: flights between hubs (vertiports, depots) and random points, "
+       "departures uniform over a time window, each climbing to a cruise level in a band, cruising and "
+       "descending; presence in_flight, box envelopes of the separation minima",
+       generators::build_urban, urban_defaults(),
+       {"uavs", "size", "seed", "hubs", "hub_share", "window", "headway", "trip_min", "trip_max", "cruise_min",
+        "cruise_max", "ceiling", "climb_slope", "cruise_speed_min", "cruise_speed_max", "speed_min", "speed_max",
+        "separation", "vertical_separation", "margin"}},
   };
   return table;
 }

@@ -28,6 +28,11 @@
 //             conflicts, at every altitude.
 //   loops     closed multi-waypoint circuits through shared corridors (the
 //             paper's indoor experiment), from and back to a pad below.
+//   urban     outdoor delivery traffic over a city (the exception to the
+//             square [0,S]x[0,S]x[0,3] above): flights between vertiports
+//             and customers' points, departures spread over a time window,
+//             each climbing to a cruise level, cruising and descending,
+//             presence in_flight (urban_family.cpp).
 //
 // Density. Without a size, `random` derives one from N that keeps the
 // density of conflicts constant (see derived_size()).
@@ -86,6 +91,24 @@ struct FamilyOptions {
   // by margin/2 on every side, overlap.
   double margin = 0.1;
   Envelope envelope = quadrotor_envelope();
+
+  // urban (urban_family.cpp has the model and what each default stands for).
+  int hubs = 6;                   // vertiports and depots
+  double hub_share = 0.5;         // chance that an end of a flight is a hub
+  double window = 3600.0;         // departures uniform over [0, window] (s): N / window a second
+  double headway = 30.0;          // s between two flights' uses of one pad or point
+  double trip_min = 1500.0;       // horizontal origin-destination distance (m)
+  double trip_max = 10000.0;
+  double cruise_min = 45.0;       // cruise levels drawn uniform in this band (m)
+  double cruise_max = 105.0;
+  double ceiling = 120.0;         // workspace top (m)
+  double climb_slope = 0.25;      // climb and descent: metres up per metre along the ground
+  double cruise_speed_min = 12.0;  // nominal speeds drawn uniform in this range (m/s)
+  double cruise_speed_max = 20.0;
+  double speed_min = 5.0;         // every flight's speed bounds (m/s)
+  double speed_max = 25.0;
+  double separation = 50.0;       // horizontal separation minimum (m): the envelope is a box that wide
+  double vertical_separation = 15.0;  // vertical separation minimum (m): and that tall
 };
 
 // Every family with its one-line doc and parameters (defaults and ranges),

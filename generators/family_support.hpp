@@ -83,5 +83,6 @@ Scenario build_crossing(const FamilyOptions& options, int index);
 Scenario build_grid(const FamilyOptions& options, int index);
 Scenario build_sphere(const FamilyOptions& options, int index);
 Scenario build_loops(const FamilyOptions& options, int index);
+Scenario build_urban(const FamilyOptions& options, int index);
 
 }  // namespace deconflict::generators
