@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace deconflict {
 
 namespace {
 
 constexpr const char* kSuiteV1 = "deconflict-v1";
+constexpr const char* kSuiteV2 = "deconflict-v2";
 constexpr int kInstancesPerCell = 3;
 // Batch seed of the random families (the paper's year).
 constexpr double kSeedV1 = 2014.0;
@@ -71,8 +73,22 @@ const std::vector<SuiteFamily>& families_v1() {
   return table;
 }
 
+// v1's instances unchanged, then outdoor delivery traffic over a city: an
+// hour of 1,000 and of 10,000 flights with the family's defaults.
+const std::vector<SuiteFamily>& families_v2() {
+  static const std::vector<SuiteFamily> table = [] {
+    std::vector<SuiteFamily> families = families_v1();
+    families.push_back({"urban", "urban", {1000, 10000}, [](int n, int) {
+                          return std::map<std::string, double>{{"uavs", n}, {"seed", kSeedV1}};
+                        }});
+    return families;
+  }();
+  return table;
+}
+
 const std::vector<SuiteFamily>& families_of(const std::string& suite) {
   if (suite == kSuiteV1) return families_v1();
+  if (suite == kSuiteV2) return families_v2();
   std::string known;
   for (const std::string& s : suite_names()) known += (known.empty() ? "" : ", ") + s;
   throw InputError("unknown suite '" + suite + "' (known: " + known + ")");
@@ -82,14 +98,26 @@ std::string instance_name(const std::string& family, int uavs, int k) {
   return family + "-" + std::to_string(uavs) + "u-i" + std::to_string(k);
 }
 
+// "5, 6, 10, 20, 40, 80": every UAV count some family of the suite has.
+std::string uav_counts(const std::string& suite) {
+  std::set<int> counts;
+  for (const SuiteFamily& f : families_of(suite)) counts.insert(f.uavs.begin(), f.uavs.end());
+  std::string text;
+  for (const int n : counts) text += (text.empty() ? "" : ", ") + std::to_string(n);
+  return text;
+}
+
 }  // namespace
 
-std::vector<std::string> suite_names() { return {kSuiteV1}; }
+std::vector<std::string> suite_names() { return {kSuiteV1, kSuiteV2}; }
 
 std::string suite_description(const std::string& suite) {
   families_of(suite);
-  return "eight families (random, random-dense, loops, circle, sphere, crossing, grid, head-on) at 5-80 UAVs, three "
-         "instances each";
+  const std::string v1 =
+      "eight families (random, random-dense, loops, circle, sphere, crossing, grid, head-on) at 5-80 UAVs, three "
+      "instances each";
+  if (suite == kSuiteV1) return v1;
+  return v1 + ", and outdoor city traffic (urban) at 1,000 and 10,000 flights over an hour, three instances each";
 }
 
 std::vector<SuiteInstance> suite_instances(const std::string& suite) {
@@ -122,7 +150,7 @@ std::vector<SuiteInstance> suite_instances(const std::string& suite, const Suite
                                                                       i.family) != subset.families.end());
         }))
       throw InputError("suite " + suite + " has no instance with " + std::to_string(n) +
-                       " UAVs in the families asked for (its counts: 5, 6 for head-on, 10, 20, 40, 80)");
+                       " UAVs in the families asked for (its counts: " + uav_counts(suite) + ")");
   std::vector<SuiteInstance> out;
   for (const SuiteInstance& i : all) {
     const bool family = subset.families.empty() ||

@@ -14,6 +14,11 @@
 //                 instance at another common speed and workspace size
 // Random families draw instance k from their batch seed; the structured ones
 // are fixed by their options, which differ between a cell's instances.
+//
+// deconflict-v2: every instance of deconflict-v1, unchanged and with the
+// same names, then `urban` (outdoor delivery traffic over a 20 km city, an
+// hour of departures, presence in_flight) at 1,000 and 10,000 flights, three
+// instances each, drawn from the batch seed 2014.
 #pragma once
 
 #include "core/scenario.hpp"
