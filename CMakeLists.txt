@@ -30,6 +30,11 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Pagmo REQUIRED)
+# GeographicLib (Debian's libgeographiclib-dev) converts WGS84 positions to
+# a local tangent plane for the GeoJSON files (geo/). Its package has no
+# CMake config file, so the imported target is made here (and in
+# cmake/deconflictConfig.cmake.in, for the installed package).
+include(cmake/geographiclib.cmake)
 if(DECONFLICT_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
@@ -107,6 +112,7 @@ function(deconflict_module name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(geo)
 add_subdirectory(detectors)
 add_subdirectory(generators)
 add_subdirectory(problems)

@@ -40,7 +40,7 @@ install(TARGETS ${deconflict_libraries} deconflict_package deconflict_plugin EXP
 install(TARGETS deconflict RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 get_property(deconflict_modules GLOBAL PROPERTY DECONFLICT_MODULES)
 install(TARGETS ${deconflict_modules} LIBRARY DESTINATION ${DECONFLICT_MODULE_DIR})
-foreach(folder core detectors generators problems seeders optimizers solver study)
+foreach(folder core geo detectors generators problems seeders optimizers solver study)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/deconflict/${folder}
           FILES_MATCHING PATTERN "*.hpp" PATTERN "pagmo" EXCLUDE PATTERN "ceres" EXCLUDE PATTERN "nlopt" EXCLUDE PATTERN "mpi" EXCLUDE)
 endforeach()
@@ -54,4 +54,5 @@ configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/deconflictConfig.cmake.i
                               PATH_VARS DECONFLICT_MODULE_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/deconflictConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/deconflictConfig.cmake ${PROJECT_BINARY_DIR}/deconflictConfigVersion.cmake
+              ${CMAKE_CURRENT_LIST_DIR}/geographiclib.cmake
         DESTINATION ${DECONFLICT_CMAKE_DIR})

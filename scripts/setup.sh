@@ -15,7 +15,7 @@ packages=(cmake g++ make libeigen3-dev libnlopt-cxx-dev libceres-dev libtbb-dev 
           libgtest-dev googletest nlohmann-json3-dev libcli11-dev libpagmo-dev python3 python3-matplotlib
           python3-numpy python3-scipy python3-pandas python3-statsmodels python3-dev pybind11-dev
           python3-pytest python3-optuna
-          libopenmpi-dev openmpi-bin libjs-three libjs-dygraphs chromium)
+          libgeographiclib-dev libopenmpi-dev openmpi-bin libjs-three libjs-dygraphs chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

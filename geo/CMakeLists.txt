@@ -1,0 +1,1 @@
+deconflict_library(geo DEPS deconflict_core GeographicLib::GeographicLib)
