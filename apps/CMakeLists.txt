@@ -6,7 +6,7 @@ target_link_libraries(deconflict_cli PUBLIC deconflict_solver deconflict_generat
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(deconflict ${app_sources})
-target_link_libraries(deconflict PRIVATE deconflict_cli deconflict_generators deconflict_warnings)
+target_link_libraries(deconflict PRIVATE deconflict_cli deconflict_generators deconflict_geo deconflict_warnings)
 # TBB is loaded at the first parallel call (tbb_on_demand.cpp defines its
 # entry points), so the program is linked without libtbb (--as-needed drops it).
 target_sources(deconflict PRIVATE tbb_on_demand.cpp)

@@ -29,6 +29,7 @@ using Action = std::function<int()>;
 void add_detect(CLI::App& app, Action& action);
 void add_evaluate(CLI::App& app, Action& action);
 void add_generate(CLI::App& app, Action& action);
+void add_convert(CLI::App& app, Action& action);
 void add_list(CLI::App& app, Action& action);
 void add_solve(CLI::App& app, Action& action);
 void add_demo(CLI::App& app, Action& action);

@@ -4,6 +4,7 @@
 #include "core/json_io.hpp"
 #include "core/params.hpp"
 #include "generators/families.hpp"
+#include "geo/geo_files.hpp"
 
 #include <filesystem>
 #include <iostream>
@@ -22,6 +23,8 @@ struct GenerateOptions {
   long long seed = 1;
   std::string out = "scenarios";
   std::vector<std::string> sets;
+  bool geojson = false;
+  std::string origin;
 };
 
 int run_generate(const GenerateOptions& o) {
@@ -35,6 +38,8 @@ int run_generate(const GenerateOptions& o) {
   if (o.size) values["size"] = *o.size;
   values["seed"] = static_cast<double>(o.seed);
   const FamilyOptions options = family_options(o.family, values);
+  const GeoPoint origin = o.origin.empty() ? kDefaultOrigin : parse_origin(o.origin, "--origin");
+  if (!o.origin.empty() && !o.geojson) throw InputError("--origin places GeoJSON files: give --geojson too");
   // Generate every scenario before writing any, so bad options write nothing.
   std::vector<Scenario> batch;
   batch.reserve(static_cast<std::size_t>(o.count));
@@ -43,8 +48,8 @@ int run_generate(const GenerateOptions& o) {
   std::filesystem::create_directories(o.out, ec);
   if (ec) throw InputError(o.out + ": cannot create directory: " + ec.message());
   for (const Scenario& sc : batch) {
-    const std::string path = (std::filesystem::path(o.out) / (sc.name + ".json")).string();
-    write_scenario(path, sc);
+    const std::string path = (std::filesystem::path(o.out) / (sc.name + (o.geojson ? ".geojson" : ".json"))).string();
+    write_scenario_file(path, sc, origin);
     std::cout << path << "\n";
   }
   return kExitOk;
@@ -62,6 +67,10 @@ void add_generate(CLI::App& app, Action& action) {
   cmd->add_option("--seed", o->seed, "random seed; the same seed gives the same files")->capture_default_str();
   cmd->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   cmd->add_option("--set", o->sets, "family parameter KEY=VALUE (see `deconflict list`), e.g. speed=1.2");
+  cmd->add_flag("--geojson", o->geojson, "write GeoJSON (NAME.geojson, WGS84) instead of the JSON scenario file");
+  cmd->add_option("--origin", o->origin,
+                  "LON,LAT[,HEIGHT]: where the local origin (0, 0, 0) is on the Earth, with --geojson "
+                  "(default: Seville, -5.9845,37.3891,0)");
   cmd->callback([o, &action] { action = [o] { return run_generate(*o); }; });
 }
 

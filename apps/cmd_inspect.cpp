@@ -3,6 +3,7 @@
 #include "core/cost.hpp"
 #include "core/json_io.hpp"
 #include "detectors/catalog.hpp"
+#include "geo/geo_files.hpp"
 
 #include <iomanip>
 #include <iostream>
@@ -51,8 +52,9 @@ void print_conflicts(const Scenario& sc, const std::vector<Conflict>& conflicts)
 }
 
 int run_detect(const InspectOptions& o) {
-  const Scenario sc = read_scenario(o.scenario);
-  const Solution plan = o.solution.empty() ? nominal_plan(sc) : read_solution(o.solution, sc);
+  const ScenarioFile file = read_scenario_file(o.scenario);
+  const Scenario& sc = file.scenario;
+  const Solution plan = o.solution.empty() ? nominal_plan(sc) : read_solution_file(o.solution, file);
   const auto detector = chosen_detector(o);
   const std::vector<Conflict> conflicts = detector->report(sc, plan);
   if (o.json) {
@@ -67,8 +69,9 @@ int run_detect(const InspectOptions& o) {
 }
 
 int run_evaluate(const InspectOptions& o) {
-  const Scenario sc = read_scenario(o.scenario);
-  const Solution sol = read_solution(o.solution, sc);
+  const ScenarioFile file = read_scenario_file(o.scenario);
+  const Scenario& sc = file.scenario;
+  const Solution sol = read_solution_file(o.solution, file);
   const auto detector = chosen_detector(o);
   const std::vector<Conflict> conflicts = detector->report(sc, sol);
   const CostBreakdown cost = evaluate_cost(sc, sol, conflict_severity(conflicts));
@@ -113,8 +116,8 @@ void add_detect(CLI::App& app, Action& action) {
   auto o = std::make_shared<InspectOptions>();
   CLI::App* cmd = app.add_subcommand(
       "detect", "list the conflicts of the scenario's nominal plan (or of --solution), one per pair and interval");
-  cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md)")->required();
-  cmd->add_option("--solution", o->solution, "a solution file to check instead of the nominal plan");
+  cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md; .geojson: GeoJSON)")->required();
+  cmd->add_option("--solution", o->solution, "a solution file to check instead of the nominal plan (.geojson: GeoJSON)");
   cmd->add_flag("--json", o->json, "print {\"conflicts\": [...]} as JSON on stdout");
   add_detector_options(*cmd, *o);
   cmd->callback([o, &action] { action = [o] { return run_detect(*o); }; });
@@ -123,8 +126,8 @@ void add_detect(CLI::App& app, Action& action) {
 void add_evaluate(CLI::App& app, Action& action) {
   auto o = std::make_shared<InspectOptions>();
   CLI::App* cmd = app.add_subcommand("evaluate", "cost breakdown, feasibility and conflicts of a solution");
-  cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md)")->required();
-  cmd->add_option("SOLUTION", o->solution, "solution file (docs/FORMATS.md)")->required();
+  cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md; .geojson: GeoJSON)")->required();
+  cmd->add_option("SOLUTION", o->solution, "solution file (docs/FORMATS.md; .geojson: GeoJSON)")->required();
   cmd->add_flag("--json", o->json, "print feasible, on_time, cost, cost_breakdown and conflicts as JSON");
   add_detector_options(*cmd, *o);
   cmd->callback([o, &action] { action = [o] { return run_evaluate(*o); }; });

@@ -5,6 +5,7 @@
 #include "core/error.hpp"
 #include "core/json_io.hpp"
 #include "core/params.hpp"
+#include "geo/geo_files.hpp"
 #include "solver/solve.hpp"
 
 #include <filesystem>
@@ -26,11 +27,13 @@ struct SolveCliOptions {
   std::optional<double> target;
   bool quiet = false;
   bool json = false;
+  std::optional<std::string> origin;
   SolveOptions solve;
 };
 
+// A GeoJSON scenario's solution is GeoJSON too, so it opens where the scenario did.
 std::string default_out(const std::string& scenario) {
-  return std::filesystem::path(scenario).stem().string() + ".sol.json";
+  return std::filesystem::path(scenario).stem().string() + (is_geojson_path(scenario) ? ".sol.geojson" : ".sol.json");
 }
 
 }  // namespace
@@ -42,7 +45,10 @@ int run_solve(SolveCliOptions& o) {
   apply_sets(o.sets, o.solve);
   o.solve.budget = make_budget(o.time_s, o.evaluations, o.iterations, o.target);
   check_solve_options(o.solve);
-  const Scenario sc = read_scenario(o.scenario);
+  const std::optional<GeoPoint> origin =
+      o.origin ? std::optional<GeoPoint>(parse_origin(*o.origin, "--origin")) : std::nullopt;
+  const ScenarioFile file = read_scenario_file(o.scenario);
+  const Scenario& sc = file.scenario;
   const std::string out = o.out.empty() ? default_out(o.scenario) : o.out;
   ProgressObserver progress(!o.quiet && !o.json);
   const InterruptGuard interrupt;  // Ctrl-C stops the run; the best so far is still written
@@ -53,7 +59,7 @@ int run_solve(SolveCliOptions& o) {
     std::cout << solution_file_text(sc, result.record) << std::flush;
     if (!o.quiet) print_solve_summary(std::cerr, sc, result, "standard output");
   } else {
-    write_solution(out, sc, result.record);
+    write_solution_file(out, sc, result.record, origin_for(file, origin));
     if (o.json)
       std::cout << solve_summary_json(sc, result, out).dump() << "\n";
     else if (!o.quiet)
@@ -69,8 +75,13 @@ void add_solve(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "solve", "resolve the conflicts anytime-style and write a solution file (default budget: 100 iterations, "
                "at most 10 s)");
-  cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md)")->required();
-  cmd->add_option("--out", o->out, "solution file to write (default: SCENARIO's stem + .sol.json, here; - for standard output)");
+  cmd->add_option("SCENARIO", o->scenario, "scenario file (docs/FORMATS.md; .geojson: GeoJSON)")->required();
+  cmd->add_option("--out", o->out,
+                  "solution file to write, GeoJSON when it ends in .geojson (default: SCENARIO's stem + .sol.json, "
+                  "or .sol.geojson for a GeoJSON scenario, here; - for standard output)");
+  cmd->add_option("--origin", o->origin,
+                  "LON,LAT[,HEIGHT]: where a JSON scenario's local origin is, for a GeoJSON --out (default: a GeoJSON "
+                  "scenario's own origin, else Seville, -5.9845,37.3891,0)");
   cmd->add_option("--set", o->sets, "parameter COMPONENT.KEY=VALUE, repeatable (e.g. pso.swarm=40)");
   cmd->add_flag("--quiet", o->quiet, "no progress line and no summary");
   cmd->add_flag("--json", o->json, "the summary as one JSON object on standard output, nothing else (docs/FORMATS.md)");

@@ -36,7 +36,7 @@ struct Command {
 // In the order --help lists them.
 constexpr Command kCommands[] = {
     {"detect", cli::add_detect}, {"evaluate", cli::add_evaluate}, {"solve", cli::add_solve},
-    {"generate", cli::add_generate}, {"list", cli::add_list}, {"demo", cli::add_demo},
+    {"generate", cli::add_generate}, {"convert", cli::add_convert}, {"list", cli::add_list}, {"demo", cli::add_demo},
     {"plot", cli::add_plot}, {"study", cli::add_study}, {"suite", cli::add_suite},
     {"view", cli::add_view},
 };
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
                  "repeatable; DECONFLICT_PLUGINS lists more, separated by ':'")
       ->type_name("FILE");
   app.fallthrough();  // --plugin also after the command's name
-  // Only the command asked for is built: building all ten costs more than
+  // Only the command asked for is built: building all eleven costs more than
   // a small solve. Without one (--help, --version) all are, for the help.
   const std::string word = command_word(argc, argv);
   bool known = false;

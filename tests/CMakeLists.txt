@@ -10,6 +10,8 @@ set(test_links_generators deconflict_generators)
 set(test_links_seeders deconflict_generators deconflict_seeders)
 set(test_links_problems deconflict_problems)
 set(test_links_separation deconflict_generators)
+set(test_links_urban deconflict_generators)
+set(test_links_geojson deconflict_geo deconflict_generators)
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # test_study_mpi starts `mpirun -n 2`: only in a build with MPI, and not under
 # the sanitizers: there LeakSanitizer fails even a bare MPI_Init + MPI_Finalize
