@@ -75,6 +75,12 @@ const std::vector<Field>& fields() {
        [](const FamilyOptions& o) { return o.cruise_min; }, [](FamilyOptions& o, double v) { o.cruise_min = v; }},
       {{"cruise_max", 0, 0, 1e4, "urban: highest cruise level drawn (m above the ground)", false},
        [](const FamilyOptions& o) { return o.cruise_max; }, [](FamilyOptions& o, double v) { o.cruise_max = v; }},
+      {{"layers", 0, 0, 36,
+        "urban: 0 = cruise level uniform in the band; k = k levels spread over the band, a flight's chosen by "
+        "its heading (k equal sectors from east, counter-clockwise), as in layered urban airspace designs",
+        true},
+       [](const FamilyOptions& o) { return static_cast<double>(o.layers); },
+       [](FamilyOptions& o, double v) { o.layers = static_cast<int>(v); }},
       {{"ceiling", 0, 1, 1e4, "urban: top of the workspace (m above the ground)", false},
        [](const FamilyOptions& o) { return o.ceiling; }, [](FamilyOptions& o, double v) { o.ceiling = v; }},
       {{"climb_slope", 0, 0.01, 100, "urban: climb and descent gradient (m up per m along the ground)", false},
@@ -167,7 +173,7 @@ const std::vector<Family>& families() {
        "descending; presence in_flight, box envelopes of the separation minima",
        generators::build_urban, urban_defaults(),
        {"uavs", "size", "seed", "hubs", "hub_share", "window", "headway", "trip_min", "trip_max", "cruise_min",
-        "cruise_max", "ceiling", "climb_slope", "cruise_speed_min", "cruise_speed_max", "speed_min", "speed_max",
+        "cruise_max", "layers", "ceiling", "climb_slope", "cruise_speed_min", "cruise_speed_max", "speed_min", "speed_max",
         "separation", "vertical_separation", "margin"}},
   };
   return table;

@@ -101,6 +101,7 @@ struct FamilyOptions {
   double trip_max = 10000.0;
   double cruise_min = 45.0;       // cruise levels drawn uniform in this band (m)
   double cruise_max = 105.0;
+  int layers = 0;                 // 0: any level in the band; k: k levels, chosen by heading (k sectors)
   double ceiling = 120.0;         // workspace top (m)
   double climb_slope = 0.25;      // climb and descent: metres up per metre along the ground
   double cruise_speed_min = 12.0;  // nominal speeds drawn uniform in this range (m/s)

@@ -17,7 +17,9 @@
 //   route     four waypoints: the origin on the ground (its envelope resting
 //             on z = 0), the top of the climb at a cruise level drawn in
 //             [cruise_min, cruise_max] (45-105 m, below the ceiling with
-//             room above and below for resolutions), the top of the
+//             room above and below for resolutions; with `layers` k > 0,
+//             one of k levels evenly spread over the band, chosen by the
+//             heading, so that crossing flights cruise apart), the top of the
 //             descent at that level, and the destination on the ground. The
 //             climb and descent slope is `climb_slope` (0.25: at a cruise
 //             speed of 16 m/s a vertical rate of 3.9 m/s, a multicopter's).
@@ -42,6 +44,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -222,8 +225,19 @@ class UrbanDraw {
             Vec3(to.x() - along.x(), to.y() - along.y(), level), to};
   }
 
+  // Without layers, any level of the band; with k layers, level j of k
+  // evenly spread over it for headings in sector j.
+  double cruise_level(double drawn, const Vec3& from, const Vec3& to) const {
+    if (o_.layers == 0) return drawn;
+    const double heading = std::atan2(to.y() - from.y(), to.x() - from.x());  // (-pi, pi], from east
+    const double turn = heading < 0.0 ? heading + 2.0 * std::numbers::pi : heading;
+    const int sector = std::min(o_.layers - 1, static_cast<int>(turn / (2.0 * std::numbers::pi) * o_.layers));
+    if (o_.layers == 1) return 0.5 * (o_.cruise_min + o_.cruise_max);
+    return o_.cruise_min + sector * (o_.cruise_max - o_.cruise_min) / (o_.layers - 1);
+  }
+
   UavSpec flight(int i, double departure) {
-    const double level = rng_.uniform(o_.cruise_min, o_.cruise_max);
+    const double drawn = rng_.uniform(o_.cruise_min, o_.cruise_max);
     const double speed = rng_.uniform(o_.cruise_speed_min, o_.cruise_speed_max);
     for (int attempt = 0; attempt < kDrawTries; ++attempt) {
       const End a = draw_end();
@@ -236,6 +250,7 @@ class UrbanDraw {
       // the arrival time is that of the route to the pad actually taken.
       for (int k = 0;; ++k) {
         const Vec3 to = b.hub ? pad(*b.hub, k) : Vec3(b.x, b.y, ground_z_);
+        const double level = cruise_level(drawn, *from, to);
         // A pad far from its hub's centre could leave no room for the cruise.
         if (std::hypot(to.x() - from->x(), to.y() - from->y()) <= 2.0 * (level - ground_z_) / o_.climb_slope) break;
         UavSpec uav = spec(i, departure, route(*from, to, level), speed);
