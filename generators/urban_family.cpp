@@ -107,7 +107,15 @@ class GroundEvents {
     return true;
   }
 
-  void add(const Vec3& p, double t) { cells_[key(cell_of(p.x()), cell_of(p.y()))].push_back({p, t}); }
+  // Events are added for flights in order of departure, so nothing later
+  // can come within the headway of an event before the latest departure
+  // less the headway: a cell forgets those as it grows, which keeps a busy
+  // pad's list to the events of a few headways.
+  void add(const Vec3& p, double t, double departure) {
+    std::vector<Event>& cell = cells_[key(cell_of(p.x()), cell_of(p.y()))];
+    std::erase_if(cell, [&](const Event& e) { return e.t < departure - headway_; });
+    cell.push_back({p, t});
+  }
 
  private:
   struct Event {
@@ -255,8 +263,8 @@ class UrbanDraw {
         if (std::hypot(to.x() - from->x(), to.y() - from->y()) <= 2.0 * (level - ground_z_) / o_.climb_slope) break;
         UavSpec uav = spec(i, departure, route(*from, to, level), speed);
         if (events_.is_clear(to, uav.eta)) {
-          events_.add(*from, departure);
-          events_.add(to, uav.eta);
+          events_.add(*from, departure, departure);
+          events_.add(to, uav.eta, departure);
           return uav;
         }
         if (!b.hub) break;

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <string>
 
 namespace deconflict {
@@ -85,6 +86,20 @@ TEST(Urban, FlightsClimbCruiseInTheBandAndDescendToTheGround) {
       EXPECT_TRUE(s.workspace.contains(p + u.envelope.bounds().lo())) << u.id;
     }
   }
+}
+
+TEST(Urban, LayersPutEachHeadingSectorOnItsOwnLevel) {
+  const Scenario s = urban_scenario(400, 0, {{"layers", 4}});
+  const double levels[] = {45.0, 65.0, 85.0, 105.0};
+  int used[4] = {0, 0, 0, 0};
+  for (const UavSpec& u : s.uavs) {
+    const Vec3 d = u.waypoints[3] - u.waypoints[0];
+    const double turn = std::atan2(d.y(), d.x()) < 0 ? std::atan2(d.y(), d.x()) + 2 * std::numbers::pi : std::atan2(d.y(), d.x());
+    const int sector = static_cast<int>(turn / (std::numbers::pi / 2));
+    EXPECT_NEAR(u.waypoints[1].z(), levels[sector], 1e-9) << u.id;
+    ++used[sector];
+  }
+  for (const int n : used) EXPECT_GT(n, 50);
 }
 
 TEST(Urban, DeparturesAreOrderedAndSpreadOverTheWindow) {
