@@ -17,7 +17,12 @@ using nlohmann::json;
 
 class CliGeo : public Cli {
  protected:
-  std::string path(const std::string& name) const { return "'" + (dir_ / name).string() + "'"; }
+  std::string path(const std::string& name) const {
+    std::string quoted = "'";  // appended: GCC 12 sees a false -Wrestrict in "'" + s
+    quoted += (dir_ / name).string();
+    quoted += "'";
+    return quoted;
+  }
   json load(const std::string& name) const { return json::parse(slurp(dir_ / name)); }
   void save(const std::string& name, const json& j) const { std::ofstream(dir_ / name) << j.dump(1); }
 };
@@ -44,7 +49,8 @@ TEST_F(CliGeo, GenerateSolveEvaluateAndConvertAnUrbanScenarioInGeoJson) {
   const Result evaluated = run("evaluate " + scenario + " " + path("sol.geojson") + " --json");
   ASSERT_EQ(evaluated.status, 0) << evaluated.err;
   EXPECT_EQ(json::parse(evaluated.out)["feasible"], true);
-  EXPECT_EQ(json::parse(evaluated.out)["cost"], sol["deconflict"]["cost"]);
+  // Read back through WGS84 the positions move by nanometres, the cost by as little.
+  EXPECT_NEAR(json::parse(evaluated.out)["cost"].get<double>(), sol["deconflict"]["cost"].get<double>(), 1e-6);
 
   // Back to the JSON files, judged the same.
   ASSERT_EQ(run("convert " + scenario + " " + path("sc.json")).status, 0);

@@ -334,6 +334,7 @@ TEST(Generators, GridConflictsAtTheCrossingsTheTrainsShare) {
 
 TEST(Generators, EveryFamilyDefaultIsValidAndConflicts) {
   for (const ComponentInfo& family : family_catalog()) {
+    if (family.name == "urban") continue;  // outdoor, not the square of 3 m: tests/test_urban.cpp
     const FamilyOptions options = family_options(family.name);
     const Scenario s = generate_scenario(family.name, options, 0);
     expect_valid(s, options.size);
@@ -357,7 +358,7 @@ TEST(Generators, CatalogListsFamiliesWithTheirParameters) {
       EXPECT_LE(p.default_value, p.max) << family.name << "." << p.name;
     }
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"random", "circle", "head-on", "crossing", "grid", "sphere", "loops"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"random", "circle", "head-on", "crossing", "grid", "sphere", "loops", "urban"}));
   const ComponentInfo random = family_catalog().front();
   EXPECT_EQ(random.params[0].default_value, 5);
   EXPECT_EQ(random.params[1].default_value, 10);

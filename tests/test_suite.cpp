@@ -36,6 +36,30 @@ TEST(Suite, V1HasEveryFamilyAtEveryGradedCountThreeTimes) {
     for (const int n : {f == std::string("head-on") ? 6 : 5, 10, 20, 40, 80}) EXPECT_EQ((cells[{f, n}]), 3) << f << n;
 }
 
+// v2 is v1 unchanged, then the outdoor cells: the best-known costs of v1's
+// instances stay attached to the same scenarios under the same names.
+TEST(Suite, V2IsV1UnchangedThenUrbanAtOneAndTenThousandFlights) {
+  const std::vector<SuiteInstance> v1 = suite_instances("deconflict-v1");
+  const std::vector<SuiteInstance> v2 = suite_instances("deconflict-v2");
+  ASSERT_EQ(v2.size(), v1.size() + 6);
+  for (std::size_t i = 0; i < v1.size(); ++i) {
+    EXPECT_EQ(v2[i].name, v1[i].name);
+    EXPECT_EQ(v2[i].generator, v1[i].generator);
+    EXPECT_EQ(v2[i].options, v1[i].options);
+    EXPECT_EQ(v2[i].index, v1[i].index);
+  }
+  const std::vector<SuiteInstance> urban = suite_instances("deconflict-v2", SuiteSubset{{"urban"}, {}});
+  ASSERT_EQ(urban.size(), 6u);
+  EXPECT_EQ(urban.front().name, "urban-1000u-i0");
+  EXPECT_EQ(urban.back().name, "urban-10000u-i2");
+  const Scenario s = suite_scenario(urban.front());
+  EXPECT_EQ(s.name, "urban-1000u-i0");
+  EXPECT_EQ(s.size(), 1000);
+  EXPECT_EQ(s.presence, Presence::in_flight);
+  EXPECT_NE(scenario_to_json(s).dump(), scenario_to_json(suite_scenario(urban[1])).dump());
+  EXPECT_THROW(suite_instances("deconflict-v1", SuiteSubset{{"urban"}, {}}), InputError);
+}
+
 TEST(Suite, InstancesAreTheSameFilesTwiceAndConflict) {
   for (const SuiteInstance& i : small_instances()) {
     const Scenario a = suite_scenario(i), b = suite_scenario(i);
@@ -81,7 +105,7 @@ TEST(Suite, SubsetsAreCheckedAgainstTheSuite) {
     }
     return std::string("(accepted)");
   };
-  EXPECT_THAT(refusal("deconflict-v0", {}), HasSubstr("unknown suite 'deconflict-v0' (known: deconflict-v1)"));
+  EXPECT_THAT(refusal("deconflict-v0", {}), HasSubstr("unknown suite 'deconflict-v0' (known: deconflict-v1, deconflict-v2)"));
   EXPECT_THAT(refusal("deconflict-v1", {{"spiral"}, {}}), HasSubstr("no family 'spiral'"));
   EXPECT_THAT(refusal("deconflict-v1", {{"head-on"}, {5}}), HasSubstr("no instance with 5 UAVs"));
 }
