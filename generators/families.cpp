@@ -27,7 +27,7 @@ const std::vector<Field>& fields() {
       {{"uavs", 0, 2, 100000, "number of UAVs", true},
        [](const FamilyOptions& o) { return static_cast<double>(o.uavs); },
        [](FamilyOptions& o, double v) { o.uavs = static_cast<int>(v); }},
-      {{"size", 0, 2, 100000, "side S of the square workspace [0,S]x[0,S]x[0,3] (m)", false},
+      {{"size", 0, 2, 100000, "side S of the square workspace [0,S]x[0,S]x[0,3] (m; urban: up to its ceiling)", false},
        [](const FamilyOptions& o) { return o.size; }, [](FamilyOptions& o, double v) { o.size = v; }},
       {{"seed", 0, 0, kMaxSeed, "batch seed: scenario k draws from a stream of (seed, k); named in every scenario",
         true},

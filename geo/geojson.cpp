@@ -25,7 +25,10 @@ class Where {
     std::string message = source_ + ": ";
     if (!scope_.empty()) message += scope_ + ": ";
     if (!field.empty()) message += field + ": ";
-    throw InputError(message + reason);
+    message += reason;
+    // The CLI prints it as one line, so nothing (a file name, say) may break it.
+    std::replace_if(message.begin(), message.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+    throw InputError(message);
   }
   Where within(std::string scope) const { return Where(source_, std::move(scope)); }
 
@@ -54,10 +57,11 @@ void expect_object(const json& j, const std::string& field, const Where& where) 
 }
 
 void expect_type(const json& object, const char* type, const std::string& field, const Where& where) {
-  const json& value = require(object, "type", field + ".type", where);
+  const std::string name = field.empty() ? "type" : field + ".type";
+  const json& value = require(object, "type", name, where);
   if (!value.is_string() || value.get<std::string>() != type)
-    where.fail(field + ".type", std::string("must be \"") + type + "\", got " +
-                                    (value.is_string() ? quoted(value.get<std::string>()) : value.type_name()));
+    where.fail(name, std::string("must be \"") + type + "\", got " +
+                         (value.is_string() ? quoted(value.get<std::string>()) : value.type_name()));
 }
 
 // As the scenario file: a misspelt member must not pass silently; "x-..."
@@ -105,14 +109,13 @@ json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 Vec3 local_point(const LocalFrame& frame, const GeoPoint& g, const std::string& field, const Where& where) {
   const Vec3 p = frame.to_local(g);
   if (p.cwiseAbs().maxCoeff() > limits::kCoordinate)
-    where.fail(field, "lies " + json(p.head<2>().norm()).dump() +
+    where.fail(field, "is " + json(p.norm()).dump() +
                           " m from the origin, beyond the input limits (1e6 m on every axis of the local frame)");
   return p;
 }
 
 // The collection's own member, "deconflict": what is not a flight.
 struct Header {
-  std::string kind;
   std::optional<GeoPoint> origin;
   json scenario_fields = json::object();  // name, workspace, presence, cost: as the scenario file has them
   const json* envelope = nullptr;         // the flights' default envelope
