@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Seeded mutation fuzzing of the scenario, solution and study readers, as a
-hostile user would drive them: through the `deconflict` command line.
+"""Seeded mutation fuzzing of the scenario, solution, study and GeoJSON
+readers, as a hostile user would drive them: through the `deconflict`
+command line.
 
 Each case mutates a file from the corpus (tests/fuzz/corpus, plus scenarios
 made with `deconflict generate`) at the JSON level (a number made extreme,
@@ -21,12 +22,14 @@ input must keep:
 - a study with a time budget (of at most 2 s a run) ends within 120 s; one
   without may rightly run long (2^31 evaluations) and is only counted;
 - `solve --time T` ends within T + 0.5 s by its own clock (the solution's
-  `wall_s`), and the whole process within T + 0.5 s + --process-slack.
+  `wall_s`), and the whole process within T + 0.5 s + --process-slack;
+- a GeoJSON scenario is either refused by `convert` (exit 2, nothing
+  written) or converted to a scenario file that keeps every property above.
 
 A case that breaks a property is kept in OUT/failures/ with what broke.
 
 usage:
-  fuzz.py BUILD OUT [--cases N] [--seconds S] [--seed K] [--corpus DIR] [--readers scenario,solution,study]
+  fuzz.py BUILD OUT [--cases N] [--seconds S] [--seed K] [--corpus DIR] [--readers scenario,solution,study,geojson]
           [--solve-every K] [--process-slack S]
 
 Exit 0 when no property broke, 1 otherwise, 2 for bad arguments.
@@ -67,7 +70,7 @@ def parse_args(argv):
     p.add_argument("--seconds", type=float, default=0.0, help="stop each reader after this long (0 = no limit)")
     p.add_argument("--seed", type=int, default=1, help="the mutations' random seed")
     p.add_argument("--corpus", type=Path, default=Path(__file__).resolve().parent.parent / "tests" / "fuzz" / "corpus")
-    p.add_argument("--readers", default="scenario,solution,study", help="which readers to fuzz")
+    p.add_argument("--readers", default="scenario,solution,study,geojson", help="which readers to fuzz")
     p.add_argument("--solve-every", type=int, default=1,
                    help="run solve on every K-th accepted scenario (detect and evaluate run on all)")
     p.add_argument("--process-slack", type=float, default=PROCESS_SLACK,
@@ -80,7 +83,7 @@ def parse_args(argv):
         p.error("--cases and --solve-every must be at least 1")
     args.readers = [r for r in args.readers.split(",") if r]
     for r in args.readers:
-        if r not in ("scenario", "solution", "study"):
+        if r not in ("scenario", "solution", "study", "geojson"):
             p.error(f"--readers: unknown reader '{r}'")
     return args
 
@@ -272,6 +275,24 @@ def check_scenario_case(args, path, work):
     return "accepted"
 
 
+def check_geojson_case(args, path, work):
+    """convert refuses the file cleanly, or what it makes is a scenario the
+    other properties hold for (detect on the GeoJSON file itself too)."""
+    local = work / "case.local.json"
+    if local.exists():
+        local.unlink()
+    p, _ = run([args.cli, "convert", path, local], 30)
+    check_status(p, "convert", (0, 2))
+    if p.returncode == 2:
+        if local.exists():
+            raise Failure("convert exited 2 but wrote its output")
+        return "refused"
+    p, _ = run([args.cli, "detect", path, "--json"], 30)
+    check_status(p, "detect GeoJSON", (0,))
+    strict_json(p.stdout, "detect --json on GeoJSON")
+    return check_scenario_case(args, local, work)
+
+
 def check_solve(args, path, scenario, work):
     sol = work / "case.sol.json"
     if sol.exists():
@@ -344,9 +365,15 @@ def make_bases(args, work):
     for family, uavs in (("random", 3), ("circle", 4), ("head-on", 2), ("crossing", 3)):
         subprocess.run([args.cli, "generate", family, "--uavs", str(uavs), "--count", "1", "--out", gen],
                        check=True, capture_output=True)
-    bases = {"scenario": [], "solution": [], "study": [], "corpus-scenario": [], "corpus-study": []}
+    subprocess.run([args.cli, "generate", "urban", "--uavs", "4", "--set", "window=60", "--geojson", "--out", gen],
+                   check=True, capture_output=True)
+    bases = {"scenario": [], "solution": [], "study": [], "geojson": [], "corpus-scenario": [], "corpus-study": [],
+             "corpus-geojson": []}
     for f in sorted(gen.glob("*.json")):
         bases["scenario"].append(json.loads(f.read_text()))
+        subprocess.run([args.cli, "convert", f, f.with_suffix(".geojson")], check=True, capture_output=True)
+    for f in sorted(gen.glob("*.geojson")):
+        bases["geojson"].append(json.loads(f.read_text()))
     for f in sorted(args.corpus.glob("*.json")) if args.corpus.is_dir() else []:
         try:
             doc = json.loads(f.read_text())
@@ -387,11 +414,12 @@ def fuzz_reader(args, reader, bases, rng, work, failures):
                 path.write_bytes(mutant(solution, rng))
                 outcome = check_evaluated(args, sc_path, path, scenario)
             else:
-                path = work / "case.json"
+                path = work / ("case.geojson" if reader == "geojson" else "case.json")
                 corpus = bases["corpus-" + reader]
                 pool = corpus if corpus and rng.random() < 0.2 else bases[reader]
                 path.write_bytes(mutant(rng.choice(pool), rng))
-                check = check_scenario_case if reader == "scenario" else check_study_case
+                check = {"scenario": check_scenario_case, "study": check_study_case,
+                         "geojson": check_geojson_case}[reader]
                 outcome = check(args, path, work)
             counts[outcome] += 1
             if (case + 1) % 1000 == 0:
@@ -401,7 +429,7 @@ def fuzz_reader(args, reader, bases, rng, work, failures):
             counts["failed"] += 1
             keep = failures / f"{reader}-{case:05d}"
             keep.mkdir(parents=True)
-            for f in work.glob("case*.json"):
+            for f in [*work.glob("case*.json"), *work.glob("case*.geojson")]:
                 shutil.copy(f, keep / f.name)
             (keep / "what-broke.txt").write_text(str(broken) + "\n")
             print(f"  {reader} case {case}: {broken}", file=sys.stderr)
