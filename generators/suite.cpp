@@ -168,10 +168,4 @@ Scenario suite_scenario(const SuiteInstance& instance) {
   return scenario;
 }
 
-double route_length_bound(const Scenario& scenario) {
-  double sum = 0.0;
-  for (const UavSpec& u : scenario.uavs) sum += u.route_length();
-  return sum;
-}
-
 }  // namespace deconflict

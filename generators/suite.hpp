@@ -62,8 +62,4 @@ std::vector<std::string> suite_families(const std::string& suite);
 // The scenario of an instance, named after it.
 Scenario suite_scenario(const SuiteInstance& instance);
 
-// Σ_i route length of UAV i: a lower bound of any solution's cost (every
-// trajectory passes through its route's waypoints; the other terms are >= 0).
-double route_length_bound(const Scenario& scenario);
-
 }  // namespace deconflict

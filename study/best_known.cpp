@@ -3,6 +3,7 @@
 #include "core/cost.hpp"
 #include "core/error.hpp"
 #include "core/json_io.hpp"
+#include "core/lower_bound.hpp"
 #include "detectors/exact.hpp"
 #include "generators/suite.hpp"
 #include "study/csv.hpp"
@@ -119,7 +120,10 @@ BestTable empty_best_table(const std::string& suite) {
     BestKnown b;
     b.family = i.family;
     b.uavs = i.uavs;
-    b.lower_bound = route_length_bound(suite_scenario(i));
+    const LowerBound bound = lower_bound(suite_scenario(i));
+    b.lower_bound = bound.route_lengths;
+    b.bound = bound.total();
+    b.passing_pairs = bound.pairs;
     table.instances[i.name] = b;
   }
   return table;
@@ -128,8 +132,11 @@ BestTable empty_best_table(const std::string& suite) {
 json best_table_to_json(const BestTable& table) {
   json instances = json::object();
   for (const auto& [name, b] : table.instances) {
-    json e = {{"family", b.family}, {"uavs", b.uavs}, {"lower_bound", b.lower_bound}};
+    json e = {{"family", b.family}, {"uavs", b.uavs}, {"lower_bound", b.lower_bound}, {"bound", b.bound},
+              {"bound_passing_pairs", b.passing_pairs}};
     if (b.cost) {
+      e["gap"] = (*b.cost - b.bound) / b.bound;
+      e["status"] = *b.cost <= b.bound * (1.0 + kCostTolerance) ? "optimal" : "open";
       e["cost"] = *b.cost;
       e["config"] = b.config;
       e["protocol"] = b.protocol;

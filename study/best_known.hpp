@@ -2,8 +2,9 @@
 // solution files beside it (bench/suite/SUITE-best/NAME.sol.json): per
 // instance the lowest cost any checked run found, the plan that has it,
 // what found it (the configuration label, protocol, budget and seed), the
-// effort spent on the instance (runs and CPU seconds per study) and the
-// lower bound Σ route lengths. The report measures every run's precision
+// effort spent on the instance (runs and CPU seconds per study), the lower
+// bounds Σ route lengths and the stronger one of core/lower_bound.hpp, the
+// gap between cost and bound and the status (optimal when they meet). The report measures every run's precision
 // against it. `deconflict suite refresh-best` is the only way in: it takes
 // a run's cost only after re-checking its solution file against the
 // suite's own scenario (the exact detector, an all-pairs exact test, speed
@@ -33,6 +34,8 @@ struct BestKnown {
   std::string family;
   int uavs = 0;
   double lower_bound = 0.0;        // Σ route lengths
+  double bound = 0.0;              // the strongest proven (core/lower_bound.hpp)
+  int passing_pairs = 0;           // pairs that must pass each other, which it counts
   std::optional<double> cost;      // none found yet
   std::string config;              // the configuration label that found it
   std::string protocol;            // anytime or search
@@ -48,7 +51,7 @@ struct BestTable {
   std::map<std::string, BestKnown> instances;  // by instance name
 };
 
-// Every instance of `suite` with its lower bound and no cost yet.
+// Every instance of `suite` with its lower bounds and no cost yet.
 BestTable empty_best_table(const std::string& suite);
 
 nlohmann::json best_table_to_json(const BestTable& table);

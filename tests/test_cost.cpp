@@ -3,10 +3,13 @@
 // fractions so the expected values can be compared exactly.
 #include "core/conflict.hpp"
 #include "core/cost.hpp"
+#include "core/lower_bound.hpp"
 #include "core/scenario.hpp"
 #include "core/solution.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include <string>
 #include <vector>
@@ -299,6 +302,45 @@ TEST(Cost, FeasibleSolutionHasCollisionExactlyZero) {
   Violations faint;
   faint.speed_excess = 1e-9;
   EXPECT_GE(collision_penalty(faint), kCollisionBase);
+}
+
+// Two quadrotors level along x must be 0.45 m apart in height (the arm
+// below the frame), 1 m sideways, or 0.65 m and 0.1 m at once; along z
+// (one above the other) 1 m across.
+TEST(LowerBound, PassingDistanceOfTwoQuadrotors) {
+  const Envelope q = quadrotor_envelope();
+  EXPECT_NEAR(passing_distance(q, q, Vec3::UnitX()), 0.45, 1e-12);
+  EXPECT_NEAR(passing_distance(q, q, Vec3::UnitZ()), 1.0, 1e-12);
+  EXPECT_NEAR(passing_distance(q, q, Vec3(1, 1, 0).normalized()), 0.45, 1e-12);
+}
+
+// A head-on pair on one lane must pass: the least extra is both climbing
+// or side-stepping half the passing distance at mid-route, 2 (sqrt(R^2 +
+// g^2) - R) for equal routes R; a pair crossing at an angle, or two flying
+// the same way one behind the other, adds nothing (timing can part them).
+TEST(LowerBound, PairsThatMustPassEachOtherOnOneLineAddWhatPassingCosts) {
+  const double r = 10.0, g = 0.45;
+  const Scenario head_on = make_scenario({make_uav("A", {Vec3(0, 5, 2), Vec3(10, 5, 2)}, 10.0),
+                                          make_uav("B", {Vec3(10, 5, 2), Vec3(0, 5, 2)}, 10.0)});
+  const LowerBound b = lower_bound(head_on);
+  EXPECT_DOUBLE_EQ(b.route_lengths, 2 * r);
+  EXPECT_EQ(b.pairs, 1);
+  EXPECT_NEAR(b.passing, 2.0 * (std::sqrt(r * r + g * g) - r), 1e-7);
+  // With no time to spare the longer path is late too: more.
+  Scenario rigid = head_on;
+  for (UavSpec& u : rigid.uavs) u.eta = r / u.speed_max;
+  EXPECT_GT(lower_bound(rigid).passing, 5.0 * b.passing);
+
+  const Scenario crossing = make_scenario({make_uav("A", {Vec3(0, 5, 2), Vec3(10, 5, 2)}, 10.0),
+                                           make_uav("B", {Vec3(5, 0, 2), Vec3(5, 10, 2)}, 10.0)});
+  EXPECT_EQ(lower_bound(crossing).pairs, 0);
+  const Scenario following = make_scenario({make_uav("A", {Vec3(0, 5, 2), Vec3(8, 5, 2)}, 10.0),
+                                            make_uav("B", {Vec3(2, 5, 2), Vec3(10, 5, 2)}, 10.0)});
+  EXPECT_EQ(lower_bound(following).pairs, 0);
+  // Absent outside their flights, the two need not meet.
+  Scenario in_flight = head_on;
+  in_flight.presence = Presence::in_flight;
+  EXPECT_EQ(lower_bound(in_flight).pairs, 0);
 }
 
 }  // namespace

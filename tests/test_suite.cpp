@@ -7,6 +7,7 @@
 #include "core/solution.hpp"
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
+#include "core/lower_bound.hpp"
 #include "generators/suite.hpp"
 
 #include <gmock/gmock.h>
@@ -78,7 +79,7 @@ TEST(Suite, V1InstancesArePinned) {
   double weighted = 0.0;
   int k = 0;
   for (const SuiteInstance& i : small_instances()) {
-    const double bound = route_length_bound(suite_scenario(i));
+    const double bound = lower_bound(suite_scenario(i)).route_lengths;
     sum += bound;
     weighted += bound * ++k;
   }
@@ -90,7 +91,7 @@ TEST(Suite, CellsOfAStructuredFamilyDiffer) {
   const auto cell = suite_instances("deconflict-v1", SuiteSubset{{"circle"}, {10}});
   ASSERT_EQ(cell.size(), 3u);
   EXPECT_NE(scenario_to_json(suite_scenario(cell[0])).dump(), scenario_to_json(suite_scenario(cell[1])).dump());
-  EXPECT_NE(route_length_bound(suite_scenario(cell[0])), route_length_bound(suite_scenario(cell[2])));
+  EXPECT_NE(lower_bound(suite_scenario(cell[0])).route_lengths, lower_bound(suite_scenario(cell[2])).route_lengths);
 }
 
 TEST(Suite, SubsetsAreCheckedAgainstTheSuite) {
@@ -114,7 +115,7 @@ TEST(Suite, RouteLengthBoundIsTheSumOfRouteLengths) {
   Scenario s = suite_scenario(suite_instances("deconflict-v1", SuiteSubset{{"head-on"}, {6}}).front());
   double sum = 0.0;
   for (const UavSpec& u : s.uavs) sum += (u.waypoints.back() - u.waypoints.front()).norm();
-  EXPECT_NEAR(route_length_bound(s), sum, 1e-9);
+  EXPECT_NEAR(lower_bound(s).route_lengths, sum, 1e-9);
 }
 
 TEST(LoopsFamily, ClosedCircuitsOfFifteenOrNineteenWaypointsOnSharedLanesFromAPad) {
