@@ -1,6 +1,7 @@
 #include "optimizers/portfolio.hpp"
 
 #include "optimizers/chain.hpp"
+#include "optimizers/plugins.hpp"
 
 namespace deconflict {
 
@@ -18,7 +19,24 @@ PortfolioParams PortfolioParams::from(const ParamValues& v) {
   return p;
 }
 
-Portfolio::Portfolio(PortfolioParams params, std::uint64_t seed) : params_(params), seed_(seed) {}
+namespace {
+
+// pagmo's module loaded on a thread of its own; a failure shows when the
+// CMA-ES stage is made, with its message.
+std::shared_future<void> load_cmaes() {
+  return std::async(std::launch::async, [] {
+           try {
+             load_module("pagmo");
+           } catch (const std::exception&) {
+           }
+         })
+      .share();
+}
+
+}  // namespace
+
+Portfolio::Portfolio(PortfolioParams params, std::uint64_t seed)
+    : params_(params), seed_(seed), cmaes_loaded_(params.whole_uavs > 0 ? load_cmaes() : std::shared_future<void>()) {}
 
 void Portfolio::run(Run& run, const std::vector<Seed>& seeds) const {
   std::uint64_t state = seed_;
@@ -28,6 +46,7 @@ void Portfolio::run(Run& run, const std::vector<Seed>& seeds) const {
     lns->run(run, seeds);
     return;
   }
+  if (cmaes_loaded_.valid()) cmaes_loaded_.wait();
   std::vector<std::unique_ptr<Optimizer>> stages;
   stages.push_back(std::move(lns));
   stages.push_back(make_optimizer("pagmo:cmaes", {}, splitmix64(state)));

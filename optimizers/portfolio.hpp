@@ -8,10 +8,15 @@
 // nothing more to try (every UAV freed at once, every order tried); when
 // CMA-ES converges with budget left, lns runs again from its plan (a
 // chain, optimizers/chain.hpp). Each stage runs with its default
-// parameters, seeded from this one's seed.
+// parameters, seeded from this one's seed. pagmo's module is loaded on a
+// thread of its own from the moment `auto` is made (before the solve's
+// clock starts, and while it seeds): loading it takes a tenth of a second,
+// which a short budget would otherwise spend waiting.
 #pragma once
 
 #include "optimizers/registry.hpp"
+
+#include <future>
 
 namespace deconflict {
 
@@ -32,6 +37,7 @@ class Portfolio final : public Optimizer {
  private:
   PortfolioParams params_;
   std::uint64_t seed_;
+  std::shared_future<void> cmaes_loaded_;
 };
 
 OptimizerEntry portfolio_entry();
