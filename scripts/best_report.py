@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""The best-known table as Markdown: per family the gaps between best-known cost
+and lower bound, the share of instances whose gap is below 1 %, 10 % and
+100 %, what found the entries and the effort spent; with --instances, one row
+per instance (cost, bound, gap, status, configuration, effort).
+
+    best_report.py [TABLE] [--instances]      (TABLE: bench/suite/deconflict-v1-best.json)
+"""
+import argparse
+import json
+import statistics
+import sys
+from collections import Counter
+from pathlib import Path
+
+DEFAULT = Path(__file__).resolve().parent.parent / "bench/suite/deconflict-v1-best.json"
+
+
+def gap(entry):
+    return (entry["cost"] - entry["bound"]) / entry["bound"] if "cost" in entry else None
+
+
+def family_rows(instances):
+    rows = ["| family | instances with a cost | gap: lowest | median | highest | below 1 % | below 10 % | below 100 % |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    by = {}
+    for e in instances.values():
+        by.setdefault(e["family"], []).append(e)
+    for family, entries in sorted(by.items()):
+        gaps = sorted(gap(e) for e in entries if "cost" in e)
+        if not gaps:
+            rows.append(f"| {family} | 0 of {len(entries)} | | | | | | |")
+            continue
+        below = [sum(g < t for g in gaps) for t in (0.01, 0.1, 1.0)]
+        rows.append(f"| {family} | {len(gaps)} of {len(entries)} | {100 * gaps[0]:.3g} % | "
+                    f"{100 * statistics.median(gaps):.3g} % | {100 * gaps[-1]:.3g} % | "
+                    + " | ".join(f"{b}" for b in below) + " |")
+    return rows
+
+
+def summary(instances):
+    gaps = [gap(e) for e in instances.values() if "cost" in e]
+    n = len(instances)
+    shares = [sum(g < t for g in gaps) for t in (0.01, 0.1, 1.0)]
+    configs = Counter(e["config"] for e in instances.values() if "cost" in e)
+    studies = Counter(e["study"] for e in instances.values() if "cost" in e)
+    cpu = sum(e.get("effort", {}).get("cpu_s", 0.0) for e in instances.values())
+    runs = sum(e.get("effort", {}).get("runs", 0) for e in instances.values())
+    passing = sum(1 for e in instances.values() if e.get("bound_passing_pairs", 0) > 0)
+    optimal = sum(1 for e in instances.values() if e.get("status") == "optimal")
+    return [
+        f"{len(gaps)} of {n} instances have a best-known cost (each with its solution file); {optimal} are optimal "
+        f"(cost equal to the bound), the others open. Gap between cost and bound below 1 %: {shares[0]} "
+        f"({100 * shares[0] / n:.0f} %), below 10 %: {shares[1]} ({100 * shares[1] / n:.0f} %), below 100 %: "
+        f"{shares[2]} ({100 * shares[2] / n:.0f} %). The bound counts pairs that must pass each other on "
+        f"{passing} instances.",
+        "",
+        "Entries by study: " + ", ".join(f"{s} {c}" for s, c in studies.most_common()) + ".",
+        "Entries by configuration: " + ", ".join(f"`{s}` {c}" for s, c in configs.most_common()) + ".",
+        f"Effort recorded (the studies refresh-best read): {runs} runs, {cpu / 3600:.1f} CPU hours.",
+    ]
+
+
+def instance_rows(instances):
+    rows = ["| instance | best known | bound | gap | status | configuration (seed, budget) | study | runs, CPU s |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for name, e in sorted(instances.items(), key=lambda kv: (kv[1]["family"], kv[1]["uavs"], kv[0])):
+        effort = e.get("effort", {})
+        if "cost" not in e:
+            rows.append(f"| {name} | - | {e['bound']:.6g} | | | | | {effort.get('runs', 0)}, {effort.get('cpu_s', 0):.0f} |")
+            continue
+        budget = ", ".join(f"{k} {v:g}" for k, v in e["budget"].items())
+        rows.append(f"| {name} | {e['cost']:.6g} | {e['bound']:.6g} | {100 * gap(e):.3g} % | {e['status']} | "
+                    f"`{e['config']}` ({e['seed']}, {budget}) | {e['study']} | "
+                    f"{effort.get('runs', 0)}, {effort.get('cpu_s', 0):.0f} |")
+    return rows
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("table", nargs="?", default=str(DEFAULT))
+    ap.add_argument("--instances", action="store_true", help="one row per instance as well")
+    a = ap.parse_args()
+    instances = json.loads(Path(a.table).read_text())["instances"]
+    lines = summary(instances) + [""] + family_rows(instances)
+    if a.instances:
+        lines += [""] + instance_rows(instances)
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
