@@ -102,10 +102,6 @@ int run_refresh(const SuiteCli& o) {
   write_best_table(table, o.table, solutions);
   std::cout << "wrote " << o.table << " (" << improved << " improvements, " << filled
             << " entries given their file; " << solutions.size() << " solution files written)\n";
-  // Entries an older table holds without a file stay until a run gives one.
-  const std::vector<std::string> problems = check_best_table(table, o.table);
-  if (!problems.empty())
-    std::cout << problems.size() << " entries fail `suite check-best` (the first: " << problems.front() << ")\n";
   return kExitOk;
 }
 

@@ -263,6 +263,11 @@ RefreshSummary refresh_best(BestTable& table, const std::string& study_dir, cons
 
 void write_best_table(const BestTable& table, const std::string& table_path,
                       const std::map<std::string, SolutionRecord>& solutions) {
+  std::set<std::string> taken;
+  for (const auto& [name, record] : solutions) taken.insert(name);
+  if (const std::vector<std::string> problems = check_best_table(table, table_path, taken); !problems.empty())
+    throw InputError(table_path + ": " + std::to_string(problems.size()) +
+                     " entries would fail suite check-best (the first: " + problems.front() + "); nothing written");
   std::map<std::string, SuiteInstance> instances;
   for (const SuiteInstance& i : suite_instances(table.suite)) instances[i.name] = i;
   const fs::path folder = table_folder(table_path);
@@ -276,12 +281,13 @@ void write_best_table(const BestTable& table, const std::string& table_path,
   write_file_atomically(table_path, best_table_to_json(table).dump(1) + "\n");
 }
 
-std::vector<std::string> check_best_table(const BestTable& table, const std::string& table_path) {
+std::vector<std::string> check_best_table(const BestTable& table, const std::string& table_path,
+                                          const std::set<std::string>& skip) {
   std::map<std::string, SuiteInstance> instances;
   for (const SuiteInstance& i : suite_instances(table.suite)) instances[i.name] = i;
   std::vector<std::string> problems;
   for (const auto& [name, b] : table.instances) {
-    if (!b.cost) continue;
+    if (!b.cost || skip.count(name) != 0) continue;
     if (b.solution.empty()) {
       problems.push_back(name + ": no solution file");
       continue;

@@ -19,6 +19,7 @@
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -83,7 +84,9 @@ RefreshSummary refresh_best(BestTable& table, const std::string& study_dir, cons
 
 // The solutions taken (each file written atomically into the table's
 // solution folder), then the table itself: a table never names a file that
-// is not there.
+// is not there. Every other entry is checked against its file first; when
+// one fails (an entry without a file among them), InputError and nothing
+// is written.
 void write_best_table(const BestTable& table, const std::string& table_path,
                       const std::map<std::string, SolutionRecord>& solutions);
 
@@ -93,9 +96,10 @@ void write_best_table(const BestTable& table, const std::string& table_path,
 // broken, or a cost differing from `cost` by more than 1e-9 relative.
 std::string solution_problem(const Scenario& scenario, const Solution& solution, double cost);
 
-// Every entry with a cost checked against its solution file as refresh-best
-// checks a run (an entry without a file is one of them); one line per
-// entry that fails, empty when all hold.
-std::vector<std::string> check_best_table(const BestTable& table, const std::string& table_path);
+// Every entry with a cost (but those named in `skip`) checked against its
+// solution file as refresh-best checks a run (an entry without a file is
+// one of them); one line per entry that fails, empty when all hold.
+std::vector<std::string> check_best_table(const BestTable& table, const std::string& table_path,
+                                          const std::set<std::string>& skip = {});
 
 }  // namespace deconflict

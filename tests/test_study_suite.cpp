@@ -186,11 +186,17 @@ TEST_F(StudySuiteTest, CheckRefusesAnEntryWithoutItsFileAndRefreshFillsIt) {
   const std::vector<std::string> missing = check_best_table(bare, path);
   ASSERT_EQ(missing.size(), 1u);
   EXPECT_THAT(missing[0], HasSubstr("circle-5u-i2: no solution file"));
+  // Such a table is not written.
+  const std::string before = test::slurp(path);
+  EXPECT_THROW(write_best_table(bare, path, {}), InputError);
+  EXPECT_EQ(test::slurp(path), before);
   const RefreshSummary filled = refresh_best(bare, out, path);
   EXPECT_TRUE(filled.improved.empty());
   ASSERT_EQ(filled.filled.size(), 1u);
   EXPECT_THAT(filled.filled[0], HasSubstr("circle-5u-i2"));
   EXPECT_EQ(bare.instances.at("circle-5u-i2").solution, "best/circle-5u-i2.sol.json");
+  write_best_table(bare, path, filled.solutions);
+  EXPECT_TRUE(check_best_table(bare, path).empty());
 
   // An entry claiming less than its plan costs, and a file whose plan was
   // replaced by the nominal one (every pair of the circle in conflict).
