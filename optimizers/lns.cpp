@@ -179,7 +179,9 @@ std::vector<ParamSpec> LnsParams::specs() {
   const LnsParams d;
   return {{"size", static_cast<double>(d.size), 1, 1000, "UAVs freed and placed again per repair", true},
           {"batch", static_cast<double>(d.batch), 1, 64,
-           "disjoint neighbourhoods repaired at once per iteration (in parallel on TBB), accepted in turn", true},
+           "disjoint neighbourhoods repaired at once per iteration (in parallel on TBB unless the run is serial), "
+           "accepted in turn",
+           true},
           choice_param("kinds", kind_choices(), 0,
                        "neighbourhoods: random, worst or spatial alone, or all three drawn by recent success"),
           open_choice_param("inner", inner_choices,

@@ -6,8 +6,10 @@
 // random order, with more candidates than a seed gets: two-speed profiles
 // within 3-15 % of the mean speed (small timing shifts, cheap in J) and
 // displacements ramped over five times their size (a cruise level costs
-// little length), what dense swaps and crossings need near their bound;
-// then, by default, PSO on the freed UAVs (`inner`, below).
+// little length), what dense swaps and crossings need near their bound,
+// and rings round the hubs where the nominal plan's conflicts gather
+// (found once per run); then, by default, PSO on the freed UAVs (`inner`,
+// below).
 // Neighbourhoods, of `size` UAVs among the problem's variables:
 //   random   UAVs drawn uniformly;
 //   worst    one of the three UAVs whose share of J exceeds its route length
