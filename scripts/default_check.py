@@ -8,7 +8,7 @@ the machine's load falls on all four alike).
     default_check.py BUILD OUT [--time 10] [--seed 1] [--suite deconflict-v1] [--only SUBSTRING]
 
 OUT/runs.csv gets one row per run (instance, config, cost, feasible, on_time,
-wall_s); a run already there is not made again, so an interrupted check goes
+wall_s, evaluations); a run already there is not made again, so an interrupted check goes
 on where it stopped. OUT/table.md then holds per instance the four costs and
 the default's gap to the best of the other three, and the summary line: on
 how many instances the default is within 1 % of that best, and on time
@@ -28,7 +28,7 @@ CONFIGS = {
     "lns": ["--optimizer", "lns"],
     "cmaes-whole": ["--optimizer", "pagmo:cmaes", "--decompose", "off"],
 }
-FIELDS = ["instance", "config", "seed", "time", "cost", "feasible", "on_time", "wall_s"]
+FIELDS = ["instance", "config", "seed", "time", "cost", "feasible", "on_time", "wall_s", "evaluations"]
 WITHIN = 0.01
 
 
@@ -46,7 +46,8 @@ def solve(exe, scenario, config, seed, time_s, out):
     if run.returncode not in (0, 1):
         raise RuntimeError(f"{' '.join(command)}: exit {run.returncode}: {run.stderr.strip()}")
     j = json.loads(run.stdout)
-    return {"cost": j["cost"], "feasible": int(j["feasible"]), "on_time": int(j["on_time"]), "wall_s": j["wall_s"]}
+    return {"cost": j["cost"], "feasible": int(j["feasible"]), "on_time": int(j["on_time"]), "wall_s": j["wall_s"],
+            "evaluations": j["evaluations"]}
 
 
 def verdicts(rows):
