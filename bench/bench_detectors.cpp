@@ -333,6 +333,60 @@ void BM_DetectionSampledThreshold(benchmark::State& state) {
   threshold(state, SampledDetector(0.1, state.range(1) != 0 ? 0 : INT_MAX));
 }
 
+// The paper's traffic at city scale: N UAVs on an N-metre square (the
+// density of `generate random --uavs 100000`, capped at a 100 km square),
+// each crossing from one side to another in a straight line at 0.5-1.5 m/s,
+// all starting at t = 0, waiting at their starts and goals on the sides
+// (presence `always`), quadrotor envelope. Built here, like the inputs
+// above; one input per N, made once. Counters: conflicts, candidates and
+// pieces per call, and the time per UAV (items_per_second).
+Input crossing_input(int uavs) {
+  const double size = uavs;
+  std::mt19937_64 rng(7u + static_cast<unsigned>(uavs));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> side(0, 3);
+  std::uniform_int_distribution<int> other_side(1, 3);
+  Input in;
+  in.scenario.name = "crossing";
+  in.scenario.workspace = {Vec3(0, 0, 0), Vec3(size, size, 3.0)};
+  for (int i = 0; i < uavs; ++i) {
+    const int from_side = side(rng);
+    const Vec3 from = on_side(from_side, unit(rng), size, 0.5 + 2.0 * unit(rng));
+    const Vec3 to = on_side((from_side + other_side(rng)) % 4, unit(rng), size, 0.5 + 2.0 * unit(rng));
+    UavSpec uav;
+    uav.id = std::to_string(i);
+    uav.waypoints = {from, to};
+    uav.start_time = 0.0;
+    uav.eta = uav.route_length() / (0.5 + unit(rng));
+    uav.envelope = quadrotor_envelope();
+    in.scenario.uavs.push_back(uav);
+  }
+  in.solution = nominal_plan(in.scenario);
+  return in;
+}
+
+void BM_DetectionCrossing(benchmark::State& state) {
+  const tbb::global_control limit = threads_at_most(state.range(1));
+  static std::map<int, Input> cache;
+  const int uavs = static_cast<int>(state.range(0));
+  auto it = cache.find(uavs);
+  if (it == cache.end()) it = cache.emplace(uavs, crossing_input(uavs)).first;
+  const Input& in = it->second;
+  const ExactDetector exact;
+  std::size_t conflicts = 0;
+  for (auto _ : state) {
+    const std::vector<Conflict> r = exact.report(in.scenario, in.solution);
+    conflicts = r.size();
+    benchmark::DoNotOptimize(r.data());
+  }
+  state.SetItemsProcessed(state.iterations() * uavs);
+  state.counters["conflicts"] = static_cast<double>(conflicts);
+  BroadPhaseStats stats;
+  broad_phase_pairs(in.scenario, in.solution, &stats);
+  state.counters["candidates"] = static_cast<double>(stats.candidates);
+  state.counters["pieces"] = static_cast<double>(stats.pieces);
+}
+
 }  // namespace
 }  // namespace deconflict
 
@@ -370,6 +424,11 @@ BENCHMARK(deconflict::BM_DetectionReportExact)
     ->Args({1000, 1, 1})
     ->Args({1000, 1, 2})
     ->Args({1000, 0, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(deconflict::BM_DetectionCrossing)
+    ->ArgNames({"uavs", "threads"})
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(deconflict::BM_DetectionBroadPhase)

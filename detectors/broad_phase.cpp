@@ -25,7 +25,9 @@ using detail::TimeSpan;
 constexpr double kCellScale = 1.0;          // times sqrt(area per UAV)
 constexpr double kMinCellFootprints = 2.0;  // cell >= this many envelope widths
 constexpr double kSliceCells = 1.0;         // cells crossed per slice at mean speed
-constexpr double kMaxSlices = 256;          // bounds memory for odd inputs
+constexpr double kMaxSlices = 1 << 20;      // a slice's memory is reused by the next: no memory bound
+constexpr int kSlicesPerBlock = 8;          // slices a worker takes at once, finding their movers once
+constexpr int kMaxPartsPerSegment = 1024;   // pieces one segment is cut into within a slice, at most
 constexpr int kMaxCellsPerAxis = 4096;
 
 // NaN and out-of-range values land in the border cells.
@@ -112,26 +114,55 @@ Layout choose_layout(const Scenario& scenario, const Solution& solution, const s
 float down(double x) { return static_cast<float>(x - 1e-6 * (std::abs(x) + 1.0)); }
 float up(double x) { return static_cast<float>(x + 1e-6 * (std::abs(x) + 1.0)); }
 
+// Four floats compared lane by lane in one instruction where the target has
+// one (GCC and Clang vector extensions; elsewhere lane by lane).
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+
+// True when every lane of a is <= the same lane of b.
+inline bool all_less_equal(const Float4& a, const Float4& b) {
+  const Int4 m = a <= b;  // -1 where true, 0 where false
+#if defined(__SSE__)
+  return __builtin_ia32_movmskps(reinterpret_cast<Float4>(m)) == 0xf;
+#else
+  return (m[0] & m[1] & m[2] & m[3]) != 0;
+#endif
+}
+
 // A box some UAV's envelope covers during [t0, t1], with the cells it spans.
-// A moving piece is a stretch of one straight segment within one slice; a
-// still piece (a hover) spans its whole hover, however many slices that is,
-// and lives in a grid without time.
+// A moving piece is a stretch of one straight segment within one slice,
+// never wider than two cells; a still piece (a hover) spans its whole
+// hover, however many slices and cells that is, and lives in an index of
+// its own.
 struct Piece {
-  float lo[3];
-  float hi[3];
-  float t0;
-  float t1;
+  Float4 lo;  // box low corner (x, y, z), then t0
+  Float4 hi;  // box high corner, then t1
+  // The centre of the envelope's bounds at time t0 (as rounded), its
+  // velocity and the bounds' half size (rounded up).
+  Vec3 c0;
+  Vec3 v;
+  float half[3];
   std::int32_t uav;
-  std::int32_t slice;  // a moving piece's slice, kStill for a still piece
   // False when only the box is known (a malformed trajectory): p0 and v
   // are then meaningless.
-  std::uint32_t moves_known;
+  std::int32_t moves_known;
   std::int16_t ix0, ix1, iy0, iy1;
-  // The reference point at time t0 (as rounded above) and its velocity.
-  Vec3 p0;
-  Vec3 v;
 
-  static constexpr std::int32_t kStill = -1;
+  float t0() const { return lo[3]; }
+  float t1() const { return hi[3]; }
+  // Closed tests of box and time, without branches: their outcome is close
+  // to a coin toss, so evaluating everything beats mispredicting, and the
+  // four lanes (x, y, z, t) of each side compare at once.
+  bool boxes_meet(const Piece& o) const {
+    return static_cast<bool>(static_cast<int>(all_less_equal(lo, o.hi)) & static_cast<int>(all_less_equal(o.lo, hi)) &
+                             static_cast<int>(uav != o.uav));
+  }
+  // The same, for two pieces listed in several cells: true in one of them
+  // only, the low corner of where their cell ranges meet.
+  bool boxes_meet_in(const Piece& o, int ix, int iy) const {
+    return static_cast<bool>(static_cast<int>(boxes_meet(o)) & static_cast<int>(ix == std::max(ix0, o.ix0)) &
+                             static_cast<int>(iy == std::max(iy0, o.iy0)));
+  }
 };
 
 // One UAV as the broad phase sees it.
@@ -139,8 +170,65 @@ struct Follow {
   const Trajectory4D* traj;
   const Envelope* envelope;
   TimeSpan window;  // where it exists
+  TimeSpan moving;  // from the start of its first moving segment to the end of its last, within window
   int uav;
   bool followable;  // times increase: its motion can be followed
+};
+
+// The stretch [first moving point, last moving point] of a followable
+// trajectory within `window` (empty when it never moves there).
+TimeSpan moving_span(const Trajectory4D& traj, TimeSpan window) {
+  const std::vector<Point4D>& points = traj.points();
+  std::size_t first = 0;
+  while (first + 1 < points.size() && points[first + 1].p == points[first].p) ++first;
+  std::size_t last = points.size() - 1;
+  while (last > first && points[last - 1].p == points[last].p) --last;
+  if (first >= last) return TimeSpan{0.0, 0.0};
+  return TimeSpan{std::max(window.begin, points[first].t), std::min(window.end, points[last].t)};
+}
+
+// A UAV moving during a block of slices, with its place in its trajectory:
+// the first segment that may still reach the next slice.
+struct Mover {
+  const Follow* follow;
+  // What the slices read of follow, copied here so that a slice reads its
+  // movers in one sweep of memory.
+  TimeSpan window;
+  TimeSpan moving;
+  Box bounds;  // the envelope's
+  int uav;
+  std::size_t segment;  // held below: the first that may still reach the next slice
+  Point4D a;            // its start
+  double end = 0.0;     // its end time
+  Vec3 v;               // its velocity
+  bool moves = false;   // its ends differ
+  bool done = false;    // no segment is left
+
+  Mover(const Follow& f, std::size_t j)
+      : follow(&f), window(f.window), moving(f.moving), bounds(f.envelope->bounds()), uav(f.uav), segment(j) {
+    load();
+  }
+
+  // Moves on to the next segment; false when there is none.
+  bool next() {
+    ++segment;
+    load();
+    return !done;
+  }
+
+ private:
+  void load() {
+    const std::vector<Point4D>& points = follow->traj->points();
+    done = segment + 1 >= points.size();
+    if (done) return;
+    a = points[segment];
+    const Point4D& b = points[segment + 1];
+    end = b.t;
+    moves = a.p != b.p;
+    // Positions from the velocity differ from the exact detector's
+    // interpolation by rounding only, far inside the prefilter slack.
+    v = moves ? Vec3((b.p - a.p) * (1.0 / (b.t - a.t))) : Vec3::Zero();
+  }
 };
 
 // Builds the pieces of every UAV.
@@ -157,8 +245,7 @@ class PieceMaker {
     const std::vector<Point4D>& points = f.traj->points();
     if (!f.followable) {
       const Aabb box = detail::swept_bounds(*f.traj, *f.envelope);
-      still.push_back(
-          make(box.lo, box.hi, f.window.begin, f.window.end, f.uav, Piece::kStill, false, box.lo, Vec3::Zero()));
+      still.push_back(make(box.lo, box.hi, f.window.begin, f.window.end, f.uav, false, f.envelope->bounds(), box.lo, Vec3::Zero()));
       return;
     }
     std::size_t i = 0;
@@ -171,73 +258,107 @@ class PieceMaker {
       const double to = std::min(f.window.end, j + 1 == points.size() ? f.window.end : points[j].t);
       const Vec3& p = points[i].p;
       if (to > from)
-        still.push_back(make(p + f.envelope->bounds().lo(), p + f.envelope->bounds().hi(), from, to, f.uav,
-                             Piece::kStill, true, p, Vec3::Zero()));
+        still.push_back(
+            make(p + f.envelope->bounds().lo(), p + f.envelope->bounds().hi(), from, to, f.uav, true, f.envelope->bounds(), p,
+                 Vec3::Zero()));
       i = j + 1;
     }
   }
 
-  // Every segment that moves during slice k, cut at the slice's boundaries.
-  // Slices are independent: each finds its UAVs' first segment by bisection.
-  void add_slice(const std::vector<Follow>& uavs, int k, std::vector<Piece>& moving) const {
-    const double s0 = layout_.boundary(k);
-    const double s1 = layout_.boundary(k + 1);
+  // The movers of slices k0..k1 - 1: the UAVs whose moving span meets
+  // them, each at the first segment that ends after the block starts.
+  void movers(const std::vector<Follow>& uavs, int k0, int k1, std::vector<Mover>& out) const {
+    const double s0 = layout_.boundary(k0);
+    const double s1 = layout_.boundary(k1);
+    out.clear();
     for (const Follow& f : uavs) {
-      if (f.window.end < s0 || f.window.begin > s1 || !f.followable) continue;
+      if (f.moving.empty() || f.moving.end < s0 || f.moving.begin > s1) continue;
       const std::vector<Point4D>& points = f.traj->points();
-      // The first segment that ends after s0: the ones before it lie in earlier slices.
       const auto first = std::upper_bound(points.begin(), points.end(), s0,
                                           [](double t, const Point4D& q) { return t < q.t; });
-      std::size_t j = first == points.begin() ? 0 : static_cast<std::size_t>(first - points.begin()) - 1;
-      for (; j + 1 < points.size(); ++j) {
-        const Point4D& a = points[j];
-        const Point4D& b = points[j + 1];
-        if (a.t >= s1) break;  // starts after this slice
-        const double from = std::max({f.window.begin, a.t, s0});
-        const double to = std::min({f.window.end, b.t, s1});
-        if (to > from && a.p != b.p) moving.push_back(segment_piece(f, j, from, to, k));
-        if (b.t > s1) break;  // goes on into the next slice
+      out.emplace_back(f, first == points.begin() ? 0 : static_cast<std::size_t>(first - points.begin()) - 1);
+    }
+  }
+
+  // Every segment of the movers that moves during slice k, cut at the
+  // slice's boundaries and into pieces at most two cells wide (`wide`
+  // takes the few that are wider all the same: envelopes wider than a
+  // cell). Slices must come in increasing order, each mover keeping its
+  // place for the next.
+  void add_slice(std::vector<Mover>& uavs, int k, std::vector<Piece>& moving, std::vector<Piece>& wide) const {
+    const double s0 = layout_.boundary(k);
+    const double s1 = layout_.boundary(k + 1);
+    for (Mover& m : uavs) {
+      if (m.done || m.moving.end < s0 || m.moving.begin > s1) continue;
+      while (m.a.t < s1) {  // else it starts after this slice
+        const double from = std::max({m.window.begin, m.a.t, s0});
+        const double to = std::min({m.window.end, m.end, s1});
+        if (to > from && m.moves) add_segment(m, from, to, moving, wide);
+        if (m.end > s1 || !m.next()) break;  // goes on into the next slice, or was the last
       }
     }
   }
 
  private:
-  // The piece of segment j (points j, j + 1) of f during [t0, t1].
-  Piece segment_piece(const Follow& f, std::size_t j, double t0, double t1, int slice) const {
-    const Point4D& a = f.traj->points()[j];
-    const Point4D& b = f.traj->points()[j + 1];
-    // Positions from the velocity differ from the exact detector's
-    // interpolation by rounding only, far inside the prefilter slack.
-    const Vec3 v = (b.p - a.p) * (1.0 / (b.t - a.t));
-    const auto at = [&](double t) { return a.p + (t - a.t) * v; };
+  // Segment j of f during [t0, t1], in as many equal pieces as keep each
+  // within two cells along x and y.
+  void add_segment(const Mover& m, double t0, double t1, std::vector<Piece>& moving, std::vector<Piece>& wide) const {
+    const Point4D& a = m.a;
+    const Vec3& v = m.v;
+    const Box& box = m.bounds;
+    const double travel = std::max(std::abs(v.x()), std::abs(v.y())) * (t1 - t0);
+    // What a piece may travel: a cell less its envelope and rounding.
+    const double room = layout_.cell - 2.0 * std::max(box.half_size.x(), box.half_size.y()) -
+                        8e-6 * (std::abs(a.p.x()) + std::abs(a.p.y()) + travel + 1.0);
+    if (!(travel > room)) {  // one piece, the common case
+      add_piece(segment_piece(m, t0, t1), moving, wide);
+      return;
+    }
+    const double parts = room > 0.0 ? std::floor(travel / room) + 1.0 : 1.0;
+    const int n = static_cast<int>(std::min(parts, static_cast<double>(kMaxPartsPerSegment)));
+    for (int i = 0; i < n; ++i) {
+      const double from = i == 0 ? t0 : t0 + (t1 - t0) * i / n;
+      const double to = i + 1 == n ? t1 : t0 + (t1 - t0) * (i + 1) / n;
+      add_piece(segment_piece(m, from, to), moving, wide);
+    }
+  }
+
+  static void add_piece(const Piece& piece, std::vector<Piece>& moving, std::vector<Piece>& wide) {
+    const bool fits = piece.ix1 - piece.ix0 <= 1 && piece.iy1 - piece.iy0 <= 1;
+    (fits ? moving : wide).push_back(piece);
+  }
+
+  // The piece of the segment from a at velocity v during [t0, t1].
+  Piece segment_piece(const Mover& m, double t0, double t1) const {
+    const auto at = [&](double t) { return m.a.p + (t - m.a.t) * m.v; };
     const Vec3 start = at(t0);
     const Vec3 end = at(t1);
-    Piece piece = make(start.cwiseMin(end) + f.envelope->bounds().lo(), start.cwiseMax(end) + f.envelope->bounds().hi(),
-                       t0, t1, f.uav, slice, true, start, v);
-    piece.p0 = at(piece.t0);  // where it is at the rounded start time
+    Piece piece = make(start.cwiseMin(end) + m.bounds.lo(), start.cwiseMax(end) + m.bounds.hi(), t0, t1, m.uav, true,
+                       m.bounds, start, m.v);
+    piece.c0 = at(piece.t0()) + m.bounds.center;  // where it is at the rounded start time
     return piece;
   }
 
   // The piece whose box is [lo, hi] (grown by the prefilter slack) during
   // [t0, t1].
-  Piece make(const Vec3& lo, const Vec3& hi, double t0, double t1, int uav, int slice, bool moves_known, const Vec3& p0,
-             const Vec3& v) const {
+  Piece make(const Vec3& lo, const Vec3& hi, double t0, double t1, int uav, bool moves_known, const Box& bounds,
+             const Vec3& p0, const Vec3& v) const {
     Piece p;
     for (int k = 0; k < 3; ++k) {
       p.lo[k] = down(lo[k] - detail::kPrefilterSlack);
       p.hi[k] = up(hi[k] + detail::kPrefilterSlack);
     }
-    p.t0 = down(t0);
-    p.t1 = up(t1);
+    p.lo[3] = down(t0);
+    p.hi[3] = up(t1);
     p.uav = uav;
-    p.slice = slice;
-    p.moves_known = moves_known ? 1u : 0u;
+    p.moves_known = moves_known ? 1 : 0;
     p.ix0 = static_cast<std::int16_t>(layout_.cell_x(p.lo[0]));
     p.ix1 = static_cast<std::int16_t>(layout_.cell_x(p.hi[0]));
     p.iy0 = static_cast<std::int16_t>(layout_.cell_y(p.lo[1]));
     p.iy1 = static_cast<std::int16_t>(layout_.cell_y(p.hi[1]));
-    p.p0 = p0;
+    p.c0 = p0 + bounds.center;
     p.v = v;
+    for (int k = 0; k < 3; ++k) p.half[k] = up(bounds.half_size[k]);
     return p;
   }
 
@@ -248,16 +369,16 @@ class PieceMaker {
 // pieces last: each moves in a straight line (or not at all) then, so per
 // axis the times within reach form one closed interval. Slack keeps it
 // conservative; the pieces' times, rounded outwards, only widen the test.
-bool may_meet(const Piece& p, const Piece& q, const std::vector<Box>& bounds) {
+bool may_meet(const Piece& p, const Piece& q) {
   if (p.moves_known == 0 || q.moves_known == 0) return true;
-  const double t0 = std::max(p.t0, q.t0);
-  const double t1 = std::min(p.t1, q.t1);
+  const double t0 = std::max(p.t0(), q.t0());
+  const double t1 = std::min(p.t1(), q.t1());
   if (t0 > t1) return false;
-  const Box& ba = bounds[static_cast<std::size_t>(p.uav)];
-  const Box& bb = bounds[static_cast<std::size_t>(q.uav)];
-  const Vec3 d0 = (p.p0 + (t0 - p.t0) * p.v + ba.center) - (q.p0 + (t0 - q.t0) * q.v + bb.center);
+  const Vec3 d0 = (p.c0 + (t0 - p.t0()) * p.v) - (q.c0 + (t0 - q.t0()) * q.v);
   const Vec3 dv = p.v - q.v;
-  const Vec3 h = ba.half_size + bb.half_size + Vec3::Constant(2.0 * detail::kPrefilterSlack);
+  const Vec3 h(static_cast<double>(p.half[0]) + q.half[0] + 2.0 * detail::kPrefilterSlack,
+               static_cast<double>(p.half[1]) + q.half[1] + 2.0 * detail::kPrefilterSlack,
+               static_cast<double>(p.half[2]) + q.half[2] + 2.0 * detail::kPrefilterSlack);
   // First without divisions: on some axis the whole swept range is out of reach.
   const Vec3 d1 = d0 + (t1 - t0) * dv;
   for (int k = 0; k < 3; ++k)
@@ -282,75 +403,6 @@ bool may_meet(const Piece& p, const Piece& q, const std::vector<Box>& bounds) {
   return true;
 }
 
-// Four floats compared lane by lane in one instruction where the target has
-// one (GCC and Clang vector extensions; elsewhere lane by lane).
-using Float4 = float __attribute__((vector_size(16)));
-using Int4 = std::int32_t __attribute__((vector_size(16)));
-
-// True when every lane of a is <= the same lane of b.
-inline bool all_less_equal(const Float4& a, const Float4& b) {
-  const Int4 m = a <= b;  // -1 where true, 0 where false
-#if defined(__SSE__)
-  return __builtin_ia32_movmskps(reinterpret_cast<Float4>(m)) == 0xf;
-#else
-  return (m[0] & m[1] & m[2] & m[3]) != 0;
-#endif
-}
-
-// What the cell scan reads of a piece, copied into the grid so that a
-// cell's pieces lie side by side in memory: its box and times as two
-// 4-vectors (x, y, z, t), UAV, first cell and where the whole piece is (for
-// the motion test).
-struct Entry {
-  Float4 lo;  // box low corner, then t0
-  Float4 hi;  // box high corner, then t1
-  std::int32_t uav;
-  std::uint32_t piece;
-  std::int16_t ix0, iy0;
-
-  explicit Entry(const Piece& p, std::uint32_t index)
-      : lo{p.lo[0], p.lo[1], p.lo[2], p.t0},
-        hi{p.hi[0], p.hi[1], p.hi[2], p.t1},
-        uav(p.uav),
-        piece(index),
-        ix0(p.ix0),
-        iy0(p.iy0) {}
-  Entry() = default;
-
-  // Closed tests, without branches: their outcome is close to a coin toss,
-  // so evaluating everything beats mispredicting, and the four lanes
-  // (x, y, z, t) of each side compare at once. Two pieces sharing several
-  // cells are looked at in one only: the cell at the low corner of where
-  // their cell ranges meet.
-  bool may_overlap(const Entry& o, int ix, int iy) const {
-    return static_cast<bool>(static_cast<int>(all_less_equal(lo, o.hi)) & static_cast<int>(all_less_equal(o.lo, hi)) &
-                             static_cast<int>(uav != o.uav) & static_cast<int>(ix == std::max(ix0, o.ix0)) &
-                             static_cast<int>(iy == std::max(iy0, o.iy0)));
-  }
-};
-
-// Pieces by (x, y) cell: cell c holds entries [begin[c], begin[c + 1]).
-struct Grid {
-  std::vector<std::uint32_t> begin;
-  std::vector<Entry> entry;
-
-  void build(const std::vector<Piece>& pieces, const Layout& layout) {
-    const std::size_t cells = layout.plane();
-    begin.assign(cells + 1, 0);
-    for (const Piece& p : pieces)
-      for (int iy = p.iy0; iy <= p.iy1; ++iy)
-        for (int ix = p.ix0; ix <= p.ix1; ++ix) ++begin[layout.xy(ix, iy)];
-    for (std::size_t c = 0; c < cells; ++c) begin[c + 1] += begin[c];
-    entry.resize(begin[cells]);
-    for (std::size_t q = pieces.size(); q-- > 0;) {
-      const Piece& p = pieces[q];
-      const Entry e(p, static_cast<std::uint32_t>(q));
-      for (int iy = p.iy0; iy <= p.iy1; ++iy)
-        for (int ix = p.ix0; ix <= p.ix1; ++ix) entry[--begin[layout.xy(ix, iy)]] = e;
-    }
-  }
-};
-
 // Candidate pairs as (a << 32 | b) keys, a < b, in any order and repeated.
 using PairKeys = std::vector<std::uint64_t>;
 
@@ -371,15 +423,188 @@ struct SliceScratch {
   Counts counts;
 };
 
-// The pieces and grid of one slice: rebuilt for every slice, so the memory
-// is kept per thread from call to call (TBB's workers live as long as the
-// process). Allocating it afresh each call cost about 1 MB of page faults per
+// Two pieces whose boxes and times meet: a candidate pair when their
+// motion says they may meet too.
+inline void consider(const Piece& p, const Piece& q, PairKeys& keys, std::size_t& motion_tests) {
+  if (p.uav == q.uav) return;
+  ++motion_tests;
+  if (may_meet(p, q)) add_pair(keys, p.uav, q.uav);
+}
+
+// The moving pieces of one slice by the cell of their low corner: cell c
+// holds piece[begin[c], begin[c + 1]), with their boxes side by side in
+// box[] for the scan. A piece spans at most two cells along x and y, so two
+// whose boxes overlap are in the same cell or in neighbouring ones.
+struct SliceGrid {
+  struct Bounds {
+    Float4 lo;
+    Float4 hi;
+    // Closed tests of box and time, without branches: their outcome is
+    // close to a coin toss, so evaluating everything beats mispredicting.
+    bool meets(const Bounds& o) const {
+      return static_cast<bool>(static_cast<int>(all_less_equal(lo, o.hi)) & static_cast<int>(all_less_equal(o.lo, hi)));
+    }
+  };
+  std::vector<std::uint32_t> begin;
+  std::vector<Piece> piece;
+  std::vector<Bounds> box;
+
+  void build(const std::vector<Piece>& pieces, const Layout& layout) {
+    const std::size_t cells = layout.plane();
+    begin.assign(cells + 1, 0);
+    for (const Piece& p : pieces) ++begin[layout.xy(p.ix0, p.iy0) + 1];
+    for (std::size_t c = 0; c < cells; ++c) begin[c + 1] += begin[c];
+    piece.resize(pieces.size());
+    box.resize(pieces.size());
+    for (const Piece& p : pieces) {
+      const std::uint32_t at = begin[layout.xy(p.ix0, p.iy0)]++;
+      piece[at] = p;
+      box[at] = Bounds{p.lo, p.hi};
+    }
+    for (std::size_t c = cells; c > 0; --c) begin[c] = begin[c - 1];
+    begin[0] = 0;
+  }
+};
+
+// Still pieces by (x, y) cell, each in every cell its box spans, and each
+// cell's sorted by the low end of their boxes along the axis on which the
+// cell's stills spread most (the side of the square along which UAVs wait
+// at their starts and goals, say), with the box around them all: a moving
+// piece is cut to the time it spends in that box, and what it can meet
+// there is one stretch of the sorted pieces.
+class StillIndex {
+ public:
+  StillIndex(const std::vector<Piece>& still, const Layout& layout) : layout_(layout) {
+    std::vector<std::uint32_t> begin(layout.plane() + 1, 0);
+    for (const Piece& p : still)
+      for (int iy = p.iy0; iy <= p.iy1; ++iy)
+        for (int ix = p.ix0; ix <= p.ix1; ++ix) ++begin[layout.xy(ix, iy) + 1];
+    for (std::size_t c = 0; c < layout.plane(); ++c) begin[c + 1] += begin[c];
+    piece_.resize(begin.back());
+    std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+    for (const Piece& p : still)
+      for (int iy = p.iy0; iy <= p.iy1; ++iy)
+        for (int ix = p.ix0; ix <= p.ix1; ++ix) piece_[fill[layout.xy(ix, iy)]++] = p;
+    cell_.assign(layout.plane(), -1);
+    for (std::size_t c = 0; c < layout.plane(); ++c)
+      if (begin[c] < begin[c + 1]) add_cell(c, begin[c], begin[c + 1]);
+  }
+
+  // Calls f(still) for every still piece of cell (ix, iy) that may meet
+  // moving piece p while p is within the cell's box of stills.
+  template <class F>
+  void near(const Piece& p, int ix, int iy, F&& f) const {
+    const std::int32_t id = cell_[layout_.xy(ix, iy)];
+    if (id < 0) return;
+    const Cell& cell = cells_[static_cast<std::size_t>(id)];
+    float lo = 0.0f;
+    float hi = 0.0f;
+    if (!reach_along(p, cell, lo, hi)) return;
+    const int axis = cell.axis;
+    const auto begin = piece_.begin() + cell.first;
+    const auto end = piece_.begin() + cell.last;
+    auto it = std::lower_bound(begin, end, lo - cell.widest, [axis](const Piece& s, float x) { return s.lo[axis] < x; });
+    for (; it != end && it->lo[axis] <= hi; ++it) f(*it);
+  }
+
+  // Calls f(a, b, ix, iy) for every two still pieces of cell (ix, iy) whose
+  // boxes overlap along the cell's axis.
+  template <class F>
+  void for_each_close_pair(F&& f) const {
+    for (const Cell& cell : cells_) {
+      const int axis = cell.axis;
+      for (std::uint32_t a = cell.first; a + 1 < cell.last; ++a)
+        for (std::uint32_t b = a + 1; b < cell.last && piece_[b].lo[axis] <= piece_[a].hi[axis]; ++b)
+          f(piece_[a], piece_[b], cell.ix, cell.iy);
+    }
+  }
+
+ private:
+  struct Cell {
+    std::uint32_t first = 0;
+    std::uint32_t last = 0;
+    Float4 lo{};  // the box of its pieces' boxes and times
+    Float4 hi{};
+    int ix = 0;
+    int iy = 0;
+    int axis = 0;
+    float widest = 0.0f;  // the widest piece along axis
+  };
+
+  void add_cell(std::size_t c, std::uint32_t first, std::uint32_t last) {
+    Cell cell;
+    cell.ix = static_cast<int>(c % static_cast<std::size_t>(layout_.nx));
+    cell.iy = static_cast<int>(c / static_cast<std::size_t>(layout_.nx));
+    cell.first = first;
+    cell.last = last;
+    cell.lo = piece_[first].lo;
+    cell.hi = piece_[first].hi;
+    for (std::uint32_t e = first + 1; e < last; ++e) {
+      cell.lo = cell.lo < piece_[e].lo ? cell.lo : piece_[e].lo;
+      cell.hi = cell.hi > piece_[e].hi ? cell.hi : piece_[e].hi;
+    }
+    cell.axis = cell.hi[1] - cell.lo[1] > cell.hi[0] - cell.lo[0] ? 1 : 0;
+    const int axis = cell.axis;
+    std::sort(piece_.begin() + first, piece_.begin() + last,
+              [axis](const Piece& p, const Piece& q) { return p.lo[axis] < q.lo[axis]; });
+    for (std::uint32_t e = first; e < last; ++e) cell.widest = std::max(cell.widest, piece_[e].hi[axis] - piece_[e].lo[axis]);
+    cell_[c] = static_cast<std::int32_t>(cells_.size());
+    cells_.push_back(cell);
+  }
+
+  // Where along the cell's axis p's box can be while it is inside the
+  // cell's box of stills: p's reference point moves in a straight line, so
+  // on each axis p's box is within reach during one closed time range.
+  // False when it never is. Rounding moves the ends by far less than the
+  // prefilter slack they are widened by.
+  static bool reach_along(const Piece& p, const Cell& cell, float& lo, float& hi) {
+    double t0 = std::max(p.t0(), cell.lo[3]);
+    double t1 = std::min(p.t1(), cell.hi[3]);
+    if (t0 > t1) return false;
+    const double slack = 2.0 * detail::kPrefilterSlack;
+    for (int k = 0; k < 3; ++k) {
+      // p's box on axis k at time t: c0 + v (t - p.t0) -+ (half + slack);
+      // it reaches the cell's [lo, hi] while v (t - p.t0) lies in [below, above].
+      const double reach = static_cast<double>(p.half[k]) + slack;
+      const double below = static_cast<double>(cell.lo[k]) - reach - p.c0[k];
+      const double above = static_cast<double>(cell.hi[k]) + reach - p.c0[k];
+      if (p.v[k] == 0.0) {
+        if (above < 0.0 || below > 0.0) return false;
+        continue;
+      }
+      double x = p.t0() + below / p.v[k];
+      double y = p.t0() + above / p.v[k];
+      if (x > y) std::swap(x, y);
+      t0 = std::max(t0, x);
+      t1 = std::min(t1, y);
+      if (t0 > t1) return false;
+    }
+    const int axis = cell.axis;
+    const double a = p.c0[axis] + p.v[axis] * (t0 - p.t0());
+    const double b = p.c0[axis] + p.v[axis] * (t1 - p.t0());
+    const double reach = static_cast<double>(p.half[axis]) + 2.0 * slack;
+    lo = down(std::min(a, b) - reach);
+    hi = up(std::max(a, b) + reach);
+    return true;
+  }
+
+  const Layout& layout_;
+  std::vector<Piece> piece_;
+  std::vector<std::int32_t> cell_;  // per (x, y) cell, its index in cells_, -1 without stills
+  std::vector<Cell> cells_;
+};
+
+// What a worker keeps from call to call: rebuilt for every slice, so the
+// memory is kept per thread (TBB's workers live as long as the process).
+// Allocating it afresh each call cost about 1 MB of page faults per
 // 1,000-UAV call, and a page fault costs microseconds in a virtual machine.
-// Safe under TBB's work stealing because a slice's body never waits, so no
-// other slice can start on the same thread while one holds the buffers.
+// Safe under TBB's work stealing because a block's body never waits, so no
+// other block can start on the same thread while one holds the buffers.
 struct SliceBuffers {
+  std::vector<Mover> movers;
   std::vector<Piece> moving;
-  Grid grid;
+  std::vector<Piece> wide;
+  SliceGrid grid;
 };
 
 SliceBuffers& slice_buffers() {
@@ -392,56 +617,43 @@ struct Scene {
   const Layout& layout;
   const PieceMaker& maker;
   const std::vector<Follow>& followed;
-  const std::vector<Piece>& still;
-  // Per slice, the still pieces whose times reach it (one slice more each
-  // way for the rounding of slice_near).
-  const std::vector<std::vector<std::uint32_t>>& still_in_slice;
-  const std::vector<Box>& bounds;
+  const StillIndex& stills;
 };
 
-// Moving against moving and still against moving during slice k.
-void scan_slice(const Scene& scene, int k, SliceScratch& w) {
-  const Layout& layout = scene.layout;
-  SliceBuffers& buffers = slice_buffers();
-  std::vector<Piece>& moving = buffers.moving;
-  moving.clear();
-  scene.maker.add_slice(scene.followed, k, moving);
-  w.counts.pieces += moving.size();
-  if (moving.empty()) return;
-  buffers.grid.build(moving, layout);
-  const Grid& g = buffers.grid;
+// Every two moving pieces of a slice whose boxes may overlap: those of one
+// cell, and those of neighbouring cells, each neighbour pair looked at from
+// one side only. Cells are in rows, so the east neighbour follows a cell
+// and the three to the north are one stretch of the next row. Two boxes
+// that overlap span a common cell, so a piece within its own column (row)
+// cannot meet a piece whose low corner is east (north) of it.
+void scan_moving(const Layout& layout, const SliceGrid& g, SliceScratch& w) {
   // Counted in locals, not in w, so that the hot loop keeps them in registers.
   std::size_t piece_pairs = 0;
   std::size_t motion_tests = 0;
-  const auto consider = [&](const Entry& e, const Piece& p, const Entry& f, const Piece& q, int ix, int iy) {
-    ++piece_pairs;
-    if (!e.may_overlap(f, ix, iy)) return;
-    ++motion_tests;
-    if (may_meet(p, q, scene.bounds)) add_pair(w.keys, p.uav, q.uav);
+  const auto against = [&](std::uint32_t a, std::uint32_t from, std::uint32_t to) {
+    const SliceGrid::Bounds& mine = g.box[a];
+    piece_pairs += to - from;
+    for (std::uint32_t b = from; b < to; ++b)
+      if (mine.meets(g.box[b])) consider(g.piece[a], g.piece[b], w.keys, motion_tests);
   };
   for (int iy = 0; iy < layout.ny; ++iy) {
     for (int ix = 0; ix < layout.nx; ++ix) {
       const std::size_t c = layout.xy(ix, iy);
-      const std::uint32_t end = g.begin[c + 1];
-      for (std::uint32_t a = g.begin[c]; a + 1 < end; ++a) {
-        const Entry& e = g.entry[a];
-        for (std::uint32_t b = a + 1; b < end; ++b) {
-          const Entry& f = g.entry[b];
-          consider(e, moving[e.piece], f, moving[f.piece], ix, iy);
-        }
+      const std::uint32_t first = g.begin[c];
+      const std::uint32_t last = g.begin[c + 1];
+      if (first == last) continue;
+      // This cell's later pieces and the east neighbour's, in one stretch.
+      const std::uint32_t east = g.begin[ix + 1 < layout.nx ? c + 2 : c + 1];
+      std::uint32_t north_first = 0;
+      std::uint32_t north_last = 0;
+      if (iy + 1 < layout.ny) {
+        north_first = g.begin[layout.xy(std::max(ix - 1, 0), iy + 1)];
+        north_last = g.begin[layout.xy(std::min(ix + 1, layout.nx - 1), iy + 1) + 1];
       }
-    }
-  }
-  for (const std::uint32_t s : scene.still_in_slice[static_cast<std::size_t>(k)]) {
-    const Piece& p = scene.still[s];
-    const Entry e(p, s);
-    for (int iy = p.iy0; iy <= p.iy1; ++iy) {
-      for (int ix = p.ix0; ix <= p.ix1; ++ix) {
-        const std::size_t c = layout.xy(ix, iy);
-        for (std::uint32_t b = g.begin[c]; b < g.begin[c + 1]; ++b) {
-          const Entry& f = g.entry[b];
-          consider(e, p, f, moving[f.piece], ix, iy);
-        }
+      for (std::uint32_t a = first; a < last; ++a) {
+        const Piece& p = g.piece[a];
+        against(a, a + 1, p.ix1 > ix ? east : last);
+        if (p.iy1 > iy) against(a, north_first, p.ix1 > ix ? north_last : g.begin[c + layout.nx + 1]);
       }
     }
   }
@@ -449,25 +661,57 @@ void scan_slice(const Scene& scene, int k, SliceScratch& w) {
   w.counts.motion_tests += motion_tests;
 }
 
-// Still against still, per cell.
-void scan_still(const Scene& scene, SliceScratch& w) {
-  Grid g;
-  g.build(scene.still, scene.layout);
-  for (int iy = 0; iy < scene.layout.ny; ++iy) {
-    for (int ix = 0; ix < scene.layout.nx; ++ix) {
-      const std::size_t c = scene.layout.xy(ix, iy);
-      for (std::uint32_t a = g.begin[c]; a + 1 < g.begin[c + 1]; ++a) {
-        for (std::uint32_t b = a + 1; b < g.begin[c + 1]; ++b) {
-          const Entry& e = g.entry[a];
-          const Entry& f = g.entry[b];
-          ++w.counts.piece_pairs;
-          if (!e.may_overlap(f, ix, iy)) continue;
-          ++w.counts.motion_tests;
-          if (may_meet(scene.still[e.piece], scene.still[f.piece], scene.bounds)) add_pair(w.keys, e.uav, f.uav);
-        }
-      }
+// Moving against moving, and moving against still, during slice k.
+void scan_slice(const Scene& scene, int k, SliceBuffers& buffers, SliceScratch& w) {
+  std::vector<Piece>& moving = buffers.moving;
+  std::vector<Piece>& wide = buffers.wide;
+  moving.clear();
+  wide.clear();
+  scene.maker.add_slice(buffers.movers, k, moving, wide);
+  w.counts.pieces += moving.size() + wide.size();
+  if (moving.empty() && wide.empty()) return;
+  buffers.grid.build(moving, scene.layout);
+  scan_moving(scene.layout, buffers.grid, w);
+  std::size_t piece_pairs = 0;
+  std::size_t motion_tests = 0;
+  // Pieces wider than two cells (rare: envelopes wider than a cell) against
+  // every other piece of the slice.
+  for (std::size_t a = 0; a < wide.size(); ++a) {
+    const auto test = [&](const Piece& q) {
+      ++piece_pairs;
+      if (wide[a].boxes_meet(q)) consider(wide[a], q, w.keys, motion_tests);
+    };
+    for (const Piece& q : moving) test(q);
+    for (std::size_t b = a + 1; b < wide.size(); ++b) test(wide[b]);
+  }
+  // In cell order, so that the still index is read in order too.
+  for (const std::vector<Piece>* list : {&buffers.grid.piece, &wide}) {
+    for (const Piece& p : *list) {
+      for (int iy = p.iy0; iy <= p.iy1; ++iy)
+        for (int ix = p.ix0; ix <= p.ix1; ++ix)
+          scene.stills.near(p, ix, iy, [&](const Piece& s) {
+            ++piece_pairs;
+            if (p.boxes_meet_in(s, ix, iy)) consider(p, s, w.keys, motion_tests);
+          });
     }
   }
+  w.counts.piece_pairs += piece_pairs;
+  w.counts.motion_tests += motion_tests;
+}
+
+// Slices k0..k1 - 1 in turn, their movers found once.
+void scan_block(const Scene& scene, int k0, int k1, SliceScratch& w) {
+  SliceBuffers& buffers = slice_buffers();
+  scene.maker.movers(scene.followed, k0, k1, buffers.movers);
+  for (int k = k0; k < k1; ++k) scan_slice(scene, k, buffers, w);
+}
+
+// Still against still, per cell.
+void scan_still(const Scene& scene, SliceScratch& w) {
+  scene.stills.for_each_close_pair([&](const Piece& p, const Piece& q, int ix, int iy) {
+    ++w.counts.piece_pairs;
+    if (p.boxes_meet_in(q, ix, iy)) consider(p, q, w.keys, w.counts.motion_tests);
+  });
 }
 
 // The pairs of every worker's keys, bucketed by their smaller UAV, then
@@ -508,12 +752,10 @@ std::vector<std::pair<int, int>> broad_phase_pairs(const Scenario& scenario, con
   if (n < 2 || !(horizon.end > horizon.begin)) return {};
 
   std::vector<Aabb> swept(n);
-  std::vector<Box> bounds(n);
   std::vector<int> active;
   for (std::size_t i = 0; i < n; ++i) {
     if (!detail::checkable(scenario, solution, i)) continue;
     swept[i] = detail::swept_bounds(solution.trajectories[i], scenario.uavs[i].envelope);
-    bounds[i] = scenario.uavs[i].envelope.bounds();
     active.push_back(static_cast<int>(i));
   }
   if (active.size() < 2) return {};
@@ -524,27 +766,25 @@ std::vector<std::pair<int, int>> broad_phase_pairs(const Scenario& scenario, con
     const auto u = static_cast<std::size_t>(i);
     const TimeSpan window = detail::presence_span(solution.trajectories[u], scenario.presence, horizon);
     if (window.empty()) continue;
-    followed.push_back({&solution.trajectories[u], &scenario.uavs[u].envelope, window, i,
-                        solution.trajectories[u].times_increasing()});
+    const bool followable = solution.trajectories[u].times_increasing();
+    followed.push_back({&solution.trajectories[u], &scenario.uavs[u].envelope, window,
+                        followable ? moving_span(solution.trajectories[u], window) : TimeSpan{}, i, followable});
   }
   const PieceMaker maker(layout);
   std::vector<Piece> still;
   for (const Follow& f : followed) maker.add_still(f, still);
-  std::vector<std::vector<std::uint32_t>> still_in_slice(static_cast<std::size_t>(layout.slices));
-  for (std::size_t s = 0; s < still.size(); ++s) {
-    const int k0 = std::max(0, layout.slice_near(still[s].t0) - 1);
-    const int k1 = std::min(layout.slices - 1, layout.slice_near(still[s].t1) + 1);
-    for (int k = k0; k <= k1; ++k) still_in_slice[static_cast<std::size_t>(k)].push_back(static_cast<std::uint32_t>(s));
-  }
-  const Scene scene{layout, maker, followed, still, still_in_slice, bounds};
+  const StillIndex stills(still, layout);
+  const Scene scene{layout, maker, followed, stills};
 
-  // Slices are independent: they run in parallel, each worker keeping its
-  // own pieces, grid and keys. The result does not depend on which worker
-  // took which slice.
+  // Blocks of slices are independent: they run in parallel, each worker
+  // keeping its own pieces, grid and keys. The result does not depend on
+  // which worker took which block.
   tbb::enumerable_thread_specific<SliceScratch> workers;
-  tbb::parallel_for(tbb::blocked_range<int>(0, layout.slices), [&](const tbb::blocked_range<int>& range) {
+  const int blocks = (layout.slices + kSlicesPerBlock - 1) / kSlicesPerBlock;
+  tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& range) {
     SliceScratch& w = workers.local();
-    for (int k = range.begin(); k < range.end(); ++k) scan_slice(scene, k, w);
+    for (int b = range.begin(); b < range.end(); ++b)
+      scan_block(scene, b * kSlicesPerBlock, std::min(layout.slices, (b + 1) * kSlicesPerBlock), w);
   });
   SliceScratch& first = workers.local();
   scan_still(scene, first);

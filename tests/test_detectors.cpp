@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <iterator>
 #include <cstdlib>
 #include <new>
 #include <map>
@@ -570,6 +571,65 @@ TEST(BroadPhase, MalformedInputsGiveTheSameConflictsAsAllPairs) {
       EXPECT_EQ(involving(7), 0);
     }
   }
+}
+
+// The paper's traffic on a large square: every UAV crosses from one side
+// to another at its own speed, all starting at once, waiting at its start
+// and goal on the sides (dense rows of still boxes along them) under
+// Presence::always. UAV 0 has an envelope far wider than a cell of the
+// broad phase.
+Case crossing_case(unsigned seed, int n, double size) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> along(0.0, size);
+  std::uniform_real_distribution<double> height(0.5, 2.5);
+  std::uniform_real_distribution<double> speed(0.5, 1.5);
+  std::uniform_int_distribution<int> side(0, 3);
+  const auto on_side = [&](int s) {
+    const double f = along(rng);
+    const Vec3 points[4] = {{f, 0.0, 0.0}, {size, f, 0.0}, {f, size, 0.0}, {0.0, f, 0.0}};
+    Vec3 p = points[s];
+    p.z() = height(rng);
+    return p;
+  };
+  std::vector<Trajectory4D> trajectories;
+  for (int i = 0; i < n; ++i) {
+    const int from_side = side(rng);
+    const Vec3 from = on_side(from_side);
+    const Vec3 to = on_side((from_side + 1 + side(rng) % 3) % 4);
+    Trajectory4D traj;
+    traj.push_back(0.0, from);
+    traj.push_back((to - from).norm() / speed(rng), to);
+    trajectories.push_back(traj);
+  }
+  Case c = make_case(std::move(trajectories), Presence::always);
+  c.scenario.uavs[0].envelope = Envelope({Box{Vec3::Zero(), Vec3(0.06 * size, 0.06 * size, 0.5)}});
+  return c;
+}
+
+TEST(BroadPhase, LargeCrossingTrafficGivesTheSameConflictsAsAllPairsOnASample) {
+  // 8,000 UAVs, as dense as the paper's 100,000-UAV scenario: the broad
+  // phase's report, restricted to the pairs of a sample of UAVs, pair for
+  // pair and interval for interval what testing those UAVs against every
+  // other gives.
+  const int n = 8000;
+  const Case c = crossing_case(21, n, 8000.0);
+  const std::vector<Conflict> report = ExactDetector().report(c.scenario, c.solution);
+  EXPECT_GT(report.size(), 2000u);
+  std::vector<int> sample = {0};
+  for (int i = 1; i < n; i += 23) sample.push_back(i);
+  std::size_t compared = 0;
+  for (const int i : sample) {
+    std::vector<Conflict> mine;
+    std::copy_if(report.begin(), report.end(), std::back_inserter(mine),
+                 [i](const Conflict& x) { return x.a == i || x.b == i; });
+    std::vector<Conflict> expected = ExactDetector(INT_MAX).report_for(c.scenario, c.solution, i);
+    std::sort(expected.begin(), expected.end(), [](const Conflict& x, const Conflict& y) {
+      return std::tie(x.a, x.b, x.t_begin) < std::tie(y.a, y.b, y.t_begin);
+    });
+    expect_same_reports(mine, expected);
+    compared += expected.size();
+  }
+  EXPECT_GT(compared, 200u);  // the sample meets the wide UAV and the rows at the sides
 }
 
 TEST(BroadPhase, DefaultThresholdSwitchesItOn) {
