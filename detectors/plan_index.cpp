@@ -77,11 +77,13 @@ void PlanIndex::StandGrid::near(const Aabb& box, std::vector<int>& out) const {
   });
 }
 
-PlanIndex::PlanIndex(const Scenario& scenario, Solution plan)
+PlanIndex::PlanIndex(const Scenario& scenario, Solution plan) : PlanIndex(scenario, plan, ExactDetector().report(scenario, plan)) {}
+
+PlanIndex::PlanIndex(const Scenario& scenario, Solution plan, std::vector<Conflict> conflicts)
     : scenario_(&scenario), plan_(std::move(plan)), near_(scenario, plan_, 0.0) {
   const std::size_t n = scenario.uavs.size();
   if (plan_.trajectories.size() != n) throw std::invalid_argument("PlanIndex: one trajectory per UAV is needed");
-  set_conflicts(ExactDetector().report(scenario, plan_));
+  set_conflicts(std::move(conflicts));
   velocity_.resize(n);
   swept_.resize(n);
   double widest = 1e-3;

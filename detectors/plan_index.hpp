@@ -42,6 +42,9 @@ class PlanIndex {
   // One trajectory per UAV of `scenario`, which must outlive the index.
   // Costs one exact report of the whole plan.
   PlanIndex(const Scenario& scenario, Solution plan);
+  // The same with the plan's conflicts known (ExactDetector().report(scenario,
+  // plan), element by element): no report is made.
+  PlanIndex(const Scenario& scenario, Solution plan, std::vector<Conflict> conflicts);
 
   const Solution& plan() const { return plan_; }
   // The plan's conflicts: ExactDetector().report(scenario, plan()).

@@ -3,8 +3,10 @@
 #include "core/cost.hpp"
 #include "core/error.hpp"
 #include "detectors/exact.hpp"
-#include "optimizers/registry.hpp"
 #include "detectors/near_index.hpp"
+#include "detectors/plan_index.hpp"
+#include "optimizers/registry.hpp"
+#include "seeders/priority_planner.hpp"
 #include "solver/pass_budget.hpp"
 #include "solver/result.hpp"
 #include "solver/sub_problem.hpp"
@@ -169,11 +171,17 @@ class Decomposition {
            sc_.cost.eta_weight * std::abs(traj.end_time() - uav.eta);
   }
 
+  // The parts still waiting for a plan, smallest first (ties by first
+  // UAV): the order that makes the most UAVs conflict-free soonest.
   std::vector<int> pending() const {
     std::vector<int> list;
     for (std::size_t p = 0; p < parts_.size(); ++p)
       if (parts_[p].alive && !parts_[p].accepted && !parts_[p].failed) list.push_back(static_cast<int>(p));
-    return by_first_uav(std::move(list));
+    list = by_first_uav(std::move(list));
+    std::stable_sort(list.begin(), list.end(), [&](int a, int b) {
+      return parts_[static_cast<std::size_t>(a)].members.size() < parts_[static_cast<std::size_t>(b)].members.size();
+    });
+    return list;
   }
 
   std::vector<int> by_first_uav(std::vector<int> list) const {
@@ -257,14 +265,16 @@ class Decomposition {
   // evaluates at most `quota` seeds, and past it only until one fits (the
   // first plan of a part, like a monolithic run's first seed, is always
   // taken); past the time budget it does not run.
-  PartRun seed_part(const Part& part, const std::vector<int>& obstacles, std::optional<long long> quota) const {
+  PartRun seed_part(const Part& part, std::optional<long long> quota) const {
     PartRun out;
     out.members = part.members;
-    out.obstacles = obstacles;
     if (out_of_time()) {
       out.skipped = true;
       return out;
     }
+    if (plans_on_whole_plan() && place_on_whole_plan(part, out)) return out;
+    const std::vector<int> obstacles = obstacles_of(part);
+    out.obstacles = obstacles;
     const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_);
     const Problem problem = make_part_problem(sub, o_);
     const std::vector<Seed> seeds = find_seeds(*sub.scenario, *sub.detector, o_, t0_, out.note);
@@ -286,6 +296,38 @@ class Decomposition {
     if (!out.plan) blocked(sub, out, consider);
     out.end_s = elapsed();
     return out;
+  }
+
+  // The planner seeds parts against the whole plan itself, every other UAV
+  // on its current trajectory found in the plan index: what it costs grows
+  // with the traffic near the part, not with the plan's size.
+  bool plans_on_whole_plan() const { return o_.seeder == "auto" || o_.seeder == "priority"; }
+
+  // The part placed by the planner against the whole plan as it is (parts
+  // still waiting on their nominal trajectories); false when the planner
+  // finds no place for it before the deadline.
+  bool place_on_whole_plan(const Part& part, PartRun& out) const {
+    PriorityOptions options;
+    options.deadline = deadline_;
+    const PlanIndex& index = *plan_index_;
+    const std::optional<Solution> placed = replan_uavs(sc_, exact_, index.plan(), part.members, options, &index);
+    ++out.evaluations;
+    if (!placed) {
+      out.note = "priority (whole plan): no place found";
+      return false;
+    }
+    OwnPlan own;
+    double cost = 0.0;
+    for (const int i : part.members) {
+      own.push_back(placed->trajectories[static_cast<std::size_t>(i)]);
+      cost += own_cost(i, own.back());
+    }
+    out.seeds.emplace_back("priority (whole plan)", own);
+    out.plan = std::move(own);
+    out.cost = cost;
+    out.origin = "priority (whole plan)";
+    out.end_s = elapsed();
+    return true;
   }
 
   // No seeder could fit the part among its obstacles: seed it alone. A plan
@@ -367,12 +409,9 @@ class Decomposition {
   // thread, results in wave order.
   template <class Work>
   std::vector<PartRun> run_wave(const std::vector<int>& wave, Work&& work) {
-    std::vector<std::vector<int>> obstacles;
-    for (const int p : wave) obstacles.push_back(obstacles_of(parts_[static_cast<std::size_t>(p)]));
     std::vector<PartRun> runs(wave.size());
-    tbb::parallel_for(std::size_t{0}, wave.size(), [&](std::size_t k) {
-      runs[k] = work(k, parts_[static_cast<std::size_t>(wave[k])], obstacles[k]);
-    });
+    tbb::parallel_for(std::size_t{0}, wave.size(),
+                      [&](std::size_t k) { runs[k] = work(k, parts_[static_cast<std::size_t>(wave[k])]); });
     ++waves_;
     return runs;
   }
@@ -380,6 +419,11 @@ class Decomposition {
   // ---- the whole plan ----
 
   void accept(Part& part, const OwnPlan& plan, double cost) {
+    if (plan_index_) {
+      std::vector<TrajectoryChange> changes;
+      for (std::size_t k = 0; k < plan.size(); ++k) changes.push_back(TrajectoryChange{part.members[k], &plan[k]});
+      plan_index_->apply(changes);
+    }
     for (std::size_t k = 0; k < plan.size(); ++k) {
       const int i = part.members[k];
       plan_.trajectories[static_cast<std::size_t>(i)] = plan[k];
@@ -525,6 +569,8 @@ class Decomposition {
       for (std::size_t w = 0; w < todo.size(); w += kPartsPerWave) {
         if (stopped()) return;
         if (!index_) index_.emplace(sc_, plan_, kObstacleMargin);
+        if (!plan_index_ && plans_on_whole_plan())
+          plan_index_.emplace(sc_, plan_, changes_ == 0 ? nominal_conflicts_ : exact_.report(sc_, plan_));
         std::vector<int> wave;
         for (std::size_t k = w; k < std::min(todo.size(), w + kPartsPerWave); ++k) {
           const Part& part = parts_[static_cast<std::size_t>(todo[k])];
@@ -532,9 +578,7 @@ class Decomposition {
         }
         if (wave.empty()) continue;
         const std::vector<PartRun> runs =
-            run_wave(wave, [&](std::size_t, const Part& part, const std::vector<int>& obstacles) {
-              return seed_part(part, obstacles, seed_quota(part));
-            });
+            run_wave(wave, [&](std::size_t, const Part& part) { return seed_part(part, seed_quota(part)); });
         for (std::size_t k = 0; k < wave.size(); ++k) apply_seed(wave[k], runs[k]);
         tell_observer();
       }
@@ -599,7 +643,7 @@ class Decomposition {
   // saw: their parts are merged to be seeded again. True when that happened.
   bool repair_union() {
     bool repaired = false;
-    for (const Conflict& c : exact_.report(sc_, plan_)) {
+    for (const Conflict& c : changes_ == 0 ? nominal_conflicts_ : exact_.report(sc_, plan_)) {
       const int qa = owner_[static_cast<std::size_t>(c.a)];
       const int qb = owner_[static_cast<std::size_t>(c.b)];
       const bool failed = (qa >= 0 && parts_[static_cast<std::size_t>(qa)].failed) ||
@@ -672,7 +716,7 @@ class Decomposition {
       const double threads =
           std::min<double>(static_cast<double>(wave.size()), tbb::this_task_arena::max_concurrency());
       const std::vector<PartRun> runs =
-          run_wave(wave, [&](std::size_t, const Part& part, const std::vector<int>& obstacles) {
+          run_wave(wave, [&](std::size_t, const Part& part) {
             const std::optional<Budget> b =
                 part_budget(o_.budget, share, end, threads, wave_weight, part.members.size());
             if (!b) {
@@ -681,7 +725,7 @@ class Decomposition {
               none.skipped = true;
               return none;
             }
-            return optimize_part(part, obstacles, *b, pass);
+            return optimize_part(part, obstacles_of(part), *b, pass);
           });
       for (std::size_t k = 0; k < wave.size(); ++k) after_run(wave[k], runs[k], last, out);
       tell_observer();
@@ -954,6 +998,10 @@ class Decomposition {
   // Built when the first part is seeded, from the nominal plan: a budget
   // spent by the nominal detection never pays for it.
   std::optional<NearIndex> index_;
+  // The whole plan's conflicts and trajectories as the planner looks them
+  // up when it seeds a part against the whole plan (plans_on_whole_plan()),
+  // built with the near-index and kept in step with plan_.
+  std::optional<PlanIndex> plan_index_;
   // The exact report of the nominal plan, which is the whole plan's as long
   // as no part's plan was accepted (changes_ == 0): a dense input whose
   // budget ends before any part is seeded is detected once, not three times.

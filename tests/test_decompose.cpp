@@ -506,6 +506,38 @@ TEST(Decompose, DenseSideToSideTrafficIsConflictFreeFromItsSeeds) {
 namespace deconflict {
 namespace {
 
+// The paper's side-to-side traffic at 300 UAVs: every part is seeded, the
+// smallest first, by the planner against the whole plan, before any part
+// is optimised, and the whole is conflict-free from the seeding on.
+TEST(Decompose, EveryPartIsSeededSmallestFirstBeforeAnyIsOptimised) {
+  const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 300}, {"seed", 1}}), 0);
+  SolveOptions o = by_parts(5);
+  const SolveResult r = solve(sc, o);
+  ASSERT_TRUE(r.record.feasible) << r.summary.seed_note;
+  EXPECT_TRUE(ExactDetector().report(sc, r.record.solution).empty());
+  std::size_t last_size = 0;
+  bool optimising = false;
+  int seeds = 0;
+  int sizes = 0;
+  for (const auto& entry : r.record.extra.at("components")) {
+    const std::string phase = entry.at("phase").get<std::string>();
+    if (phase == "optimize") {
+      optimising = true;
+      continue;
+    }
+    EXPECT_FALSE(optimising) << "a part was seeded after optimisation began";
+    const std::size_t size = entry.at("uavs").size();
+    EXPECT_GE(size, last_size);
+    sizes += size != last_size ? 1 : 0;
+    last_size = size;
+    EXPECT_EQ(entry.value("origin", ""), "priority (whole plan)");
+    ++seeds;
+  }
+  EXPECT_TRUE(optimising);
+  EXPECT_GE(seeds, 10);
+  EXPECT_GE(sizes, 3);  // parts of several sizes, in order
+}
+
 // The budget caps the seeding too: a swarm whose parts take far longer to
 // seed than the budget ends soon after it, saying which parts it left.
 TEST(Decompose, TheTimeBudgetEndsTheSeedingOfManyParts) {
