@@ -101,6 +101,7 @@ struct PartRun {
   std::vector<int> blockers;  // no plan: the obstacles its plan alone meets
   std::vector<int> obstacles;
   std::string note;
+  double start_s = 0.0;
   double end_s = 0.0;
   bool skipped = false;  // not run: the time budget was spent before its turn
   std::optional<StopReason> stop;  // why its optimizer's run ended
@@ -156,6 +157,7 @@ class Decomposition {
     int accepted_wave = -1;
     double cost = kInfinity;  // its UAVs' share of J, accepted plan
     std::vector<std::pair<std::string, OwnPlan>> seeds;
+    double seed_s = 0.0;  // how long its accepted seeding run took
   };
 
   double elapsed() const { return seconds(t0_, Clock::now()); }
@@ -268,6 +270,7 @@ class Decomposition {
   PartRun seed_part(const Part& part, std::optional<long long> quota) const {
     PartRun out;
     out.members = part.members;
+    out.start_s = elapsed();
     if (out_of_time()) {
       out.skipped = true;
       return out;
@@ -612,6 +615,7 @@ class Decomposition {
       if (misfit.empty()) {
         accept(part, *r.plan, r.cost);
         part.seeds = r.seeds;
+        part.seed_s = r.end_s - r.start_s;
         trace_part(members, "seed", r, true, "");
         return;
       }
@@ -719,7 +723,9 @@ class Decomposition {
           run_wave(wave, [&](std::size_t, const Part& part) {
             const std::optional<Budget> b =
                 part_budget(o_.budget, share, end, threads, wave_weight, part.members.size());
-            if (!b) {
+            // A run shorter than the part's seeding would end past its share
+            // (one repair of a large part takes about that long): it waits.
+            if (!b || (b->time_s && *b->time_s < part.seed_s)) {
               PartRun none;
               none.members = part.members;
               none.skipped = true;
