@@ -20,9 +20,9 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -194,8 +194,11 @@ class Decomposition {
     return list;
   }
 
+  // Built at its first use, from the whole plan as it is then (parts of a
+  // wave may ask at once), and kept in step with it from then on: a run
+  // whose parts all fail alone never builds it.
   const NearIndex& index() const {
-    if (!index_) throw std::logic_error("the near-index is used before any part was seeded");
+    std::call_once(index_built_, [this] { index_.emplace(sc_, plan_, kObstacleMargin); });
     return *index_;
   }
 
@@ -276,9 +279,19 @@ class Decomposition {
       return out;
     }
     if (plans_on_whole_plan() && place_on_whole_plan(part, out)) return out;
+    // Seeded alone first, which is cheap: a part no seeder places by itself
+    // has no place among obstacles either, and needs no problem among them.
+    const Workspace region = part_region(sc_, plan_, part.members);
+    Alone alone;
+    alone.seeds = find_seeds(alone_scenario(part.members, region), *base_, o_, t0_, alone.note);
+    if (alone.seeds.empty()) {
+      out.note = "alone: " + alone.note;
+      out.end_s = elapsed();
+      return out;
+    }
     const std::vector<int> obstacles = obstacles_of(part);
     out.obstacles = obstacles;
-    const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_);
+    const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_, region);
     const Problem problem = make_part_problem(sub, o_);
     const std::vector<Seed> seeds = find_seeds(*sub.scenario, *sub.detector, o_, t0_, out.note);
     const auto consider = [&](const std::string& origin, const Solution& seed) {
@@ -296,9 +309,27 @@ class Decomposition {
       return true;
     };
     for (const Seed& s : seeds) consider(s.origin, s.solution);
-    if (!out.plan) blocked(sub, out, consider);
+    if (!out.plan) blocked(sub, alone, out, consider);
     out.end_s = elapsed();
     return out;
+  }
+
+  // A part's seeds by itself, without obstacles, and what the seeders said.
+  struct Alone {
+    std::vector<Seed> seeds;
+    std::string note;
+  };
+
+  // The part's UAVs alone in `region`: the sub-problem's scenario without
+  // its obstacles.
+  Scenario alone_scenario(const std::vector<int>& members, const Workspace& region) const {
+    Scenario alone;
+    alone.name = sc_.name;
+    alone.presence = sc_.presence;
+    alone.cost = sc_.cost;
+    alone.workspace = region;
+    for (const int i : members) alone.uavs.push_back(sc_.uavs[static_cast<std::size_t>(i)]);
+    return alone;
   }
 
   // The planner seeds parts against the whole plan itself, every other UAV
@@ -333,16 +364,12 @@ class Decomposition {
     return true;
   }
 
-  // No seeder could fit the part among its obstacles: seed it alone. A plan
-  // that happens to clear them too is taken; otherwise the obstacles the
-  // fewest-blocked plan meets are the part's blocking neighbours.
+  // No seeder could fit the part among its obstacles: its seeds alone. A
+  // plan that happens to clear them too is taken; otherwise the obstacles
+  // the fewest-blocked plan meets are the part's blocking neighbours.
   template <class Consider>
-  void blocked(const SubProblem& sub, PartRun& out, Consider&& consider) const {
-    Scenario alone = *sub.scenario;
-    alone.uavs.resize(sub.members);
-    std::string note;
-    const std::vector<Seed> seeds = find_seeds(alone, *base_, o_, t0_, note);
-    for (const Seed& s : seeds) {
+  void blocked(const SubProblem& sub, const Alone& alone, PartRun& out, Consider&& consider) const {
+    for (const Seed& s : alone.seeds) {
       Solution mine = sub.parked;
       std::copy(s.solution.trajectories.begin(), s.solution.trajectories.end(), mine.trajectories.begin());
       if (consider(s.origin + " (alone)", mine)) continue;
@@ -356,7 +383,7 @@ class Decomposition {
         out.blockers = std::move(blockers);
     }
     if (out.plan) out.blockers.clear();
-    out.note += "; alone: " + note;
+    out.note += "; alone: " + alone.note;
   }
 
   // A part of lns_parts_from UAVs or more goes to large-neighbourhood
@@ -571,7 +598,6 @@ class Decomposition {
       ++rounds_;
       for (std::size_t w = 0; w < todo.size(); w += kPartsPerWave) {
         if (stopped()) return;
-        if (!index_) index_.emplace(sc_, plan_, kObstacleMargin);
         if (!plan_index_ && plans_on_whole_plan())
           plan_index_.emplace(sc_, plan_, changes_ == 0 ? nominal_conflicts_ : exact_.report(sc_, plan_));
         std::vector<int> wave;
@@ -1001,9 +1027,9 @@ class Decomposition {
   std::shared_ptr<const Detector> base_;
   ExactDetector exact_;
   Solution plan_;
-  // Built when the first part is seeded, from the nominal plan: a budget
-  // spent by the nominal detection never pays for it.
-  std::optional<NearIndex> index_;
+  // See index(); a budget spent by the nominal detection never pays for it.
+  mutable std::optional<NearIndex> index_;
+  mutable std::once_flag index_built_;
   // The whole plan's conflicts and trajectories as the planner looks them
   // up when it seeds a part against the whole plan (plans_on_whole_plan()),
   // built with the near-index and kept in step with plan_.
