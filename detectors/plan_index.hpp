@@ -73,6 +73,9 @@ class PlanIndex {
   // The other UAVs that fly through the grid cells `uav` flies through
   // (each cell about the area each UAV has, and some time), ascending.
   std::vector<int> near(int uav) const;
+  // The space-time grid of the plan those lookups use, for callers that
+  // want other margins (NearIndex::near); kept in step by apply().
+  const NearIndex& near_index() const { return near_; }
 
   // The plan becomes the plan with `changes`.
   void apply(std::span<const TrajectoryChange> changes);

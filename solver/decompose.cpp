@@ -197,7 +197,10 @@ class Decomposition {
   // Built at its first use, from the whole plan as it is then (parts of a
   // wave may ask at once), and kept in step with it from then on: a run
   // whose parts all fail alone never builds it.
+  // With the plan index (plans_on_whole_plan()) its own grid serves, so
+  // that a large swarm holds one.
   const NearIndex& index() const {
+    if (plan_index_) return plan_index_->near_index();
     std::call_once(index_built_, [this] { index_.emplace(sc_, plan_, kObstacleMargin); });
     return *index_;
   }
@@ -228,6 +231,7 @@ class Decomposition {
   // puts near the plan (no conflict is missed). Conflicts among the part's
   // own UAVs are its sub-problem's business (judged by the chosen detector).
   std::vector<Conflict> misfits(const std::vector<int>& members, const OwnPlan& plan) const {
+    if (plan_index_) return misfits_by_plan_index(members, plan);
     std::vector<int> others;
     for (std::size_t k = 0; k < plan.size(); ++k)
       index().near(plan[k], sc_.uavs[static_cast<std::size_t>(members[k])].envelope, 0.0, 0, others);
@@ -261,6 +265,18 @@ class Decomposition {
       c.b = global[static_cast<std::size_t>(c.b)];
       if (c.a > c.b) std::swap(c.a, c.b);
     }
+    return found;
+  }
+
+  // misfits() as the plan index gives them: its conflicts of the changed
+  // plan that a member takes part in, without those among members.
+  std::vector<Conflict> misfits_by_plan_index(const std::vector<int>& members, const OwnPlan& plan) const {
+    std::vector<TrajectoryChange> changes;
+    for (std::size_t k = 0; k < members.size(); ++k) changes.push_back(TrajectoryChange{members[k], &plan[k]});
+    std::vector<Conflict> found = plan_index_->changed_conflicts(changes);
+    found.erase(std::remove_if(found.begin(), found.end(),
+                               [&](const Conflict& c) { return contains(members, c.a) && contains(members, c.b); }),
+                found.end());
     return found;
   }
 

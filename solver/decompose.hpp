@@ -15,7 +15,16 @@
 // part has its first plan (seeding), the whole is conflict-free and stays so
 // (anytime), and every improvement an optimizer finds is kept only if it
 // still fits. Parts go in waves of kPartsPerWave, each wave solved against
-// the whole plan left by the previous ones.
+// the whole plan left by the previous ones. Every part is seeded before any
+// is optimised, the smallest first (the order that makes the most UAVs
+// conflict-free soonest). With the seeder `auto` or `priority` a part is
+// first placed by the prioritized planner against the whole plan itself,
+// every other UAV looked up in an index of it (detectors/plan_index.hpp), so
+// its candidates are tested against the traffic near them only, and a large
+// component is placed UAV by UAV as large-neighbourhood search repairs (no
+// seeder is tried on it first); only when the planner finds no place does the part go the way
+// below. A part is seeded alone first: when nothing places it alone it has
+// no plan among obstacles either, and fails at once.
 //
 // A plan that does not fit is not lost work: if it meets a part that changed
 // during its own wave, it is solved again with that part's new plan among
@@ -45,8 +54,9 @@
 // evaluations in proportion to each part's UAVs, the same iteration count for
 // every part, wall time in proportion to each part's UAVs within its wave's
 // share, spread over the threads (a part whose evaluation share is under one
-// does not run); a pass that may be followed by another takes nine tenths of
-// what is left. Every part's random seed comes from the
+// does not run, nor one whose time share is shorter than its seeding took:
+// its run would end past its share); a pass that may be followed by another
+// takes nine tenths of what is left. Every part's random seed comes from the
 // user's seed, its smallest UAV index and the pass, and waves, merges and
 // acceptance follow a fixed order, so with an evaluation or iteration budget
 // the result is the same bit for bit whatever the number of threads.
