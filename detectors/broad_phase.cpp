@@ -245,7 +245,8 @@ class PieceMaker {
     const std::vector<Point4D>& points = f.traj->points();
     if (!f.followable) {
       const Aabb box = detail::swept_bounds(*f.traj, *f.envelope);
-      still.push_back(make(box.lo, box.hi, f.window.begin, f.window.end, f.uav, false, f.envelope->bounds(), box.lo, Vec3::Zero()));
+      still.push_back(
+          make(box.lo, box.hi, f.window.begin, f.window.end, f.uav, false, f.envelope->bounds(), box.lo, Vec3::Zero()));
       return;
     }
     std::size_t i = 0;
@@ -257,10 +258,10 @@ class PieceMaker {
       const double from = std::max(f.window.begin, i == 0 ? f.window.begin : points[i].t);
       const double to = std::min(f.window.end, j + 1 == points.size() ? f.window.end : points[j].t);
       const Vec3& p = points[i].p;
+      const Box& box = f.envelope->bounds();
       if (to > from)
         still.push_back(
-            make(p + f.envelope->bounds().lo(), p + f.envelope->bounds().hi(), from, to, f.uav, true, f.envelope->bounds(), p,
-                 Vec3::Zero()));
+            make(p + box.lo(), p + box.hi(), from, to, f.uav, true, box, p, Vec3::Zero()));
       i = j + 1;
     }
   }
@@ -503,7 +504,8 @@ class StillIndex {
     const int axis = cell.axis;
     const auto begin = piece_.begin() + cell.first;
     const auto end = piece_.begin() + cell.last;
-    auto it = std::lower_bound(begin, end, lo - cell.widest, [axis](const Piece& s, float x) { return s.lo[axis] < x; });
+    auto it =
+        std::lower_bound(begin, end, lo - cell.widest, [axis](const Piece& s, float x) { return s.lo[axis] < x; });
     for (; it != end && it->lo[axis] <= hi; ++it) f(*it);
   }
 
@@ -547,7 +549,8 @@ class StillIndex {
     const int axis = cell.axis;
     std::sort(piece_.begin() + first, piece_.begin() + last,
               [axis](const Piece& p, const Piece& q) { return p.lo[axis] < q.lo[axis]; });
-    for (std::uint32_t e = first; e < last; ++e) cell.widest = std::max(cell.widest, piece_[e].hi[axis] - piece_[e].lo[axis]);
+    for (std::uint32_t e = first; e < last; ++e)
+      cell.widest = std::max(cell.widest, piece_[e].hi[axis] - piece_[e].lo[axis]);
     cell_[c] = static_cast<std::int32_t>(cells_.size());
     cells_.push_back(cell);
   }

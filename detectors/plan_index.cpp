@@ -77,7 +77,8 @@ void PlanIndex::StandGrid::near(const Aabb& box, std::vector<int>& out) const {
   });
 }
 
-PlanIndex::PlanIndex(const Scenario& scenario, Solution plan) : PlanIndex(scenario, plan, ExactDetector().report(scenario, plan)) {}
+PlanIndex::PlanIndex(const Scenario& scenario, Solution plan)
+    : PlanIndex(scenario, plan, ExactDetector().report(scenario, plan)) {}
 
 PlanIndex::PlanIndex(const Scenario& scenario, Solution plan, std::vector<Conflict> conflicts)
     : scenario_(&scenario), plan_(std::move(plan)), near_(scenario, plan_, 0.0) {

@@ -194,11 +194,11 @@ class Decomposition {
     return list;
   }
 
-  // Built at its first use, from the whole plan as it is then (parts of a
-  // wave may ask at once), and kept in step with it from then on: a run
-  // whose parts all fail alone never builds it.
-  // With the plan index (plans_on_whole_plan()) its own grid serves, so
-  // that a large swarm holds one.
+  // The plan index's grid when there is one (plans_on_whole_plan()), so
+  // that the whole plan is indexed once; otherwise a grid of its own, built
+  // at its first use from the whole plan as it is then (parts of a wave may
+  // ask at once) and kept in step with it from then on: a run whose parts
+  // all fail alone never builds it.
   const NearIndex& index() const {
     if (plan_index_) return plan_index_->near_index();
     std::call_once(index_built_, [this] { index_.emplace(sc_, plan_, kObstacleMargin); });
@@ -349,8 +349,8 @@ class Decomposition {
   }
 
   // The planner seeds parts against the whole plan itself, every other UAV
-  // on its current trajectory found in the plan index: what it costs grows
-  // with the traffic near the part, not with the plan's size.
+  // on its current trajectory: its candidates are tested against the UAVs
+  // the plan index finds near them, and no sub-problem is built.
   bool plans_on_whole_plan() const { return o_.seeder == "auto" || o_.seeder == "priority"; }
 
   // The part placed by the planner against the whole plan as it is (parts
