@@ -301,22 +301,22 @@ class PieceMaker {
   }
 
  private:
-  // Segment j of f during [t0, t1], in as many equal pieces as keep each
-  // within two cells along x and y.
+  // The segment m holds during [t0, t1]: one piece when it spans at most
+  // two cells along x and y, else as many equal pieces as keep each within
+  // a cell's width less its envelope.
   void add_segment(const Mover& m, double t0, double t1, std::vector<Piece>& moving, std::vector<Piece>& wide) const {
-    const Point4D& a = m.a;
-    const Vec3& v = m.v;
-    const Box& box = m.bounds;
-    const double travel = std::max(std::abs(v.x()), std::abs(v.y())) * (t1 - t0);
-    // What a piece may travel: a cell less its envelope and rounding.
-    const double room = layout_.cell - 2.0 * std::max(box.half_size.x(), box.half_size.y()) -
-                        8e-6 * (std::abs(a.p.x()) + std::abs(a.p.y()) + travel + 1.0);
-    if (!(travel > room)) {  // one piece, the common case
-      add_piece(segment_piece(m, t0, t1), moving, wide);
+    const Piece whole = segment_piece(m, t0, t1);
+    if (fits(whole)) {
+      moving.push_back(whole);
       return;
     }
+    const Box& box = m.bounds;
+    const double travel = std::max(std::abs(m.v.x()), std::abs(m.v.y())) * (t1 - t0);
+    // What a piece may travel: a cell less its envelope and rounding.
+    const double room = layout_.cell - 2.0 * std::max(box.half_size.x(), box.half_size.y()) -
+                        8e-6 * (std::abs(m.a.p.x()) + std::abs(m.a.p.y()) + travel + 1.0);
     const double parts = room > 0.0 ? std::floor(travel / room) + 1.0 : 1.0;
-    const int n = static_cast<int>(std::min(parts, static_cast<double>(kMaxPartsPerSegment)));
+    const int n = static_cast<int>(std::clamp(parts, 2.0, static_cast<double>(kMaxPartsPerSegment)));
     for (int i = 0; i < n; ++i) {
       const double from = i == 0 ? t0 : t0 + (t1 - t0) * i / n;
       const double to = i + 1 == n ? t1 : t0 + (t1 - t0) * (i + 1) / n;
@@ -324,9 +324,10 @@ class PieceMaker {
     }
   }
 
+  static bool fits(const Piece& piece) { return piece.ix1 - piece.ix0 <= 1 && piece.iy1 - piece.iy0 <= 1; }
+
   static void add_piece(const Piece& piece, std::vector<Piece>& moving, std::vector<Piece>& wide) {
-    const bool fits = piece.ix1 - piece.ix0 <= 1 && piece.iy1 - piece.iy0 <= 1;
-    (fits ? moving : wide).push_back(piece);
+    (fits(piece) ? moving : wide).push_back(piece);
   }
 
   // The piece of the segment from a at velocity v during [t0, t1].
