@@ -42,6 +42,9 @@ class PlanIndex {
   // One trajectory per UAV of `scenario`, which must outlive the index.
   // Costs one exact report of the whole plan.
   PlanIndex(const Scenario& scenario, Solution plan);
+  // The same with the plan's conflicts known (ExactDetector().report(scenario,
+  // plan), element by element): no report is made.
+  PlanIndex(const Scenario& scenario, Solution plan, std::vector<Conflict> conflicts);
 
   const Solution& plan() const { return plan_; }
   // The plan's conflicts: ExactDetector().report(scenario, plan()).
@@ -70,6 +73,9 @@ class PlanIndex {
   // The other UAVs that fly through the grid cells `uav` flies through
   // (each cell about the area each UAV has, and some time), ascending.
   std::vector<int> near(int uav) const;
+  // The space-time grid of the plan those lookups use, for callers that
+  // want other margins (NearIndex::near); kept in step by apply().
+  const NearIndex& near_index() const { return near_; }
 
   // The plan becomes the plan with `changes`.
   void apply(std::span<const TrajectoryChange> changes);

@@ -3,8 +3,10 @@
 #include "core/cost.hpp"
 #include "core/error.hpp"
 #include "detectors/exact.hpp"
-#include "optimizers/registry.hpp"
 #include "detectors/near_index.hpp"
+#include "detectors/plan_index.hpp"
+#include "optimizers/registry.hpp"
+#include "seeders/priority_planner.hpp"
 #include "solver/pass_budget.hpp"
 #include "solver/result.hpp"
 #include "solver/sub_problem.hpp"
@@ -18,9 +20,9 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -99,6 +101,7 @@ struct PartRun {
   std::vector<int> blockers;  // no plan: the obstacles its plan alone meets
   std::vector<int> obstacles;
   std::string note;
+  double start_s = 0.0;
   double end_s = 0.0;
   bool skipped = false;  // not run: the time budget was spent before its turn
   std::optional<StopReason> stop;  // why its optimizer's run ended
@@ -154,6 +157,7 @@ class Decomposition {
     int accepted_wave = -1;
     double cost = kInfinity;  // its UAVs' share of J, accepted plan
     std::vector<std::pair<std::string, OwnPlan>> seeds;
+    double seed_s = 0.0;  // how long its accepted seeding run took
   };
 
   double elapsed() const { return seconds(t0_, Clock::now()); }
@@ -169,11 +173,17 @@ class Decomposition {
            sc_.cost.eta_weight * std::abs(traj.end_time() - uav.eta);
   }
 
+  // The parts still waiting for a plan, smallest first (ties by first
+  // UAV): the order that makes the most UAVs conflict-free soonest.
   std::vector<int> pending() const {
     std::vector<int> list;
     for (std::size_t p = 0; p < parts_.size(); ++p)
       if (parts_[p].alive && !parts_[p].accepted && !parts_[p].failed) list.push_back(static_cast<int>(p));
-    return by_first_uav(std::move(list));
+    list = by_first_uav(std::move(list));
+    std::stable_sort(list.begin(), list.end(), [&](int a, int b) {
+      return parts_[static_cast<std::size_t>(a)].members.size() < parts_[static_cast<std::size_t>(b)].members.size();
+    });
+    return list;
   }
 
   std::vector<int> by_first_uav(std::vector<int> list) const {
@@ -184,8 +194,14 @@ class Decomposition {
     return list;
   }
 
+  // The plan index's grid when there is one (plans_on_whole_plan()), so
+  // that the whole plan is indexed once; otherwise a grid of its own, built
+  // at its first use from the whole plan as it is then (parts of a wave may
+  // ask at once) and kept in step with it from then on: a run whose parts
+  // all fail alone never builds it.
   const NearIndex& index() const {
-    if (!index_) throw std::logic_error("the near-index is used before any part was seeded");
+    if (plan_index_) return plan_index_->near_index();
+    std::call_once(index_built_, [this] { index_.emplace(sc_, plan_, kObstacleMargin); });
     return *index_;
   }
 
@@ -215,6 +231,7 @@ class Decomposition {
   // puts near the plan (no conflict is missed). Conflicts among the part's
   // own UAVs are its sub-problem's business (judged by the chosen detector).
   std::vector<Conflict> misfits(const std::vector<int>& members, const OwnPlan& plan) const {
+    if (plan_index_) return misfits_by_plan_index(members, plan);
     std::vector<int> others;
     for (std::size_t k = 0; k < plan.size(); ++k)
       index().near(plan[k], sc_.uavs[static_cast<std::size_t>(members[k])].envelope, 0.0, 0, others);
@@ -251,21 +268,46 @@ class Decomposition {
     return found;
   }
 
+  // misfits() as the plan index gives them: its conflicts of the changed
+  // plan that a member takes part in, without those among members.
+  std::vector<Conflict> misfits_by_plan_index(const std::vector<int>& members, const OwnPlan& plan) const {
+    std::vector<TrajectoryChange> changes;
+    for (std::size_t k = 0; k < members.size(); ++k) changes.push_back(TrajectoryChange{members[k], &plan[k]});
+    std::vector<Conflict> found = plan_index_->changed_conflicts(changes);
+    found.erase(std::remove_if(found.begin(), found.end(),
+                               [&](const Conflict& c) { return contains(members, c.a) && contains(members, c.b); }),
+                found.end());
+    return found;
+  }
+
   // ---- running parts ----
 
   // Seeds the part among its obstacles. With an evaluation budget it
   // evaluates at most `quota` seeds, and past it only until one fits (the
   // first plan of a part, like a monolithic run's first seed, is always
   // taken); past the time budget it does not run.
-  PartRun seed_part(const Part& part, const std::vector<int>& obstacles, std::optional<long long> quota) const {
+  PartRun seed_part(const Part& part, std::optional<long long> quota) const {
     PartRun out;
     out.members = part.members;
-    out.obstacles = obstacles;
+    out.start_s = elapsed();
     if (out_of_time()) {
       out.skipped = true;
       return out;
     }
-    const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_);
+    if (plans_on_whole_plan() && place_on_whole_plan(part, out)) return out;
+    // Seeded alone first, which is cheap: a part no seeder places by itself
+    // has no place among obstacles either, and needs no problem among them.
+    const Workspace region = part_region(sc_, plan_, part.members);
+    Alone alone;
+    alone.seeds = find_seeds(alone_scenario(part.members, region), *base_, o_, t0_, alone.note);
+    if (alone.seeds.empty()) {
+      out.note = "alone: " + alone.note;
+      out.end_s = elapsed();
+      return out;
+    }
+    const std::vector<int> obstacles = obstacles_of(part);
+    out.obstacles = obstacles;
+    const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_, region);
     const Problem problem = make_part_problem(sub, o_);
     const std::vector<Seed> seeds = find_seeds(*sub.scenario, *sub.detector, o_, t0_, out.note);
     const auto consider = [&](const std::string& origin, const Solution& seed) {
@@ -283,21 +325,67 @@ class Decomposition {
       return true;
     };
     for (const Seed& s : seeds) consider(s.origin, s.solution);
-    if (!out.plan) blocked(sub, out, consider);
+    if (!out.plan) blocked(sub, alone, out, consider);
     out.end_s = elapsed();
     return out;
   }
 
-  // No seeder could fit the part among its obstacles: seed it alone. A plan
-  // that happens to clear them too is taken; otherwise the obstacles the
-  // fewest-blocked plan meets are the part's blocking neighbours.
-  template <class Consider>
-  void blocked(const SubProblem& sub, PartRun& out, Consider&& consider) const {
-    Scenario alone = *sub.scenario;
-    alone.uavs.resize(sub.members);
+  // A part's seeds by itself, without obstacles, and what the seeders said.
+  struct Alone {
+    std::vector<Seed> seeds;
     std::string note;
-    const std::vector<Seed> seeds = find_seeds(alone, *base_, o_, t0_, note);
-    for (const Seed& s : seeds) {
+  };
+
+  // The part's UAVs alone in `region`: the sub-problem's scenario without
+  // its obstacles.
+  Scenario alone_scenario(const std::vector<int>& members, const Workspace& region) const {
+    Scenario alone;
+    alone.name = sc_.name;
+    alone.presence = sc_.presence;
+    alone.cost = sc_.cost;
+    alone.workspace = region;
+    for (const int i : members) alone.uavs.push_back(sc_.uavs[static_cast<std::size_t>(i)]);
+    return alone;
+  }
+
+  // The planner seeds parts against the whole plan itself, every other UAV
+  // on its current trajectory: its candidates are tested against the UAVs
+  // the plan index finds near them, and no sub-problem is built.
+  bool plans_on_whole_plan() const { return o_.seeder == "auto" || o_.seeder == "priority"; }
+
+  // The part placed by the planner against the whole plan as it is (parts
+  // still waiting on their nominal trajectories); false when the planner
+  // finds no place for it before the deadline.
+  bool place_on_whole_plan(const Part& part, PartRun& out) const {
+    PriorityOptions options;
+    options.deadline = deadline_;
+    const PlanIndex& index = *plan_index_;
+    const std::optional<Solution> placed = replan_uavs(sc_, exact_, index.plan(), part.members, options, &index);
+    ++out.evaluations;
+    if (!placed) {
+      out.note = "priority (whole plan): no place found";
+      return false;
+    }
+    OwnPlan own;
+    double cost = 0.0;
+    for (const int i : part.members) {
+      own.push_back(placed->trajectories[static_cast<std::size_t>(i)]);
+      cost += own_cost(i, own.back());
+    }
+    out.seeds.emplace_back("priority (whole plan)", own);
+    out.plan = std::move(own);
+    out.cost = cost;
+    out.origin = "priority (whole plan)";
+    out.end_s = elapsed();
+    return true;
+  }
+
+  // No seeder could fit the part among its obstacles: its seeds alone. A
+  // plan that happens to clear them too is taken; otherwise the obstacles
+  // the fewest-blocked plan meets are the part's blocking neighbours.
+  template <class Consider>
+  void blocked(const SubProblem& sub, const Alone& alone, PartRun& out, Consider&& consider) const {
+    for (const Seed& s : alone.seeds) {
       Solution mine = sub.parked;
       std::copy(s.solution.trajectories.begin(), s.solution.trajectories.end(), mine.trajectories.begin());
       if (consider(s.origin + " (alone)", mine)) continue;
@@ -311,7 +399,7 @@ class Decomposition {
         out.blockers = std::move(blockers);
     }
     if (out.plan) out.blockers.clear();
-    out.note += "; alone: " + note;
+    out.note += "; alone: " + alone.note;
   }
 
   // A part of lns_parts_from UAVs or more goes to large-neighbourhood
@@ -369,12 +457,9 @@ class Decomposition {
   // thread, results in wave order.
   template <class Work>
   std::vector<PartRun> run_wave(const std::vector<int>& wave, Work&& work) {
-    std::vector<std::vector<int>> obstacles;
-    for (const int p : wave) obstacles.push_back(obstacles_of(parts_[static_cast<std::size_t>(p)]));
     std::vector<PartRun> runs(wave.size());
-    tbb::parallel_for(std::size_t{0}, wave.size(), [&](std::size_t k) {
-      runs[k] = work(k, parts_[static_cast<std::size_t>(wave[k])], obstacles[k]);
-    });
+    tbb::parallel_for(std::size_t{0}, wave.size(),
+                      [&](std::size_t k) { runs[k] = work(k, parts_[static_cast<std::size_t>(wave[k])]); });
     ++waves_;
     return runs;
   }
@@ -382,6 +467,11 @@ class Decomposition {
   // ---- the whole plan ----
 
   void accept(Part& part, const OwnPlan& plan, double cost) {
+    if (plan_index_) {
+      std::vector<TrajectoryChange> changes;
+      for (std::size_t k = 0; k < plan.size(); ++k) changes.push_back(TrajectoryChange{part.members[k], &plan[k]});
+      plan_index_->apply(changes);
+    }
     for (std::size_t k = 0; k < plan.size(); ++k) {
       const int i = part.members[k];
       plan_.trajectories[static_cast<std::size_t>(i)] = plan[k];
@@ -526,7 +616,8 @@ class Decomposition {
       ++rounds_;
       for (std::size_t w = 0; w < todo.size(); w += kPartsPerWave) {
         if (stopped()) return;
-        if (!index_) index_.emplace(sc_, plan_, kObstacleMargin);
+        if (!plan_index_ && plans_on_whole_plan())
+          plan_index_.emplace(sc_, plan_, changes_ == 0 ? nominal_conflicts_ : exact_.report(sc_, plan_));
         std::vector<int> wave;
         for (std::size_t k = w; k < std::min(todo.size(), w + kPartsPerWave); ++k) {
           const Part& part = parts_[static_cast<std::size_t>(todo[k])];
@@ -534,9 +625,7 @@ class Decomposition {
         }
         if (wave.empty()) continue;
         const std::vector<PartRun> runs =
-            run_wave(wave, [&](std::size_t, const Part& part, const std::vector<int>& obstacles) {
-              return seed_part(part, obstacles, seed_quota(part));
-            });
+            run_wave(wave, [&](std::size_t, const Part& part) { return seed_part(part, seed_quota(part)); });
         for (std::size_t k = 0; k < wave.size(); ++k) apply_seed(wave[k], runs[k]);
         tell_observer();
       }
@@ -570,6 +659,7 @@ class Decomposition {
       if (misfit.empty()) {
         accept(part, *r.plan, r.cost);
         part.seeds = r.seeds;
+        part.seed_s = r.end_s - r.start_s;
         trace_part(members, "seed", r, true, "");
         return;
       }
@@ -601,7 +691,7 @@ class Decomposition {
   // saw: their parts are merged to be seeded again. True when that happened.
   bool repair_union() {
     bool repaired = false;
-    for (const Conflict& c : exact_.report(sc_, plan_)) {
+    for (const Conflict& c : changes_ == 0 ? nominal_conflicts_ : exact_.report(sc_, plan_)) {
       const int qa = owner_[static_cast<std::size_t>(c.a)];
       const int qb = owner_[static_cast<std::size_t>(c.b)];
       const bool failed = (qa >= 0 && parts_[static_cast<std::size_t>(qa)].failed) ||
@@ -674,16 +764,18 @@ class Decomposition {
       const double threads =
           std::min<double>(static_cast<double>(wave.size()), tbb::this_task_arena::max_concurrency());
       const std::vector<PartRun> runs =
-          run_wave(wave, [&](std::size_t, const Part& part, const std::vector<int>& obstacles) {
+          run_wave(wave, [&](std::size_t, const Part& part) {
             const std::optional<Budget> b =
                 part_budget(o_.budget, share, end, threads, wave_weight, part.members.size());
-            if (!b) {
+            // A run shorter than the part's seeding would end past its share
+            // (one repair of a large part takes about that long): it waits.
+            if (!b || (b->time_s && *b->time_s < part.seed_s)) {
               PartRun none;
               none.members = part.members;
               none.skipped = true;
               return none;
             }
-            return optimize_part(part, obstacles, *b, pass);
+            return optimize_part(part, obstacles_of(part), *b, pass);
           });
       for (std::size_t k = 0; k < wave.size(); ++k) after_run(wave[k], runs[k], last, out);
       tell_observer();
@@ -953,9 +1045,13 @@ class Decomposition {
   std::shared_ptr<const Detector> base_;
   ExactDetector exact_;
   Solution plan_;
-  // Built when the first part is seeded, from the nominal plan: a budget
-  // spent by the nominal detection never pays for it.
-  std::optional<NearIndex> index_;
+  // See index(); a budget spent by the nominal detection never pays for it.
+  mutable std::optional<NearIndex> index_;
+  mutable std::once_flag index_built_;
+  // The whole plan's conflicts and trajectories as the planner looks them
+  // up when it seeds a part against the whole plan (plans_on_whole_plan()),
+  // built with the near-index and kept in step with plan_.
+  std::optional<PlanIndex> plan_index_;
   // The exact report of the nominal plan, which is the whole plan's as long
   // as no part's plan was accepted (changes_ == 0): a dense input whose
   // budget ends before any part is seeded is detected once, not three times.
