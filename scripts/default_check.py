@@ -6,6 +6,12 @@ pagmo:cmaes --decompose off`, one after the other on each instance (so that
 the machine's load falls on all four alike).
 
     default_check.py BUILD OUT [--time 10] [--seed 1] [--suite deconflict-v1] [--only SUBSTRING]
+    default_check.py --study DIR
+
+The second form makes the same table from a study folder instead
+(examples/studies/default-check.json: the four as a study runs them, each
+run on one core, so that two run side by side on a two-core machine and
+their solutions can go to `suite refresh-best`); it writes DIR/table.md.
 
 OUT/runs.csv gets one row per run (instance, config, cost, feasible, on_time,
 wall_s, evaluations); a run already there is not made again, so an interrupted check goes
@@ -27,6 +33,13 @@ CONFIGS = {
     "pso": ["--optimizer", "pso"],
     "lns": ["--optimizer", "lns"],
     "cmaes-whole": ["--optimizer", "pagmo:cmaes", "--decompose", "off"],
+}
+# A study's labels for the four (pso as `solve` runs it: parts of 16 UAVs and more to lns).
+STUDY_LABELS = {
+    "auto": "default",
+    "pso[lns_parts=16]": "pso",
+    "lns": "lns",
+    "pagmo:cmaes[decompose=off]": "cmaes-whole",
 }
 FIELDS = ["instance", "config", "seed", "time", "cost", "feasible", "on_time", "wall_s", "evaluations"]
 WITHIN = 0.01
@@ -89,15 +102,42 @@ def table(results):
     return "\n".join(lines) + "\n"
 
 
+def study_rows(folder):
+    """The four configurations' rows of a study folder, in this script's names."""
+    path = Path(folder) / "runs.csv"
+    if not path.exists():
+        sys.exit(f"default_check: {path}: no such file (run the study first)")
+    rows = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            config = STUDY_LABELS.get(r["config"])
+            if config is not None:
+                rows.append({"instance": r["problem"], "config": config, "cost": r["cost"],
+                             "feasible": r["feasible"], "on_time": r["on_time"]})
+    return rows
+
+
+def report(results, out):
+    text = table(results)
+    out.write_text(text)
+    print(text.splitlines()[-1])
+    return 0 if all(ok for *_, ok in results) else 1
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("build")
-    ap.add_argument("out")
+    ap.add_argument("build", nargs="?")
+    ap.add_argument("out", nargs="?")
+    ap.add_argument("--study", help="make the table from this study folder instead of running the solves")
     ap.add_argument("--time", type=float, default=10.0)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--suite", default="deconflict-v1")
     ap.add_argument("--only", default="")
     a = ap.parse_args()
+    if a.study:
+        return report(verdicts(study_rows(a.study)), Path(a.study) / "table.md")
+    if not (a.build and a.out):
+        ap.error("BUILD and OUT are needed unless --study DIR is given")
     exe = str(Path(a.build) / "apps" / "deconflict")
     out = Path(a.out)
     instances = out / "instances"
@@ -127,10 +167,7 @@ def main():
                 done[key] = {k: str(v) for k, v in row.items()}
                 print(f"{name} {config}: {r['cost']:.6g}{'' if r['on_time'] else ' late'}", flush=True)
     results = verdicts([r for r in done.values() if r["seed"] == str(a.seed) and r["time"] == f"{a.time:g}"])
-    text = table(results)
-    (out / "table.md").write_text(text)
-    print(text.splitlines()[-1])
-    return 0 if all(ok for *_, ok in results) else 1
+    return report(results, out / "table.md")
 
 
 if __name__ == "__main__":
