@@ -1,10 +1,14 @@
 // The default pipeline, `auto`: lns first, whose planner repairs conflicts
 // and lateness (which a numeric search rarely undoes) and whose
 // neighbourhoods go on lowering the cost where a search of the whole plan
-// stalls on the seed; then, on a problem of at most `whole_uavs` variable
-// UAVs, CMA-ES (pagmo) on the whole plan from lns's incumbent, which closes
-// the last per cent on swaps and crossings; on a larger problem lns to the
-// end. lns has `lns_share` of the budget and hands over early when it has
+// stalls on the seed; then, on a problem of at most `whole_variables`
+// variables, CMA-ES (pagmo) on the whole plan from lns's incumbent, which
+// closes the last per cent on swaps and crossings; on a larger problem lns
+// to the end, the same run as `lns` with this seed. The limit is in
+// variables, not UAVs, because CMA-ES's progress per evaluation falls with
+// the dimension: on the suite at 10 s, CMA-ES after lns gains on 20 UAVs on
+// two-waypoint routes (80 variables), and loses to lns alone on circuits of
+// 20 UAVs (196-216 variables, docs/SUITE.md "The default pipeline"). lns has `lns_share` of the budget and hands over early when it has
 // nothing more to try (every UAV freed at once, every order tried); when
 // CMA-ES converges with budget left, lns runs again from its plan (a
 // chain, optimizers/chain.hpp). Each stage runs with its default
@@ -22,7 +26,7 @@ namespace deconflict {
 
 struct PortfolioParams {
   double lns_share = 0.5;  // of the budget, for lns before CMA-ES
-  int whole_uavs = 24;     // the most variable UAVs CMA-ES is run on
+  int whole_variables = 100;  // the most variables CMA-ES is run on
 
   static std::vector<ParamSpec> specs();
   static PortfolioParams from(const ParamValues& values);

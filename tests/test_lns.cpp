@@ -49,6 +49,24 @@ TEST(Lns, IsRegisteredAndLowersTheSeedsCost) {
   EXPECT_EQ(r.record.extra.at("improved_by"), "lns");
 }
 
+// Above auto.whole_variables the default pipeline is lns, run for run: the
+// same seed gives the same plan; at or below it CMA-ES follows and the
+// run has two stages.
+TEST(Lns, AboveItsVariableLimitTheDefaultPipelineIsLnsRunForRun) {
+  SolveOptions o = lns_for(60);
+  o.seeder = "one-at-a-time";
+  const SolveResult lns = solve(crossing12(), o);
+  o.optimizer = "auto";
+  o.params["auto"]["whole_variables"] = 3;
+  const SolveResult above = solve(crossing12(), o);
+  EXPECT_EQ(above.record.cost.total(), lns.record.cost.total());
+  EXPECT_TRUE(above.summary.stages.empty());
+  o.params.erase("auto");
+  const SolveResult within = solve(crossing12(), o);
+  ASSERT_EQ(within.summary.stages.size(), 2u);
+  EXPECT_EQ(within.summary.stages[1].name, "pagmo:cmaes");
+}
+
 TEST(Lns, RepairsAnIncumbentWithConflicts) {
   // The nominal plan (every pair in conflict) is the incumbent: repairs
   // free UAVs in conflicts until none is left.
