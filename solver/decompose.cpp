@@ -434,7 +434,7 @@ class Decomposition {
 
     std::unique_ptr<Optimizer> built;
     if (shared_ == nullptr)
-      built = make_optimizer(optimizer_for(part), o_.params, part_seed(o_.seed, part.members.front(), attempt));
+      built = make_optimizer(optimizer_for(part), optimizer_params(o_), part_seed(o_.seed, part.members.front(), attempt));
     const Optimizer& optimizer = shared_ != nullptr ? *shared_ : *built;
     StopObserver stop(stop_, deadline_, o_.observer);
     Run run(problem, budget, &stop, false);

@@ -11,6 +11,7 @@
 #include "solver/decompose.hpp"
 #include "solver/result.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -36,7 +37,34 @@ std::vector<int> changed_uavs(const Solution& plan, const Solution& nominal) {
   return changed;
 }
 
+// Whether one of the optimizer's stages has the seeder's name.
+bool shares_the_seeders_name(const SolveOptions& o) {
+  const std::vector<std::string> stages = optimizer_stages(o.optimizer);
+  return std::find(stages.begin(), stages.end(), o.seeder) != stages.end();
+}
+
+std::map<std::string, double> without(std::map<std::string, double> values, const std::vector<ParamSpec>& specs) {
+  for (const ParamSpec& p : specs) values.erase(p.name);
+  return values;
+}
+
 }  // namespace
+
+ComponentParams optimizer_params(const SolveOptions& o) {
+  ComponentParams params = o.params;
+  const auto it = params.find(o.seeder);
+  if (it != params.end() && shares_the_seeders_name(o))
+    it->second = without(it->second, seeder_component(o.seeder).params);
+  return params;
+}
+
+std::map<std::string, double> seeder_params(const SolveOptions& o) {
+  const std::map<std::string, double>& values = params_for(o.params, o.seeder);
+  if (values.empty() || !shares_the_seeders_name(o)) return values;
+  for (const ComponentInfo& info : optimizer_catalog())
+    if (info.name == o.seeder) return without(values, info.params);
+  return values;
+}
 
 std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const SolveOptions& o,
                              std::chrono::steady_clock::time_point t0, std::string& note) {
@@ -44,7 +72,7 @@ std::vector<Seed> find_seeds(const Scenario& sc, const Detector& detector, const
   std::function<bool()> stop;
   if (o.observer != nullptr) stop = [&o] { return o.observer->stop_requested(); };
   for (FoundPlan& plan :
-       run_seeders(o.seeder, sc, detector, params_for(o.params, o.seeder), t0, o.budget.time_s, stop, note))
+       run_seeders(o.seeder, sc, detector, seeder_params(o), t0, o.budget.time_s, stop, note))
     seeds.push_back(Seed{std::move(plan.seeder), std::move(plan.solution), std::nullopt, plan.found_s});
   return seeds;
 }
@@ -69,12 +97,12 @@ void check_solve_options(const SolveOptions& o) {
     throw InputError("--all-uavs makes every UAV a variable of one problem: it needs --decompose off (or auto)");
   // Building every component checks its name and parameters; nothing runs.
   const std::vector<std::string> stages = optimizer_stages(o.optimizer);
-  make_optimizer(o.optimizer, o.params, o.seed);
+  make_optimizer(o.optimizer, optimizer_params(o), o.seed);
   // Parts of lns_parts_from UAVs or more run lns, which reads its own
   // parameters (not under `auto`, which runs lns with its defaults).
   const bool lns_parts = o.lns_parts_from > 0 && o.optimizer != "none" && o.optimizer != "auto";
   if (lns_parts) make_optimizer("lns", o.params, o.seed);
-  ParamValues(seeder_component(o.seeder).params, params_for(o.params, o.seeder), o.seeder);  // no catalogue copy
+  ParamValues(seeder_component(o.seeder).params, seeder_params(o), o.seeder);  // no catalogue copy
   params_of(encoding_catalog(), "encoding", o.encoding, params_for(o.params, o.encoding));
   params_of(detector_catalog(), "detector", o.detector, params_for(o.params, o.detector));
   for (const auto& [component, values] : o.params) {
@@ -113,7 +141,7 @@ SolveResult solve(const Scenario& scenario, const SolveOptions& options) {
   const SolveOptions o = with_default_budget(options);
   // By parts, each part builds its own optimizer with its own seed.
   if (decomposes(o, scenario.size())) return solve_decomposed(scenario, o, nullptr);
-  return solve(scenario, o, *make_optimizer(o.optimizer, o.params, o.seed));
+  return solve(scenario, o, *make_optimizer(o.optimizer, optimizer_params(o), o.seed));
 }
 
 PreparedProblem prepare_problem(const Scenario& scenario, const SolveOptions& o,

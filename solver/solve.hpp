@@ -120,6 +120,13 @@ SolutionRecord checked_record(const Scenario& scenario, Solution plan);
 // and in range; InputError otherwise. solve() calls it first.
 void check_solve_options(const SolveOptions& options);
 
+// The parameters the optimizer stages and the seeder get. "auto" names both
+// the default optimizer and the default seeder, so `--set auto.NAME` may
+// mean either: where a seeder and a stage share their name, each gets the
+// keys it declares (one that neither declares is refused by both).
+ComponentParams optimizer_params(const SolveOptions& options);
+std::map<std::string, double> seeder_params(const SolveOptions& options);
+
 // The detector options choose, with its parameters. Shared with the
 // resolution by parts.
 std::shared_ptr<const Detector> chosen_detector(const SolveOptions& options);

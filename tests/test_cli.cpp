@@ -337,6 +337,25 @@ TEST_F(Cli, SolveReportsWhatEachStageOfAChainUsed) {
   EXPECT_EQ(stages[1]["name"], "pagmo:cmaes");
 }
 
+// "auto" names the default seeder and the default optimizer: `--set auto.NAME`
+// reaches whichever declares NAME, and a name neither declares is refused.
+TEST_F(Cli, SetAutoReachesTheSeederOrTheOptimizerThatDeclaresTheName) {
+  const std::string out = (dir_ / "s.json").string();
+  const std::string solve = "solve '" + example("star-4.json") + "' --evaluations 600 --json --out '" + out + "'";
+  const Result above = run(solve + " --set auto.whole_variables=3");
+  const Result lns = run(solve + " --optimizer lns");
+  ASSERT_EQ(above.status, 0) << above.err;
+  ASSERT_EQ(lns.status, 0) << lns.err;
+  EXPECT_FALSE(nlohmann::json::parse(above.out).contains("stages")) << above.out;
+  EXPECT_EQ(nlohmann::json::parse(above.out)["cost"], nlohmann::json::parse(lns.out)["cost"]);
+  const Result both = run(solve + " --set auto.whole_variables=3 --set auto.max_repairs=2");
+  EXPECT_EQ(both.status, 0) << both.err;
+  const Result neither = run(solve + " --set auto.nonsense=1");
+  EXPECT_EQ(neither.status, 2);
+  EXPECT_EQ(lines(neither.err), 1) << neither.err;
+  EXPECT_THAT(neither.err, HasSubstr("nonsense"));
+}
+
 // --out -: the solution is all of stdout; the summary goes to stderr.
 TEST_F(Cli, OutDashWritesOnlyTheSolutionToStdout) {
   const Result r = run("solve '" + example("crossing-2.json") + "' --evaluations 300 --out -");
