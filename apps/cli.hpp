@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/conflict.hpp"
+#include "core/number_text.hpp"
 #include "core/scenario.hpp"
 #include "core/solution.hpp"
 #include "detectors/separation.hpp"
@@ -52,8 +53,5 @@ MarginSeries plan_margins(const Scenario& sc, const Solution& plan, const std::v
                           int samples, int pairs, double reach);
 double default_reach(const Scenario& sc);
 nlohmann::json margins_json(const MarginSeries& m);
-
-// A number formatted for people: fixed with `digits` decimals.
-std::string fixed(double value, int digits = 3);
 
 }  // namespace deconflict::cli

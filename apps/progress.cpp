@@ -5,9 +5,7 @@
 
 #include <atomic>
 #include <cmath>
-#include <iomanip>
 #include <iostream>
-#include <sstream>
 #include <unistd.h>
 
 namespace deconflict::cli {
@@ -20,12 +18,6 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
 }  // namespace
-
-std::string fixed(double value, int digits) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(digits) << value;
-  return out.str();
-}
 
 ProgressObserver::ProgressObserver(bool enabled) : enabled_(enabled && ::isatty(STDERR_FILENO) == 1) {}
 

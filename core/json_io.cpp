@@ -2,14 +2,13 @@
 
 #include "core/error.hpp"
 #include "core/limits.hpp"
+#include "core/number_text.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -19,13 +18,6 @@
 #include <unordered_map>
 
 namespace deconflict {
-
-// Shortest text that reads back as the same double ("-1", "0.1", "1e+300").
-std::string format_number(double x) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
-  return std::string(buffer.data(), result.ptr);
-}
 
 namespace {
 

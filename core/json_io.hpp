@@ -9,6 +9,7 @@
 #include "core/anytime.hpp"
 #include "core/conflict.hpp"
 #include "core/cost.hpp"
+#include "core/number_text.hpp"
 #include "core/scenario.hpp"
 #include "core/solution.hpp"
 
@@ -32,9 +33,6 @@ struct SolutionRecord {
   Trace trace;
   nlohmann::json extra = nlohmann::json::object();  // further fields, written as they are
 };
-
-// Shortest text that reads back as the same double ("-1", "0.1", "1e+300").
-std::string format_number(double x);
 
 Scenario scenario_from_json(const nlohmann::json& j, const std::string& source);
 nlohmann::json scenario_to_json(const Scenario& scenario);

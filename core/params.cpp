@@ -1,21 +1,15 @@
 #include "core/params.hpp"
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <sstream>
 
 namespace deconflict {
 
 namespace {
-
-std::string format_number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
 
 // The parameters' names for a "(known: ...)", "none" when there are none.
 std::string known_params(const std::vector<ParamSpec>& specs) {

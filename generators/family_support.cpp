@@ -1,21 +1,15 @@
 #include "generators/family_support.hpp"
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 namespace deconflict::generators {
 
-std::string number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
-std::string metres(double v) { return number(v) + " m"; }
+std::string metres(double v) { return format_number(v) + " m"; }
 
 Placement placement_for(const std::string& family, const FamilyOptions& options) {
   const Box& bounds = options.envelope.bounds();

@@ -8,6 +8,7 @@
 #include "generators/families.hpp"
 
 #include "core/geometry.hpp"
+#include "core/number_text.hpp"
 #include "core/scenario.hpp"
 
 #include <cstdint>
@@ -17,8 +18,7 @@
 
 namespace deconflict::generators {
 
-// "12.5" and "12.5 m": numbers and lengths in error messages.
-std::string number(double v);
+// "12.5 m": a length in an error message.
 std::string metres(double v);
 
 // Where a UAV's reference point may be so that its envelope stays inside the

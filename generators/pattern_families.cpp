@@ -118,9 +118,9 @@ Scenario build_crossing(const FamilyOptions& options, int index) {
   // Everyone reaches the centre at `meet`; longer routes fly faster.
   const double meet = shortest / options.speed;
   if (longest / meet > kGeneratedSpeedMax)
-    throw InputError(family + ": with speed " + number(options.speed) + " m/s the longest route would need " +
-                     number(longest / meet) + " m/s to reach the centre in time, above the bound of " +
-                     number(kGeneratedSpeedMax) + " m/s; lower the speed");
+    throw InputError(family + ": with speed " + format_number(options.speed) + " m/s the longest route would need " +
+                     format_number(longest / meet) + " m/s to reach the centre in time, above the bound of " +
+                     format_number(kGeneratedSpeedMax) + " m/s; lower the speed");
 
   std::vector<Vec3> points;
   std::vector<int> owners;
@@ -218,9 +218,9 @@ Scenario build_sphere(const FamilyOptions& options, int index) {
   }
   const double slowest = *std::min_element(speeds.begin(), speeds.end());
   if (slowest < kGeneratedSpeedMin)
-    throw InputError(family + ": with speed " + number(options.speed) + " m/s the UAVs nearest the poles would fly " +
-                     number(slowest) + " m/s, below the bound of " + number(kGeneratedSpeedMin) +
-                     " m/s; raise the speed or use fewer UAVs");
+    throw InputError(family + ": with speed " + format_number(options.speed) +
+                     " m/s the UAVs nearest the poles would fly " + format_number(slowest) +
+                     " m/s, below the bound of " + format_number(kGeneratedSpeedMin) + " m/s; raise the speed or use fewer UAVs");
   const std::string advice = "neighbouring places on the sphere are closer than the envelopes allow; use a larger "
                              "size or fewer UAVs";
   require_clear(family, options, starts, identity_owners(options.uavs), advice);

@@ -66,7 +66,7 @@ constexpr double kPadSpacing = 1.2;
 // Hubs lie in the inner part of the area, so that their pads fit in it.
 constexpr double kHubInset = 0.1;
 
-std::string seconds(double v) { return number(v) + " s"; }
+std::string seconds(double v) { return format_number(v) + " s"; }
 
 // (i, j) of the k-th cell of a square spiral around (0, 0): 0 is the centre,
 // ring r (r >= 1) holds the 8r cells at Chebyshev distance r.
@@ -307,8 +307,9 @@ void check_options(const FamilyOptions& o) {
   if (o.cruise_speed_min > o.cruise_speed_max) refuse("cruise_speed_min is above cruise_speed_max");
   if (o.speed_min > o.speed_max) refuse("speed_min is above speed_max");
   if (o.cruise_speed_min < o.speed_min || o.cruise_speed_max > o.speed_max)
-    refuse("the cruise speeds [" + number(o.cruise_speed_min) + ", " + number(o.cruise_speed_max) +
-           "] m/s must lie within the speed bounds [" + number(o.speed_min) + ", " + number(o.speed_max) + "]");
+    refuse("the cruise speeds [" + format_number(o.cruise_speed_min) + ", " + format_number(o.cruise_speed_max) +
+           "] m/s must lie within the speed bounds [" + format_number(o.speed_min) + ", " +
+           format_number(o.speed_max) + "]");
   const double ground = 0.5 * o.vertical_separation;
   if (o.cruise_min < ground || o.cruise_max + ground > o.ceiling)
     refuse("the cruise band [" + metres(o.cruise_min) + ", " + metres(o.cruise_max) + "] must keep the " +
@@ -318,7 +319,7 @@ void check_options(const FamilyOptions& o) {
   const double climb = (o.cruise_max - ground) / o.climb_slope;
   if (2.0 * climb > o.trip_min)
     refuse("trip_min " + metres(o.trip_min) + " is shorter than a climb and a descent to cruise_max (" +
-           metres(2.0 * climb) + " along the ground at climb_slope " + number(o.climb_slope) +
+           metres(2.0 * climb) + " along the ground at climb_slope " + format_number(o.climb_slope) +
            "); use a longer trip_min or a steeper climb");
   if (o.trip_min > std::sqrt(2.0) * o.size) refuse("trip_min " + metres(o.trip_min) + " is longer than the area");
 }

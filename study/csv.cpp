@@ -17,13 +17,7 @@ std::string field(std::string_view text) {
   return quoted;
 }
 
-std::string number(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  return std::string(buffer.data(), result.ptr);
-}
+std::string number(double value) { return format_number(value); }
 
 std::string number(long long value) { return std::to_string(value); }
 
