@@ -11,7 +11,6 @@
 #include <cerrno>
 #include <cmath>
 #include <filesystem>
-#include <random>
 #include <set>
 #include <stdexcept>
 #include <system_error>
@@ -449,27 +448,6 @@ json parse_rejecting_duplicate_keys(const std::string& text, const std::string& 
   return json::parse(text, check);
 }
 
-std::string random_suffix(std::random_device& random) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
-  std::uniform_int_distribution<std::size_t> pick(0, sizeof(kAlphabet) - 2);
-  std::string suffix(6, 'X');
-  for (char& c : suffix) c = kAlphabet[pick(random)];
-  return suffix;
-}
-
-bool write_all(int fd, const std::string& content) {
-  std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
 }  // namespace
 
 // ------------------------------------------------------------ public API
@@ -591,64 +569,6 @@ json read_json_file(const std::string& path) {
                               without_exception_tag(e.what())));
   } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
     throw InputError(one_line(path + ": malformed JSON: " + without_exception_tag(e.what())));
-  }
-}
-
-namespace {
-
-// Where writing `path` really goes: a symbolic link is written through to its
-// target (the link stays a link); anything that exists and is not a regular
-// file (a FIFO, a device, a folder) is refused rather than replaced.
-std::string write_target(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path target(path);
-  for (int hops = 0; fs::is_symlink(fs::symlink_status(target, ec)); ++hops) {
-    if (hops == 40) throw InputError(one_line(path + ": cannot write: too many levels of symbolic links"));
-    const fs::path link = fs::read_symlink(target, ec);
-    if (ec) throw InputError(one_line(path + ": cannot write: " + ec.message()));
-    target = link.is_absolute() ? link : target.parent_path() / link;
-  }
-  const fs::file_status status = fs::status(target, ec);
-  if (fs::exists(status) && !fs::is_regular_file(status))
-    throw InputError(one_line(path + ": cannot write: not a regular file (give a file path, or - for standard output "
-                                     "where the command allows it)"));
-  return target.string();
-}
-
-}  // namespace
-
-void write_file_atomically(const std::string& requested, const std::string& content) {
-  const std::string path = write_target(requested);
-  const auto refuse = [&requested](int err) {
-    throw InputError(one_line(requested + ": cannot write: " + system_message(err)));
-  };
-  // O_EXCL with a random name rather than mkstemp: mkstemp creates the file
-  // 0600, and the renamed result should get the usual 0666 & ~umask.
-  std::random_device random;
-  std::string temporary;
-  int fd = -1;
-  for (int attempt = 0; fd < 0; ++attempt) {
-    temporary = path + ".tmp." + random_suffix(random);
-    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && (errno != EEXIST || attempt == 100)) refuse(errno);
-  }
-  // From here on the temporary exists; no failure may leave it behind.
-  if (!write_all(fd, content)) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(temporary.c_str());
-    refuse(err);
-  }
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(temporary.c_str());
-    refuse(err);
-  }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(temporary.c_str());
-    refuse(err);
   }
 }
 

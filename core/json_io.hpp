@@ -1,12 +1,14 @@
 // Reading and writing the files of docs/FORMATS.md. Readers validate every
 // rule and input limit it lists and throw InputError with one line naming
 // the file, the UAV, the field and the reason. Writers go through
-// write_file_atomically, so a reader never sees a half-written file. Files
-// are written with their keys in the order of docs/FORMATS.md, indent 1 and
-// a final newline; doubles print round-trip exact.
+// write_file_atomically (core/atomic_file.hpp), so a reader never sees a
+// half-written file. Files are written with their keys in the order of
+// docs/FORMATS.md, indent 1 and a final newline; doubles print round-trip
+// exact.
 #pragma once
 
 #include "core/anytime.hpp"
+#include "core/atomic_file.hpp"
 #include "core/conflict.hpp"
 #include "core/cost.hpp"
 #include "core/number_text.hpp"
@@ -57,11 +59,5 @@ std::string solution_file_text(const Scenario& scenario, const SolutionRecord& r
 // Parses a JSON file, InputError naming the file on failure (also for a
 // number too large for a double and for an object with a repeated key).
 nlohmann::json read_json_file(const std::string& path);
-// Writes to a temporary file beside path, then renames it over path: path
-// holds either its old content or all of the new, never a part. A symbolic
-// link is written through to its target; a path that exists and is not a
-// regular file (FIFO, device, folder) is refused. On failure the temporary is
-// removed and InputError("PATH: cannot write: REASON") thrown.
-void write_file_atomically(const std::string& path, const std::string& content);
 
 }  // namespace deconflict

@@ -1,17 +1,13 @@
 #include "study/results.hpp"
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "study/csv.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
-#include <cstring>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
-#include <unistd.h>
 
 namespace deconflict {
 
@@ -148,37 +144,19 @@ void Table::sort_by_id() {
 }
 
 void write_table(const std::string& path, const Table& table) {
-  // A name of our own beside the target, then rename: the target holds the
-  // old file or the whole new one.
-  static std::atomic<unsigned> counter{0};
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(++counter);
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) throw InputError(path + ": cannot write: " + std::strerror(errno));
+  AtomicFile file(path);
   std::string chunk = csv::join(table.header) + "\n";
-  int why = 0;  // errno of the first failure
-  const auto flush = [&] {
-    std::size_t done = 0;
-    while (why == 0 && done < chunk.size()) {
-      const ssize_t n = ::write(fd, chunk.data() + done, chunk.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) why = n < 0 ? errno : EIO;
-      else done += static_cast<std::size_t>(n);
-    }
-    chunk.clear();
-  };
   constexpr std::size_t kChunk = 1 << 20;
   for (const std::string_view row : table.rows) {
     chunk += row;
     chunk += '\n';
-    if (chunk.size() >= kChunk) flush();
+    if (chunk.size() >= kChunk) {
+      file.write(chunk);
+      chunk.clear();
+    }
   }
-  flush();
-  if (::close(fd) != 0 && why == 0) why = errno;
-  if (why == 0 && ::rename(temporary.c_str(), path.c_str()) != 0) why = errno;
-  if (why != 0) {
-    ::unlink(temporary.c_str());
-    throw InputError(path + ": cannot write: " + std::strerror(why));
-  }
+  file.write(chunk);
+  file.commit();
 }
 
 Table read_table(const std::string& path, const std::vector<std::string>& header, TableNotes& notes) {
