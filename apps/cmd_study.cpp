@@ -248,10 +248,10 @@ int run_study_command(const StudyRunCli& o) {
   options.on_progress = [&progress](const StudyProgress& p) { progress.update(p); };
   const InterruptGuard interrupt;  // Ctrl-C: stop, keep every finished run
   options.stop_requested = [] { return InterruptGuard::interrupted(); };
-  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double read_s = seconds_since(t0);
   const StudyRunSummary s = run_study(study, options);
   progress.finish();
-  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double total_s = seconds_since(t0);
   const double cpu_s = process_cpu_s() - cpu0;
 
   std::cout << "study " << study.name << (options.shard.whole() ? "" : " shard " + options.shard.text()) << ": "

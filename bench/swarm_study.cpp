@@ -107,7 +107,7 @@ int run(const StudyOptions& o) {
     for (int k = 0; k < o.count; ++k) {
       const auto g0 = std::chrono::steady_clock::now();
       const Scenario sc = generate_scenario("random", family, k);
-      const double generate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+      const double generate_s = seconds_since(g0);
       const std::vector<std::vector<int>> components =
           conflict_components(sc.size(), ExactDetector().report(sc, nominal_plan(sc)));
       const SolveResult r = deconflict::solve(sc, solve);

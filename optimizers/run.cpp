@@ -9,9 +9,7 @@ Run::Run(const Problem& problem, Budget budget, Observer* observer, bool paralle
          std::chrono::steady_clock::time_point start)
     : problem_(problem), budget_(budget), observer_(observer), parallel_(parallel), start_(start) {}
 
-double Run::elapsed() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-}
+double Run::elapsed() const { return seconds_since(start_); }
 
 long long Run::evaluations_left() const {
   long long left = std::numeric_limits<long long>::max();
@@ -143,7 +141,7 @@ std::size_t Run::evaluate_batch(std::span<const std::vector<double>> xs, std::ve
       consider(out[k], xs[k]);
     }
     done_so_far += size;
-    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk_start).count();
+    const double took = seconds_since(chunk_start);
     chunk_ = took < kChunkSeconds ? std::min(kMaxChunk, 2 * chunk_) : std::max<std::size_t>(1, chunk_ / 2);
   }
   return done_so_far;

@@ -1,5 +1,6 @@
 #include "seeders/auto_seeds.hpp"
 
+#include "core/anytime.hpp"
 #include "core/cost.hpp"
 #include "detectors/bounded.hpp"
 #include "seeders/catalog.hpp"
@@ -21,10 +22,6 @@ const std::vector<std::string> kAutoOrder = {"identity", "one-at-a-time", "verti
                                               "two-velocity", "priority"};
 const std::vector<std::string> kAutoOrderDense = {"identity", "priority", "vertical", "roundabout", "two-velocity",
                                                    "one-at-a-time"};
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Only the parameters of `auto` that this candidate knows.
 std::map<std::string, double> known_params(const std::string& seeder, const std::map<std::string, double>& all) {

@@ -82,7 +82,7 @@ SolveResult assemble_result(const Scenario& sc, const SolveOptions& o, SolveSumm
   if (!s.seed_note.empty()) rec.extra["seeder_note"] = s.seed_note;
   rec.extra["stop"] = {{"reason", stop_reason_name(s.stop)}, {"message", s.stop_message}};
   if (!s.stages.empty()) rec.extra["stages"] = stages_json(s.stages);
-  s.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  s.total_s = seconds_since(t0);
   rec.extra["wall_s"] = s.total_s;
   return result;
 }

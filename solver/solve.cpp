@@ -19,10 +19,6 @@ namespace deconflict {
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // UAVs whose trajectory in `plan` is not their nominal one.
 std::vector<int> changed_uavs(const Solution& plan, const Solution& nominal) {
   std::vector<int> changed;

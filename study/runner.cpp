@@ -279,10 +279,6 @@ class StopObserver final : public Observer {
   const std::function<bool()>& stop_;
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // CPU time of the calling thread: a run's own effort, however busy the machine.
 double thread_cpu_s() {
   timespec t{};
