@@ -99,16 +99,19 @@ std::pair<std::string, double> parse_assignment(const std::string& text) {
   return {key, *value};
 }
 
+double choice_index(const std::vector<std::string>& names, const std::string& who, const std::string& name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end())
+    throw InputError("value of " + who + " is none of its choices: '" + name + "' (known: " + joined_names(names) +
+                     ")");
+  return static_cast<double>(it - names.begin());
+}
+
 double param_value(const ParamSpec& spec, const std::string& owner, const std::string& text) {
   if (const std::optional<double> value = finite_number(text)) return *value;
   const std::string who = owner.empty() ? spec.name : owner + "." + spec.name;
   if (!is_choice(spec)) throw InputError("value of " + who + " is not a finite number: '" + text + "'");
-  const std::vector<std::string> names = choice_names(spec);
-  const auto it = std::find(names.begin(), names.end(), text);
-  if (it == names.end())
-    throw InputError("value of " + who + " is none of its choices: '" + text + "' (known: " + joined_names(names) +
-                     ")");
-  return static_cast<double>(it - names.begin());
+  return choice_index(choice_names(spec), who, text);
 }
 
 std::string param_text(const ParamSpec& spec, double value) {

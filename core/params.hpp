@@ -86,6 +86,10 @@ std::pair<std::string, std::string> split_assignment(const std::string& text);
 // Parses "KEY=VALUE" (value a finite number); InputError otherwise.
 std::pair<std::string, double> parse_assignment(const std::string& text);
 
+// The index of `name` among a named choice's `names`; InputError naming
+// `who` (OWNER.PARAMETER) and the names when it is none of them.
+double choice_index(const std::vector<std::string>& names, const std::string& who, const std::string& name);
+
 // The value `text` gives `spec`: a number, or for a named choice one of its
 // names; InputError naming owner.NAME (and the names) otherwise.
 double param_value(const ParamSpec& spec, const std::string& owner, const std::string& text);

@@ -202,17 +202,9 @@ LnsParams LnsParams::from(const ParamValues& v) {
 
 namespace {
 
-// The index of `name` among a named choice's names.
-double index_in(const std::vector<std::string>& names, const std::string& name, const std::string& what) {
-  const auto it = std::find(names.begin(), names.end(), name);
-  if (it == names.end())
-    throw InputError("lns." + what + ": unknown value '" + name + "' (known: " + joined_names(names) + ")");
-  return static_cast<double>(it - names.begin());
-}
-
 double inner_index(const std::string& name) {
   if (name == "pso" || name == "planner") return name == "pso" ? 0.0 : 1.0;
-  return index_in(LnsParams::inner_choices(), name, "inner");
+  return choice_index(LnsParams::inner_choices(), "lns.inner", name);
 }
 
 }  // namespace
@@ -221,7 +213,7 @@ Lns::Lns(LnsParams params, std::uint64_t seed) : params_(std::move(params)), see
   const ParamValues checked(LnsParams::specs(),
                             {{"size", params_.size},
                              {"batch", params_.batch},
-                             {"kinds", index_in(LnsParams::kind_choices(), params_.kinds, "kinds")},
+                             {"kinds", choice_index(LnsParams::kind_choices(), "lns.kinds", params_.kinds)},
                              {"inner", inner_index(params_.inner)},
                              {"inner_evaluations", static_cast<double>(params_.inner_evaluations)}},
                             "lns");
@@ -323,7 +315,7 @@ void Lns::run(Run& run, const std::vector<Seed>& /*seeds: already offered to the
   for (std::size_t k = 2; k <= size && orders < 24; ++k) orders *= static_cast<long long>(k);
   const bool whole = size == variables.size();
   const bool numeric = params_.inner != "planner";
-  const auto kinds = static_cast<std::size_t>(index_in(LnsParams::kind_choices(), params_.kinds, "kinds"));
+  const auto kinds = static_cast<std::size_t>(choice_index(LnsParams::kind_choices(), "lns.kinds", params_.kinds));
   const std::size_t batch = whole ? 1 : static_cast<std::size_t>(params_.batch);
   // The incremental evaluation follows the incumbent: built from the first
   // one, moved by every repair accepted.
