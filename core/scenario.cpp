@@ -18,10 +18,4 @@ double Workspace::outside_distance(const Vec3& p) const {
   return (below + above).norm();
 }
 
-int Scenario::index_of(const std::string& id) const {
-  for (int i = 0; i < size(); ++i)
-    if (uavs[static_cast<std::size_t>(i)].id == id) return i;
-  return -1;
-}
-
 }  // namespace deconflict

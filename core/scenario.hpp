@@ -53,8 +53,6 @@ struct Scenario {
   std::vector<UavSpec> uavs;
 
   int size() const { return static_cast<int>(uavs.size()); }
-  // Index of the UAV with this id, or -1.
-  int index_of(const std::string& id) const;
 };
 
 }  // namespace deconflict

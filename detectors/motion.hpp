@@ -71,8 +71,6 @@ class Cursor {
 
   // Time of the first point strictly after the last query (infinity if none).
   double next_time() const { return next_ < count_ ? points_[next_].t : kInfinity; }
-  // Index of that point (the point count if none).
-  std::size_t next_index() const { return next_; }
 
  private:
   const Point4D* points_;

@@ -44,7 +44,6 @@ class ObstacleDetector final : public Detector {
                          const std::vector<char>& active) const override;
 
   const Detector& base() const { return *base_; }
-  std::size_t obstacle_count() const { return obstacles_.size(); }
   // Whether the UAV with this id is an obstacle.
   bool is_obstacle(const std::string& id) const { return index_.count(id) != 0; }
 

@@ -34,7 +34,6 @@ struct Loaded {
   std::map<std::string, void*> modules;             // by module name
   std::vector<std::string> module_files;            // where each came from
   std::vector<void*> plugin_handles;
-  std::vector<std::string> plugin_files;
   bool host_global = false;
 };
 
@@ -154,7 +153,6 @@ void load_plugin(const std::string& path) {
     throw InputError("plugin " + path + ": no extern \"C\" void deconflict_register() in it");
   }
   l.plugin_handles.push_back(handle);
-  l.plugin_files.push_back(path);
   lock.unlock();  // the registration may itself load a module
   try {
     reinterpret_cast<void (*)()>(entry)();
@@ -174,12 +172,6 @@ void load_plugins(const std::string& list) {
 
 void load_plugins_from_environment() {
   if (const char* list = std::getenv("DECONFLICT_PLUGINS")) load_plugins(list);
-}
-
-std::vector<std::string> loaded_plugins() {
-  Loaded& l = loaded();
-  const std::lock_guard lock(l.mutex);
-  return l.plugin_files;
 }
 
 std::vector<std::string> loaded_modules() {

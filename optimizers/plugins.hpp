@@ -55,9 +55,6 @@ void load_plugins(const std::string& list);
 // The plugins named in the environment variable DECONFLICT_PLUGINS, if set.
 void load_plugins_from_environment();
 
-// The files of the plugins loaded so far, in load order.
-std::vector<std::string> loaded_plugins();
-
 // The file each loaded module was loaded from, by module name.
 std::vector<std::string> loaded_modules();
 

@@ -605,8 +605,6 @@ Checkpoints read_checkpoints(const Reader& r, const json& j, const Budget& budge
 
 }  // namespace
 
-std::string protocol_name(Protocol protocol) { return protocol == Protocol::search ? "search" : "anytime"; }
-
 ConfigName parse_config_name(const std::string& text) {
   ConfigName c;
   const auto open = text.find('[');

@@ -49,7 +49,6 @@ struct StudyProblem {
 // optimizer entry's) is one of them or a list of both; a `search`
 // configuration's label says "protocol=search".
 enum class Protocol { anytime, search };
-std::string protocol_name(Protocol protocol);
 
 // One optimizer configuration: options with everything but the budget, the
 // seed and the observer set.
