@@ -1,6 +1,5 @@
 # The command-line plumbing shared by the CLI and the study programs in bench/.
-# (The catalog of every component: --set looks a named choice up in it.)
-add_library(deconflict_cli STATIC progress.cpp solve_options.cpp catalog.cpp)
+add_library(deconflict_cli STATIC progress.cpp solve_options.cpp)
 target_link_libraries(deconflict_cli PUBLIC deconflict_solver deconflict_generators CLI11::CLI11
                       PRIVATE deconflict_warnings)
 

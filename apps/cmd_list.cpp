@@ -1,7 +1,7 @@
 // `deconflict list`: every named component with its parameters and defaults,
 // as a table or (--json) as data for tuners: docs/FORMATS.md.
 #include "apps/cli.hpp"
-#include "apps/catalog.hpp"
+#include "solver/catalog.hpp"
 
 #include <nlohmann/json.hpp>
 

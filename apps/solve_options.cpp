@@ -1,6 +1,6 @@
 #include "apps/progress.hpp"
 
-#include "apps/catalog.hpp"
+#include "solver/catalog.hpp"
 
 #include "core/error.hpp"
 #include "core/json_io.hpp"

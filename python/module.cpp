@@ -7,7 +7,6 @@
 // so TBB and Python optimizers on other threads can run meanwhile.
 #include "python/bindings.hpp"
 
-#include "apps/catalog.hpp"
 #include "apps/progress.hpp"
 #include "core/error.hpp"
 #include "core/json_io.hpp"
@@ -16,6 +15,7 @@
 #include "optimizers/registry.hpp"
 #include "problems/catalog.hpp"
 #include "seeders/catalog.hpp"
+#include "solver/catalog.hpp"
 #include "solver/solve.hpp"
 #include "study/results.hpp"
 #include "study/runner.hpp"
@@ -186,7 +186,7 @@ PySolution evaluated(const py::handle& scenario_h, const py::handle& solution_h)
 // ({"lns.inner": "pso"}), as --set takes it.
 double param_number_of(const py::handle& v, const std::string& component, const std::string& parameter) {
   if (!py::isinstance<py::str>(v)) return number_of(v, "parameter " + component + "." + parameter);
-  return cli::component_param_value(component, parameter, py::str(v));
+  return component_param_value(component, parameter, py::str(v));
 }
 
 // {"pso": {"swarm": 40}} or {"pso.swarm": 40}, as --set takes them.
@@ -675,4 +675,12 @@ PYBIND11_MODULE(_deconflict, m) {
   m.def("encoding_catalog", [] { return catalog_list(encoding_catalog()); });
   m.def("detector_catalog", [] { return catalog_list(detector_catalog()); });
   m.def("family_catalog", [] { return catalog_list(family_catalog()); });
+  m.def(
+      "catalog",
+      [] {
+        py::dict out;
+        for (const CatalogSection& section : full_catalog()) out[py::str(section.kind)] = catalog_list(section.items);
+        return out;
+      },
+      "Every component with its parameters (name, default, min, max, integer, doc), by kind.");
 }

@@ -1,1 +1,1 @@
-deconflict_library(solver DEPS deconflict_seeders deconflict_optimizers)
+deconflict_library(solver DEPS deconflict_seeders deconflict_optimizers deconflict_generators)

@@ -4,11 +4,9 @@
 #include "core/json_io.hpp"
 #include "core/limits.hpp"
 #include "generators/families.hpp"
-#include "detectors/catalog.hpp"
 #include "generators/suite.hpp"
 #include "optimizers/registry.hpp"
-#include "problems/catalog.hpp"
-#include "seeders/catalog.hpp"
+#include "solver/catalog.hpp"
 #include "study/csv.hpp"
 
 #include <tbb/parallel_for.h>
@@ -468,13 +466,8 @@ std::vector<std::map<std::string, double>> combinations(const std::map<std::stri
 // The parameter value a component has when none is given (nullopt for a
 // name no catalog knows).
 std::optional<double> default_of(const std::string& component, const std::string& name) {
-  for (const std::vector<ComponentInfo>& catalog :
-       {optimizer_catalog(), seeder_catalog(), encoding_catalog(), detector_catalog()})
-    for (const ComponentInfo& info : catalog)
-      if (info.name == component)
-        for (const ParamSpec& p : info.params)
-          if (p.name == name) return p.default_value;
-  return std::nullopt;
+  const std::optional<ParamSpec> spec = find_component_param(component, name);
+  return spec ? std::optional<double>(spec->default_value) : std::nullopt;
 }
 
 // What a configuration runs, whatever its label says: "pso" and

@@ -25,6 +25,7 @@ from ._deconflict import (  # noqa: F401  (the public names)
     Scenario,
     Solution,
     SolveResult,
+    catalog,
     detector_catalog,
     encoding_catalog,
     evaluate,
@@ -46,17 +47,6 @@ __all__ = [
 def generate(family, count=1, **options):
     """Scenarios 0 .. count-1 of a family, as `deconflict generate` writes them."""
     return [Scenario.generate(family, index, **options) for index in range(count)]
-
-
-def catalog():
-    """Every component with its parameters (name, default, min, max, integer, doc), by kind."""
-    return {
-        "optimizers": optimizer_catalog(),
-        "seeders": seeder_catalog(),
-        "encodings": encoding_catalog(),
-        "detectors": detector_catalog(),
-        "families": family_catalog(),
-    }
 
 
 class Param(NamedTuple):

@@ -1,4 +1,4 @@
-#include "apps/catalog.hpp"
+#include "solver/catalog.hpp"
 
 #include "detectors/catalog.hpp"
 #include "generators/families.hpp"
@@ -6,9 +6,7 @@
 #include "problems/catalog.hpp"
 #include "seeders/catalog.hpp"
 
-#include <optional>
-
-namespace deconflict::cli {
+namespace deconflict {
 
 std::vector<CatalogSection> full_catalog() {
   return {
@@ -18,6 +16,12 @@ std::vector<CatalogSection> full_catalog() {
       {"detectors", "detectors (--detector)", detector_catalog()},
       {"families", "scenario families (generate FAMILY, parameters with --set or --uavs/--size/--seed)", family_catalog()},
   };
+}
+
+std::optional<ParamSpec> find_component_param(const std::string& component, const std::string& param) {
+  for (const CatalogSection& section : full_catalog())
+    if (const ParamSpec* spec = find_param(section.items, component, param)) return *spec;
+  return std::nullopt;
 }
 
 double component_param_value(const std::string& component, const std::string& param, const std::string& text) {
@@ -30,4 +34,4 @@ double component_param_value(const std::string& component, const std::string& pa
   return param_value(plain, component, text);  // the error for a number
 }
 
-}  // namespace deconflict::cli
+}  // namespace deconflict
