@@ -120,6 +120,7 @@ add_subdirectory(seeders)
 add_subdirectory(optimizers)
 add_subdirectory(solver)
 add_subdirectory(study)
+add_subdirectory(cli)
 add_subdirectory(apps)
 # The installed package: libraries, headers, the CLI, the modules and
 # deconflictConfig.cmake (find_package(deconflict) -> deconflict::deconflict).

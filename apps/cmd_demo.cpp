@@ -2,7 +2,8 @@
 // (2–5 UAVs), circle, head-on and crossing cases, plus any scenario files
 // given — solved with the chosen optimizer, one table row each.
 #include "apps/cli.hpp"
-#include "apps/progress.hpp"
+#include "cli/progress.hpp"
+#include "cli/solve_options.hpp"
 #include "core/error.hpp"
 #include "core/json_io.hpp"
 #include "generators/families.hpp"

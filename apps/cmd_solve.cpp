@@ -1,7 +1,8 @@
 // `deconflict solve`: resolve a scenario's conflicts anytime-style and write
 // the best solution found, also when the budget or Ctrl-C ends the run.
 #include "apps/cli.hpp"
-#include "apps/progress.hpp"
+#include "cli/progress.hpp"
+#include "cli/solve_options.hpp"
 #include "core/error.hpp"
 #include "core/json_io.hpp"
 #include "core/params.hpp"

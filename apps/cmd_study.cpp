@@ -4,7 +4,7 @@
 // with several ranks, one shard per rank gathered on rank 0; `merge` joins
 // shard folders; `report` hands a folder to scripts/study_report.py.
 #include "apps/cli.hpp"
-#include "apps/progress.hpp"
+#include "cli/progress.hpp"
 #include "core/error.hpp"
 #include "study/mpi.hpp"
 #include "study/runner.hpp"

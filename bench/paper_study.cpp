@@ -5,7 +5,7 @@
 // row per run and iteration) into --out; scripts/paper_report.py turns them
 // into the paper's Tables 1-4 and Fig. 7. Runs go in parallel over scenarios
 // (--jobs), each single-threaded so wall times stay comparable.
-#include "apps/progress.hpp"
+#include "cli/solve_options.hpp"
 #include "core/error.hpp"
 #include "core/json_io.hpp"
 #include "generators/families.hpp"

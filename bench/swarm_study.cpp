@@ -8,7 +8,7 @@
 // ru_maxrss, which only grows: run one UAV count per process to read it per
 // count, as scripts/swarm_plot.py does). Paths of the generated scenarios
 // and solutions go to --keep when given, for checking them apart.
-#include "apps/progress.hpp"
+#include "cli/solve_options.hpp"
 #include "core/error.hpp"
 #include "core/json_io.hpp"
 #include "detectors/exact.hpp"

@@ -7,7 +7,7 @@
 // so TBB and Python optimizers on other threads can run meanwhile.
 #include "python/bindings.hpp"
 
-#include "apps/progress.hpp"
+#include "cli/solve_options.hpp"
 #include "core/error.hpp"
 #include "core/json_io.hpp"
 #include "detectors/catalog.hpp"

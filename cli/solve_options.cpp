@@ -1,4 +1,4 @@
-#include "apps/progress.hpp"
+#include "cli/solve_options.hpp"
 
 #include "solver/catalog.hpp"
 

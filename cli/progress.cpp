@@ -1,6 +1,6 @@
-#include "apps/progress.hpp"
+#include "cli/progress.hpp"
 
-#include "apps/cli.hpp"
+#include "core/number_text.hpp"
 #include "solver/result.hpp"
 
 #include <atomic>

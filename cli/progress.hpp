@@ -6,15 +6,12 @@
 #include "optimizers/run.hpp"
 #include "solver/solve.hpp"
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <csignal>
-#include <optional>
 #include <ostream>
 #include <string>
-#include <vector>
 
 namespace deconflict::cli {
 
@@ -55,13 +52,5 @@ class InterruptGuard {
 void print_solve_summary(std::ostream& out, const Scenario& sc, const SolveResult& result, const std::string& path);
 // The same as one JSON object (`solve --json`, docs/FORMATS.md).
 nlohmann::json solve_summary_json(const Scenario& sc, const SolveResult& result, const std::string& path);
-
-// Shared by solve and demo.
-void apply_sets(const std::vector<std::string>& sets, SolveOptions& options);
-Budget make_budget(std::optional<double> time_s, std::optional<long long> evaluations,
-                   std::optional<long long> iterations, std::optional<double> target);
-void add_solve_options(CLI::App& cmd, SolveOptions& s);
-void add_budget_options(CLI::App& cmd, std::optional<double>& time_s, std::optional<long long>& evaluations,
-                        std::optional<long long>& iterations, std::optional<double>& target);
 
 }  // namespace deconflict::cli
