@@ -20,7 +20,7 @@
 // every figure is per vector evaluated.
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
-#include "optimizers/pagmo_adapter.hpp"
+#include "optimizers/pagmo/internal.hpp"
 #include "optimizers/registry.hpp"
 #include "problems/catalog.hpp"
 #include "seeders/catalog.hpp"

@@ -42,7 +42,7 @@ get_property(deconflict_modules GLOBAL PROPERTY DECONFLICT_MODULES)
 install(TARGETS ${deconflict_modules} LIBRARY DESTINATION ${DECONFLICT_MODULE_DIR})
 foreach(folder core geo detectors generators problems seeders optimizers solver study)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/deconflict/${folder}
-          FILES_MATCHING PATTERN "*.hpp" PATTERN "pagmo" EXCLUDE PATTERN "ceres" EXCLUDE PATTERN "nlopt" EXCLUDE PATTERN "mpi" EXCLUDE)
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "mpi" EXCLUDE)
 endforeach()
 # `study report` and `plot` run these from beside the installed program.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/deconflict/scripts

@@ -9,12 +9,14 @@ target_link_options(deconflict_optimizers INTERFACE
 # and initialising libpagmo, or libceres and its dependencies (glog, gflags,
 # SuiteSparse, LAPACK, BLAS), cost more than a small solve, and even
 # libnlopt would be loaded and relocated at every start (docs/BENCHMARKS.md,
-# "Process start").
-set(module_libs Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
-deconflict_module(pagmo SOURCES pagmo/adapter.cpp LIBS Pagmo::pagmo ${module_libs})
-deconflict_module(ceres SOURCES ceres/polish.cpp LIBS Ceres::ceres ${module_libs})
-deconflict_module(nlopt SOURCES nlopt/adapter.cpp LIBS NLopt::nlopt ${module_libs})
-add_dependencies(deconflict_optimizers deconflict_pagmo deconflict_ceres deconflict_nlopt)
+# "Process start"). Each outside library has a folder of its own:
+# adapter.hpp (the optimizers' interface), catalog.cpp (their entries, in
+# this library), internal.hpp (what the catalogue and the module share),
+# module.cpp (the module) and a CMakeLists.txt that adds them.
+set(DECONFLICT_MODULE_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
+add_subdirectory(ceres)
+add_subdirectory(nlopt)
+add_subdirectory(pagmo)
 
 # Where the loader looks for modules: relative to the program (bin/ -> the
 # module folder, the same in the build tree, whose programs sit one folder

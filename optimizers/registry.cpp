@@ -2,13 +2,13 @@
 
 #include "core/error.hpp"
 
-#include "optimizers/ceres_polish.hpp"
+#include "optimizers/ceres/adapter.hpp"
 #include "optimizers/chain.hpp"
 #include "optimizers/ga.hpp"
 #include "optimizers/lns.hpp"
-#include "optimizers/nlopt_adapter.hpp"
+#include "optimizers/nlopt/adapter.hpp"
 #include "optimizers/none.hpp"
-#include "optimizers/pagmo_adapter.hpp"
+#include "optimizers/pagmo/adapter.hpp"
 #include "optimizers/portfolio.hpp"
 #include "optimizers/pso.hpp"
 #include "optimizers/random_search.hpp"

@@ -5,7 +5,7 @@
 #include "core/error.hpp"
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
-#include "optimizers/nlopt_adapter.hpp"
+#include "optimizers/nlopt/adapter.hpp"
 #include "optimizers/registry.hpp"
 #include "problems/catalog.hpp"
 #include "solver/solve.hpp"

@@ -9,7 +9,7 @@
 #include "core/error.hpp"
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
-#include "optimizers/pagmo_adapter.hpp"
+#include "optimizers/pagmo/adapter.hpp"
 #include "problems/catalog.hpp"
 #include "solver/solve.hpp"
 #include "tests/solve_support.hpp"

@@ -1,9 +1,9 @@
 // The catalogue side of the nlopt:* optimizers: the algorithms offered, their
 // parameters, the names refused and why. The runs themselves are the module
-// deconflict_nlopt.so (optimizers/nlopt/adapter.cpp), loaded the first time
+// deconflict_nlopt.so (optimizers/nlopt/module.cpp), loaded the first time
 // one is made, so a program that never runs NLopt never loads libnlopt.
-#include "optimizers/nlopt_adapter.hpp"
-#include "optimizers/nlopt_internal.hpp"
+#include "optimizers/nlopt/adapter.hpp"
+#include "optimizers/nlopt/internal.hpp"
 
 #include "core/error.hpp"
 #include "optimizers/plugins.hpp"

@@ -75,7 +75,7 @@
 // limited to 10 dimensions, fewer than most problems here).
 //
 // Where it lives: the catalogue (names, parameters, refusals) is in this
-// library; the runs, optimizers/nlopt/adapter.cpp, are the module
+// library; the runs, optimizers/nlopt/module.cpp, are the module
 // deconflict_nlopt.so, the only code that includes NLopt's headers or links
 // libnlopt (optimizers/plugins.hpp), loaded when an nlopt:* optimizer is made.
 #pragma once

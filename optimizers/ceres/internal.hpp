@@ -1,11 +1,11 @@
-// Between the `ceres` stage's catalogue entry (optimizers/ceres_polish.cpp)
-// and the module that holds the stage (optimizers/ceres/polish.cpp), and
+// Between the `ceres` stage's catalogue entry (optimizers/ceres/catalog.cpp)
+// and the module that holds the stage (optimizers/ceres/module.cpp), and
 // what the stage decodes on its Jets, for the test that holds it equal to
 // the encodings' decode on double; not part of the optimizer's interface
-// (optimizers/ceres_polish.hpp).
+// (optimizers/ceres/adapter.hpp).
 #pragma once
 
-#include "optimizers/ceres_polish.hpp"
+#include "optimizers/ceres/adapter.hpp"
 #include "problems/problem.hpp"
 
 #include <optional>

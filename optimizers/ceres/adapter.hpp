@@ -37,7 +37,7 @@
 // encoding the stage does nothing (the incumbent stands).
 //
 // Where it lives: the parameters and the registry entry are in this
-// library; the stage proper, optimizers/ceres/polish.cpp, is the module
+// library; the stage proper, optimizers/ceres/module.cpp, is the module
 // deconflict_ceres.so, the only code that includes Ceres' headers or links
 // it (optimizers/plugins.hpp). The entry loads it when the stage is made,
 // so a run without the stage never loads Ceres and its dependencies.

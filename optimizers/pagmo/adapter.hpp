@@ -6,13 +6,14 @@
 // evaluations all go through the Run, so budgets, the trace, the observer and
 // the anytime guarantee work as for our own optimizers.
 //
-// Where it lives: the catalogue below (names, docs, parameters, how each
-// algorithm's generations are counted) is in this library, so `list` and the
-// checks of names and parameters never touch pagmo. The adapter proper,
-// optimizers/pagmo/adapter.cpp, is the module deconflict_pagmo.so, the only
-// code that includes pagmo's headers or links libpagmo; it is loaded
-// (optimizers/plugins.hpp) the first time a pagmo:* optimizer is made, so a
-// run that uses none does not pay for loading and initialising libpagmo.
+// Where it lives: the catalogue (optimizers/pagmo/catalog.cpp: names, docs,
+// parameters, how each algorithm's generations are counted) is in this
+// library, so `list` and the checks of names and parameters never touch
+// pagmo. The adapter proper, optimizers/pagmo/module.cpp, is the module
+// deconflict_pagmo.so, the only code that includes pagmo's headers or links
+// libpagmo; it is loaded (optimizers/plugins.hpp) the first time a pagmo:*
+// optimizer is made, so a run that uses none does not pay for loading and
+// initialising libpagmo. optimizers/pagmo/internal.hpp is what the two share.
 //
 // How a run goes:
 //   - The initial population is the seeds' vectors (as many as fit) and
@@ -59,36 +60,10 @@
 
 #include <cstdint>
 #include <memory>
-#include <span>
 #include <string>
 #include <vector>
 
 namespace deconflict {
-
-// How one of pagmo's algorithms is offered and driven, apart from building
-// it (which needs pagmo, so the module does it).
-struct PagmoAlgorithm {
-  std::string name;  // after "pagmo:"
-  std::string doc;
-  std::vector<ParamSpec> params;
-  // Evaluations in each generation: the same in every generation of these
-  // algorithms, which is how the adapter sees where generations end.
-  long long (*generation_size)(const ParamValues& v, std::size_t dim) = nullptr;  // null: pop
-  // The parameter fixing the generations of one call, for the algorithms
-  // with a schedule over the call (empty = span the run's budget).
-  std::string generations_param = {};
-  // The generations of one call when only time limits the run.
-  long long time_only_generations = 1000000;
-  // Why a combination of values is refused (empty when it is fine).
-  std::string (*refusal)(const ParamValues& v) = nullptr;
-
-  long long evaluations_per_generation(const ParamValues& v, std::size_t dim) const;
-};
-
-// Every algorithm offered, in the order `list` shows them.
-const std::vector<PagmoAlgorithm>& pagmo_algorithms();
-// The algorithm called name (after "pagmo:"); InputError listing the known ones.
-const PagmoAlgorithm& pagmo_algorithm(const std::string& name);
 
 // pagmo:ALGORITHM with params checked against its specs and its refusal,
 // then built by the module (pagmo's own checks of the values). InputError
@@ -102,20 +77,5 @@ std::unique_ptr<Optimizer> make_pagmo_optimizer(const std::string& algorithm, co
 std::vector<OptimizerEntry> pagmo_entries();
 // entries followed by pagmo_entries(): the registry's one-line registration.
 std::vector<OptimizerEntry> with_pagmo_entries(std::vector<OptimizerEntry> entries);
-
-// Evaluates each x, in order, the way pagmo's algorithms do through the
-// adapter (pagmo::problem::fitness, the adapter's problem, the run) until
-// the run's budget ends; returns how many. For benchmarks: the adapter's own
-// cost per evaluation, without any algorithm; not part of the interface.
-namespace detail {
-std::size_t evaluate_through_pagmo(Run& run, std::span<const std::vector<double>> xs);
-}  // namespace detail
-
-// The module's entry points (extern "C", looked up by name).
-using PagmoMakeFunction = std::unique_ptr<Optimizer>(const std::string& algorithm, const ParamValues& params,
-                                                     std::uint64_t seed);
-using PagmoEvaluateFunction = std::size_t(Run& run, std::span<const std::vector<double>> xs);
-inline constexpr const char* kPagmoMakeSymbol = "deconflict_pagmo_make";
-inline constexpr const char* kPagmoEvaluateSymbol = "deconflict_pagmo_evaluate";
 
 }  // namespace deconflict

@@ -1,4 +1,4 @@
-#include "optimizers/pagmo_adapter.hpp"
+#include "optimizers/pagmo/internal.hpp"
 
 #include "core/error.hpp"
 #include "core/params.hpp"
@@ -150,7 +150,7 @@ bool flag(const ParamValues& v, const std::string& name) { return v.get_int(name
 // Builds the pagmo algorithm running `generations` generations per evolve() call.
 using MakeAlgorithm = pagmo::algorithm (*)(const ParamValues& v, unsigned generations, unsigned seed);
 
-// An algorithm of the catalogue (optimizers/pagmo_adapter.hpp) and how pagmo builds it.
+// An algorithm of the catalogue (optimizers/pagmo/adapter.hpp) and how pagmo builds it.
 struct AlgorithmDef {
   const PagmoAlgorithm& info;
   MakeAlgorithm make;
@@ -404,7 +404,7 @@ class PagmoOptimizer final : public Optimizer {
 
 }  // namespace deconflict
 
-// The module's entry points, looked up by name (optimizers/pagmo_adapter.hpp);
+// The module's entry points, looked up by name (optimizers/pagmo/adapter.hpp);
 // everything else in the module is hidden.
 #define DECONFLICT_MODULE_ENTRY extern "C" __attribute__((visibility("default")))
 

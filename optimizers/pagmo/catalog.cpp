@@ -1,4 +1,4 @@
-#include "optimizers/pagmo_adapter.hpp"
+#include "optimizers/pagmo/internal.hpp"
 
 #include "core/error.hpp"
 #include "core/params.hpp"

@@ -1,10 +1,10 @@
 // The catalogue side of the `ceres` stage: its parameters and its entry in
 // the registry. The stage itself is the module deconflict_ceres.so
-// (optimizers/ceres/polish.cpp), loaded the first time a stage is made or
+// (optimizers/ceres/module.cpp), loaded the first time a stage is made or
 // run, so a program that never polishes never loads Ceres and its
 // dependencies (glog, gflags, SuiteSparse, LAPACK, BLAS).
-#include "optimizers/ceres_polish.hpp"
-#include "optimizers/ceres_internal.hpp"
+#include "optimizers/ceres/adapter.hpp"
+#include "optimizers/ceres/internal.hpp"
 
 #include "core/error.hpp"
 #include "optimizers/plugins.hpp"

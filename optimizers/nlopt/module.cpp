@@ -1,8 +1,8 @@
-// The nlopt:* runs (optimizers/nlopt_adapter.hpp): the module
+// The nlopt:* runs (optimizers/nlopt/adapter.hpp): the module
 // deconflict_nlopt.so, the only code that includes NLopt's headers or links
 // libnlopt. It links no deconflict library: it binds to the loading
 // program's, and exports only its entry point.
-#include "optimizers/nlopt_internal.hpp"
+#include "optimizers/nlopt/internal.hpp"
 
 #include "core/error.hpp"
 

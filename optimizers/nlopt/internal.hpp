@@ -1,9 +1,9 @@
-// Between the nlopt:* catalogue (optimizers/nlopt_adapter.cpp) and the module
-// that runs NLopt (optimizers/nlopt/adapter.cpp); not part of the
-// optimizers' interface (optimizers/nlopt_adapter.hpp).
+// Between the nlopt:* catalogue (optimizers/nlopt/catalog.cpp) and the module
+// that runs NLopt (optimizers/nlopt/module.cpp); not part of the
+// optimizers' interface (optimizers/nlopt/adapter.hpp).
 #pragma once
 
-#include "optimizers/nlopt_adapter.hpp"
+#include "optimizers/nlopt/adapter.hpp"
 
 #include <cstdint>
 #include <string>

@@ -1,9 +1,9 @@
-// The `ceres` stage proper (optimizers/ceres_polish.hpp): the module
+// The `ceres` stage proper (optimizers/ceres/adapter.hpp): the module
 // deconflict_ceres.so, the only code that includes Ceres' headers or links
 // libceres. It links no deconflict library: it binds to the loading
 // program's, and exports only its entry points.
-#include "optimizers/ceres_internal.hpp"
-#include "optimizers/ceres_polish.hpp"
+#include "optimizers/ceres/internal.hpp"
+#include "optimizers/ceres/adapter.hpp"
 
 #include "detectors/exact.hpp"
 #include "problems/uav_decoder.hpp"
@@ -888,7 +888,7 @@ std::optional<Solution> decode(const Problem& problem, std::span<const double> x
 
 }  // namespace deconflict
 
-// The module's entry points, looked up by name (optimizers/ceres_internal.hpp);
+// The module's entry points, looked up by name (optimizers/ceres/internal.hpp);
 // everything else in the module is hidden.
 #define DECONFLICT_MODULE_ENTRY extern "C" __attribute__((visibility("default")))
 
