@@ -1,7 +1,7 @@
 #include "optimizers/neighbourhood_repair.hpp"
 
 #include "optimizers/registry.hpp"
-#include "problems/sub_problem.hpp"
+#include "problems/plan_part.hpp"
 #include "problems/waypoint_speed.hpp"
 
 #include <algorithm>
@@ -56,7 +56,7 @@ std::optional<Solution> search_neighbourhood(const Problem& problem, const Solut
   m = std::min(m, kMaxWaypoints);
 
   const std::vector<int> obstacles = uavs_over(sc, plan, region, freed);
-  const SubProblem sub = make_sub_problem(sc, plan, freed, obstacles, problem.shared_detector(), region);
+  const PlanPart sub = make_plan_part(sc, plan, freed, obstacles, problem.shared_detector(), region);
   EncodingLayout layout;
   for (std::size_t k = 0; k < freed.size(); ++k) {
     layout.variables.push_back(static_cast<int>(k));

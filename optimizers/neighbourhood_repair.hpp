@@ -1,6 +1,6 @@
 // A numeric optimizer as lns's repair operator (lns.inner): the freed UAVs
 // of one neighbourhood become a problem of their own
-// (problems/sub_problem.hpp), the UAVs over their region flying their
+// (problems/plan_part.hpp), the UAVs over their region flying their
 // incumbent trajectories as moving obstacles, in the waypoint-speed
 // encoding with as many waypoints per route as the trajectories it starts
 // from have corners (up to 8). The optimizer starts from the incumbent's

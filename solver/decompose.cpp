@@ -7,7 +7,7 @@
 #include "detectors/near_index.hpp"
 #include "solver/pass_budget.hpp"
 #include "solver/result.hpp"
-#include "solver/sub_problem.hpp"
+#include "solver/part_problem.hpp"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -265,7 +265,7 @@ class Decomposition {
       out.skipped = true;
       return out;
     }
-    const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_);
+    const PlanPart sub = make_plan_part(sc_, plan_, part.members, obstacles, base_);
     const Problem problem = make_part_problem(sub, o_);
     const std::vector<Seed> seeds = find_seeds(*sub.scenario, *sub.detector, o_, t0_, out.note);
     const auto consider = [&](const std::string& origin, const Solution& seed) {
@@ -292,7 +292,7 @@ class Decomposition {
   // that happens to clear them too is taken; otherwise the obstacles the
   // fewest-blocked plan meets are the part's blocking neighbours.
   template <class Consider>
-  void blocked(const SubProblem& sub, PartRun& out, Consider&& consider) const {
+  void blocked(const PlanPart& sub, PartRun& out, Consider&& consider) const {
     Scenario alone = *sub.scenario;
     alone.uavs.resize(sub.members);
     std::string note;
@@ -328,7 +328,7 @@ class Decomposition {
     PartRun out;
     out.members = part.members;
     out.obstacles = obstacles;
-    const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_);
+    const PlanPart sub = make_plan_part(sc_, plan_, part.members, obstacles, base_);
     const Problem problem = make_part_problem(sub, o_);
     OwnPlan current;
     for (const int i : part.members) current.push_back(plan_.trajectories[static_cast<std::size_t>(i)]);

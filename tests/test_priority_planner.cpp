@@ -95,7 +95,7 @@ TEST(PriorityPlanner, PlansAroundAnObstacleThatMoves) {
                 quadrotor("O", {Vec3(5, 1, 1.5), Vec3(5, 9, 1.5)}, 8.0)};
   const Trajectory4D o_flies = nominal_trajectory(whole.uavs[1]);
   Scenario part = whole;
-  part.uavs[1].waypoints = {Vec3(5, 1, 1.5), Vec3(5, 1, 1.5)};  // parked, as make_sub_problem puts it
+  part.uavs[1].waypoints = {Vec3(5, 1, 1.5), Vec3(5, 1, 1.5)};  // parked, as make_plan_part puts it
   const auto base = std::make_shared<const ExactDetector>();
   const ObstacleDetector sees_o_fly(base, {FixedTrajectory{"O", o_flies}});
   ASSERT_FALSE(sees_o_fly.report(part, nominal_plan(part)).empty());

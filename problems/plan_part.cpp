@@ -1,4 +1,4 @@
-#include "problems/sub_problem.hpp"
+#include "problems/plan_part.hpp"
 
 #include "core/solution.hpp"
 
@@ -80,14 +80,14 @@ Trajectory4D cut_nominal(const UavSpec& uav, int sectors) {
 
 }  // namespace
 
-SubProblem make_sub_problem(const Scenario& sc, const Solution& plan, const std::vector<int>& members,
-                            const std::vector<int>& obstacles, const std::shared_ptr<const Detector>& base) {
-  return make_sub_problem(sc, plan, members, obstacles, base, part_region(sc, plan, members));
+PlanPart make_plan_part(const Scenario& sc, const Solution& plan, const std::vector<int>& members,
+                        const std::vector<int>& obstacles, const std::shared_ptr<const Detector>& base) {
+  return make_plan_part(sc, plan, members, obstacles, base, part_region(sc, plan, members));
 }
 
-SubProblem make_sub_problem(const Scenario& sc, const Solution& plan, const std::vector<int>& members,
-                            const std::vector<int>& obstacles, const std::shared_ptr<const Detector>& base,
-                            const Workspace& region) {
+PlanPart make_plan_part(const Scenario& sc, const Solution& plan, const std::vector<int>& members,
+                        const std::vector<int>& obstacles, const std::shared_ptr<const Detector>& base,
+                        const Workspace& region) {
   Scenario sub;
   sub.name = sc.name;
   sub.presence = sc.presence;
@@ -106,7 +106,7 @@ SubProblem make_sub_problem(const Scenario& sc, const Solution& plan, const std:
     sub.uavs.push_back(std::move(parked));
     fixed.push_back(FixedTrajectory{sc.uavs[static_cast<std::size_t>(j)].id, traj});
   }
-  SubProblem p;
+  PlanPart p;
   p.members = members.size();
   p.obstacles = obstacles;
   p.parked = nominal_plan(sub);
@@ -115,7 +115,7 @@ SubProblem make_sub_problem(const Scenario& sc, const Solution& plan, const std:
   return p;
 }
 
-std::optional<std::vector<double>> nearest_vector(const SubProblem& sub, const Encoding& encoding, const Solution& seed,
+std::optional<std::vector<double>> nearest_vector(const PlanPart& sub, const Encoding& encoding, const Solution& seed,
                                                  int sectors) {
   for (std::size_t k = 0; k < sub.members; ++k)
     if (sub.scenario->uavs[k].waypoints.size() != 2) return std::nullopt;

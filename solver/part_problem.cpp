@@ -1,4 +1,4 @@
-#include "solver/sub_problem.hpp"
+#include "solver/part_problem.hpp"
 
 #include "problems/catalog.hpp"
 
@@ -9,7 +9,7 @@ int sectors_per_leg(const SolveOptions& o) {
   return static_cast<int>(o.encoding == "speed-only" ? params.get_int("sectors") : params.get_int("waypoints") + 1);
 }
 
-Problem make_part_problem(const SubProblem& sub, const SolveOptions& o) {
+Problem make_part_problem(const PlanPart& sub, const SolveOptions& o) {
   ProblemSpec spec;
   spec.encoding = o.encoding;
   spec.params = params_for(o.params, o.encoding);

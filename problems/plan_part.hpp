@@ -19,7 +19,7 @@ namespace deconflict {
 // its obstacles, each parked at one point of the sub-problem's workspace in
 // the sub-scenario (so they add nothing to its cost and break none of its
 // bounds) while the detector flies them on their real trajectories.
-struct SubProblem {
+struct PlanPart {
   std::shared_ptr<const Scenario> scenario;
   std::shared_ptr<const ObstacleDetector> detector;
   std::size_t members = 0;
@@ -47,20 +47,20 @@ Workspace part_region(const Scenario& scenario, const Solution& plan, const std:
 std::vector<int> uavs_over(const Scenario& scenario, const Solution& plan, const Workspace& region,
                            const std::vector<int>& members);
 
-// The sub-problem of `members` (scenario indices, ascending) among
+// The part of `members` (scenario indices, ascending) among
 // `obstacles` flying their trajectories in `plan`, judged by `base` around
 // the obstacles. Its workspace: part_region(), or `region`.
-SubProblem make_sub_problem(const Scenario& scenario, const Solution& plan, const std::vector<int>& members,
-                            const std::vector<int>& obstacles, const std::shared_ptr<const Detector>& base);
-SubProblem make_sub_problem(const Scenario& scenario, const Solution& plan, const std::vector<int>& members,
-                            const std::vector<int>& obstacles, const std::shared_ptr<const Detector>& base,
-                            const Workspace& region);
+PlanPart make_plan_part(const Scenario& scenario, const Solution& plan, const std::vector<int>& members,
+                        const std::vector<int>& obstacles, const std::shared_ptr<const Detector>& base);
+PlanPart make_plan_part(const Scenario& scenario, const Solution& plan, const std::vector<int>& members,
+                        const std::vector<int>& obstacles, const std::shared_ptr<const Detector>& base,
+                        const Workspace& region);
 
 // A seed the encoding cannot hold (one of its UAVs waits, say, and is
 // late) is still a good place to start from: the UAVs it can hold as they
 // are, the others on their nominal routes. No vector when some route has
 // more than two waypoints.
-std::optional<std::vector<double>> nearest_vector(const SubProblem& sub, const Encoding& encoding, const Solution& seed,
+std::optional<std::vector<double>> nearest_vector(const PlanPart& sub, const Encoding& encoding, const Solution& seed,
                                                  int sectors);
 
 }  // namespace deconflict
