@@ -1,6 +1,7 @@
 #include "study/csv.hpp"
 
-#include <array>
+#include "core/number_text.hpp"
+
 #include <charconv>
 #include <cmath>
 
