@@ -7,9 +7,9 @@
 #include "detectors/plan_index.hpp"
 #include "optimizers/registry.hpp"
 #include "seeders/priority_planner.hpp"
+#include "solver/part_problem.hpp"
 #include "solver/pass_budget.hpp"
 #include "solver/result.hpp"
-#include "solver/sub_problem.hpp"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -307,7 +307,7 @@ class Decomposition {
     }
     const std::vector<int> obstacles = obstacles_of(part);
     out.obstacles = obstacles;
-    const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_, region);
+    const PlanPart sub = make_plan_part(sc_, plan_, part.members, obstacles, base_, region);
     const Problem problem = make_part_problem(sub, o_);
     const std::vector<Seed> seeds = find_seeds(*sub.scenario, *sub.detector, o_, t0_, out.note);
     const auto consider = [&](const std::string& origin, const Solution& seed) {
@@ -384,7 +384,7 @@ class Decomposition {
   // plan that happens to clear them too is taken; otherwise the obstacles
   // the fewest-blocked plan meets are the part's blocking neighbours.
   template <class Consider>
-  void blocked(const SubProblem& sub, const Alone& alone, PartRun& out, Consider&& consider) const {
+  void blocked(const PlanPart& sub, const Alone& alone, PartRun& out, Consider&& consider) const {
     for (const Seed& s : alone.seeds) {
       Solution mine = sub.parked;
       std::copy(s.solution.trajectories.begin(), s.solution.trajectories.end(), mine.trajectories.begin());
@@ -416,7 +416,7 @@ class Decomposition {
     PartRun out;
     out.members = part.members;
     out.obstacles = obstacles;
-    const SubProblem sub = make_sub_problem(sc_, plan_, part.members, obstacles, base_);
+    const PlanPart sub = make_plan_part(sc_, plan_, part.members, obstacles, base_);
     const Problem problem = make_part_problem(sub, o_);
     OwnPlan current;
     for (const int i : part.members) current.push_back(plan_.trajectories[static_cast<std::size_t>(i)]);
