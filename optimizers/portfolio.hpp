@@ -8,14 +8,16 @@
 // variables, not UAVs, because CMA-ES's progress per evaluation falls with
 // the dimension: on the suite at 10 s, CMA-ES after lns gains on 20 UAVs on
 // two-waypoint routes (80 variables), and loses to lns alone on circuits of
-// 20 UAVs (196-216 variables, docs/SUITE.md "The default pipeline"). lns has `lns_share` of the budget and hands over early when it has
+// 20 UAVs (196-216 variables, docs/SUITE.md "The default pipeline").
+// lns has `lns_share` of the budget and hands over early when it has
 // nothing more to try (every UAV freed at once, every order tried); when
 // CMA-ES converges with budget left, lns runs again from its plan (a
 // chain, optimizers/chain.hpp). Each stage runs with its default
-// parameters, seeded from this one's seed. pagmo's module is loaded on a
-// thread of its own from the moment `auto` is made (before the solve's
-// clock starts, and while it seeds): loading it takes a tenth of a second,
-// which a short budget would otherwise spend waiting.
+// parameters, lns with this one's seed and CMA-ES with a stream of it.
+// pagmo's module is loaded on a thread of its own from the moment `auto`
+// is made (before the solve's clock starts, and while it seeds): loading it
+// takes a tenth of a second, which a short budget would otherwise spend
+// waiting.
 #pragma once
 
 #include "optimizers/registry.hpp"
