@@ -313,6 +313,25 @@ void PlanIndex::set_conflicts(std::vector<Conflict> conflicts) {
   }
 }
 
+std::vector<int> PlanIndex::partners(int uav) const {
+  std::vector<int> out;
+  for (const std::size_t c : conflicts_of_[static_cast<std::size_t>(uav)])
+    out.push_back(conflicts_[c].a == uav ? conflicts_[c].b : conflicts_[c].a);
+  sort_unique(out);
+  return out;
+}
+
+double PlanIndex::latest_end_without(const std::vector<int>& except) const {
+  for (auto it = ends_.rbegin(); it != ends_.rend(); ++it)
+    if (!in(except, it->second)) return it->first;
+  return -std::numeric_limits<double>::infinity();
+}
+
+detail::SweptFlight PlanIndex::swept_flight(int uav) const {
+  const auto u = static_cast<std::size_t>(uav);
+  return {{uav, &plan_.trajectories[u], velocity_[u].data(), &scenario_->uavs[u].envelope}, swept_[u]};
+}
+
 std::vector<int> PlanIndex::blockers(int uav, const Trajectory4D& trajectory, std::span<const int> ignored,
                                      std::size_t limit) const {
   const Scenario& sc = *scenario_;
@@ -320,23 +339,13 @@ std::vector<int> PlanIndex::blockers(int uav, const Trajectory4D& trajectory, st
   const Envelope& e = sc.uavs[static_cast<std::size_t>(uav)].envelope;
   if (trajectory.empty() || e.empty()) return out;
   const std::vector<Vec3> velocity = velocities_of(trajectory);
-  const Flying mine{&trajectory, velocity.data(), detail::swept_bounds(trajectory, e)};
+  const detail::SweptFlight mine{{uav, &trajectory, velocity.data(), &e}, detail::swept_bounds(trajectory, e)};
   std::vector<int> near;
   near_.near(trajectory, e, 0.0, 0, near);
   sort_unique(near);
   for (const int j : near) {
     if (j == uav || std::find(ignored.begin(), ignored.end(), j) != ignored.end()) continue;
-    const Flying other = flying(j);
-    const Envelope& ej = sc.uavs[static_cast<std::size_t>(j)].envelope;
-    if (other.trajectory->empty() || ej.empty() || !mine.swept.overlaps(other.swept)) continue;
-    // The pair's own horizon, as in a scenario of the two.
-    const Horizon h{std::min(trajectory.start_time(), other.trajectory->start_time()),
-                    std::max(trajectory.end_time(), other.trajectory->end_time())};
-    const detail::TimeSpan span = detail::pair_span(*other.trajectory, trajectory, sc.presence, h);
-    if (span.empty()) continue;
-    const detail::Flight a{j, other.trajectory, other.velocity, &ej};
-    const detail::Flight b{uav, &trajectory, velocity.data(), &e};
-    if (!(j < uav ? detail::exact_pair_conflicts(a, b, span) : detail::exact_pair_conflicts(b, a, span))) continue;
+    if (!detail::own_pair_conflicts(swept_flight(j), mine, sc.presence)) continue;
     out.push_back(j);
     if (out.size() > limit) break;
   }

@@ -20,6 +20,7 @@
 #include "core/conflict.hpp"
 #include "core/scenario.hpp"
 #include "core/solution.hpp"
+#include "detectors/exact_pair.hpp"
 #include "detectors/motion.hpp"
 #include "detectors/near_index.hpp"
 
@@ -46,9 +47,13 @@ class PlanIndex {
   // plan), element by element): no report is made.
   PlanIndex(const Scenario& scenario, Solution plan, std::vector<Conflict> conflicts);
 
+  const Scenario& scenario() const { return *scenario_; }
   const Solution& plan() const { return plan_; }
   // The plan's conflicts: ExactDetector().report(scenario, plan()).
   const std::vector<Conflict>& conflicts() const { return conflicts_; }
+
+  // The UAVs `uav` has a conflict with in the plan, ascending.
+  std::vector<int> partners(int uav) const;
 
   // ExactDetector().report(scenario, the plan with `changes`), element by
   // element. Each UAV at most once in `changes`.
@@ -69,6 +74,14 @@ class PlanIndex {
   // more than `limit` are found.
   std::vector<int> blockers(int uav, const Trajectory4D& trajectory, std::span<const int> ignored,
                             std::size_t limit) const;
+
+  // The latest arrival in the plan among the UAVs not in `except`
+  // (ascending), or -inf when there is none.
+  double latest_end_without(const std::vector<int>& except) const;
+
+  // UAV `uav` as a pairwise test sees it: its trajectory in the plan, its
+  // segment velocities and its swept box.
+  detail::SweptFlight swept_flight(int uav) const;
 
   // The other UAVs that fly through the grid cells `uav` flies through
   // (each cell about the area each UAV has, and some time), ascending.
