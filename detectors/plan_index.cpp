@@ -258,7 +258,10 @@ PlanIndex::Delta PlanIndex::delta(std::span<const TrajectoryChange> changes) con
 }
 
 std::vector<Conflict> PlanIndex::conflicts_with(std::span<const TrajectoryChange> changes) const {
-  Delta d = delta(changes);
+  return merged(delta(changes));
+}
+
+std::vector<Conflict> PlanIndex::merged(Delta d) const {
   std::vector<Conflict> out = std::move(d.tested);
   std::size_t next = 0;  // into d.dropped
   for (std::size_t c = 0; c < conflicts_.size(); ++c) {
@@ -294,11 +297,14 @@ double PlanIndex::severity_with(std::span<const TrajectoryChange> changes) const
 }
 
 std::vector<Conflict> PlanIndex::changed_conflicts(std::span<const TrajectoryChange> changes) const {
-  std::vector<Conflict> out = delta(changes).tested;
-  std::erase_if(out, [&](const Conflict& c) {
-    return std::none_of(changes.begin(), changes.end(),
-                        [&](const TrajectoryChange& ch) { return ch.uav == c.a || ch.uav == c.b; });
-  });
+  return changed_only(delta(changes).tested, changes);
+}
+
+std::vector<Conflict> PlanIndex::changed_only(std::vector<Conflict> out, std::span<const TrajectoryChange> changes) {
+  std::vector<int> changed;
+  for (const TrajectoryChange& ch : changes) changed.push_back(ch.uav);
+  std::sort(changed.begin(), changed.end());
+  std::erase_if(out, [&](const Conflict& c) { return !in(changed, c.a) && !in(changed, c.b); });
   std::sort(out.begin(), out.end(), report_order);
   return out;
 }
@@ -362,8 +368,10 @@ std::vector<int> PlanIndex::near(int uav) const {
   return out;
 }
 
-void PlanIndex::apply(std::span<const TrajectoryChange> changes) {
-  std::vector<Conflict> next = conflicts_with(changes);
+std::vector<Conflict> PlanIndex::apply(std::span<const TrajectoryChange> changes) {
+  Delta d = delta(changes);
+  std::vector<Conflict> changed_now = changed_only(d.tested, changes);
+  std::vector<Conflict> next = merged(std::move(d));
   std::vector<int> changed;
   for (const TrajectoryChange& c : changes) {
     changed.push_back(c.uav);
@@ -380,7 +388,7 @@ void PlanIndex::apply(std::span<const TrajectoryChange> changes) {
   set_conflicts(std::move(next));
   horizon_ = starts_.empty() ? Horizon{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}
                             : Horizon{starts_.front().first, ends_.back().first};
-  if (scenario_->presence != Presence::always) return;
+  if (scenario_->presence != Presence::always) return changed_now;
   for (const bool goal : {false, true}) {
     std::vector<std::pair<int, int>>& clashes = goal ? goal_clashes_ : start_clashes_;
     std::erase_if(clashes, [&](const std::pair<int, int>& p) { return in(changed, p.first) || in(changed, p.second); });
@@ -389,6 +397,7 @@ void PlanIndex::apply(std::span<const TrajectoryChange> changes) {
     std::sort(clashes.begin(), clashes.end());
     clashes.erase(std::unique(clashes.begin(), clashes.end()), clashes.end());
   }
+  return changed_now;
 }
 
 }  // namespace deconflict

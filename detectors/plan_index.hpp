@@ -90,8 +90,9 @@ class PlanIndex {
   // want other margins (NearIndex::near); kept in step by apply().
   const NearIndex& near_index() const { return near_; }
 
-  // The plan becomes the plan with `changes`.
-  void apply(std::span<const TrajectoryChange> changes);
+  // The plan becomes the plan with `changes`; returns what
+  // changed_conflicts(changes) would have, judged once for both.
+  std::vector<Conflict> apply(std::span<const TrajectoryChange> changes);
 
  private:
   // A UAV as a pair test sees it.
@@ -126,6 +127,10 @@ class PlanIndex {
     std::vector<std::size_t> dropped;  // their conflicts before: indices into conflicts_, ascending
   };
   Delta delta(std::span<const TrajectoryChange> changes) const;
+  // The plan's conflicts after the change d was made of.
+  std::vector<Conflict> merged(Delta d) const;
+  // Those of `conflicts` a changed UAV takes part in, in report order.
+  static std::vector<Conflict> changed_only(std::vector<Conflict> conflicts, std::span<const TrajectoryChange> changes);
   // conflicts_ becomes `conflicts`, with what is derived from it.
   void set_conflicts(std::vector<Conflict> conflicts);
 

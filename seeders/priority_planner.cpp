@@ -8,7 +8,6 @@
 #include "seeders/seed_tools.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -72,20 +71,26 @@ class Planner {
 
   // The same against an index, in one pass that leaves out the UAVs that
   // find no place (they stay unseen) and ends at the deadline with those it
-  // placed; the late ones are then planned again one by one.
+  // placed. When it places them all, and the time left allows four more
+  // passes like it, the plan is improved as a repair's is (passes with the
+  // late UAVs first); otherwise the late ones are planned again one by one,
+  // which costs what they do, not what the part does.
   Pass place_partially(const PlanIndex& index, const std::vector<int>& uavs) {
     start_repair(uavs, &index);
     partial_ = true;
+    const Clock::time_point start = Clock::now();
     Pass result = run_pass(uavs, false);
     if (!result.plan) return result;
+    const Clock::duration took = Clock::now() - start;
+    if (result.left_out.empty() && (!o_.deadline || Clock::now() + 4 * took < *o_.deadline)) {
+      partial_ = false;
+      result.plan = improved(std::move(*result.plan), uavs);
+      return result;
+    }
     std::vector<int> placed;
     for (const int i : uavs)
       if (result.plan->is_seen(i)) placed.push_back(i);
-    const long long b0 = built_, c0 = checks_;
-    const auto t0 = Clock::now();
     improve_late(*result.plan, placed);
-    if (uavs.size() > 50) std::fprintf(stderr, "DBG nominal %lld ontime %lld late %lld none %lld | checks ontime-found %lld ontime-fail %lld late %lld\n", dbg_[0], dbg_[1], dbg_[2], dbg_[3], dbg_[4], dbg_[5], dbg_[6]);
-    if (uavs.size() > 50) std::fprintf(stderr, "DBG pass: built %lld checks %lld; improve_late built %lld checks %lld %.3f s\n", b0, c0, built_ - b0, checks_ - c0, std::chrono::duration<double>(Clock::now() - t0).count());
     return result;
   }
 
@@ -336,17 +341,11 @@ class Planner {
                                     const std::optional<std::pair<double, double>>& conflict, double all_arrived,
                                     Pass& pass) const {
     const Trajectory4D& nominal_i = nominal(i);
-    if (checker.clear(nominal_i)) { ++dbg_[0]; return nominal_i; }
-    const long long c0 = checks_;
-    if (std::optional<Trajectory4D> t = first_clear(on_time_list(i, conflict), checker, pass)) { ++dbg_[1]; dbg_[4] += checks_ - c0; return t; }
+    if (checker.clear(nominal_i)) return nominal_i;
+    if (std::optional<Trajectory4D> t = first_clear(on_time_list(i, conflict), checker, pass)) return t;
     if (pass.out_of_time) return std::nullopt;
-    const long long c1 = checks_;
-    auto r = first_clear(late_list(i, conflict, all_arrived), checker, pass);
-    if (r) ++dbg_[2]; else ++dbg_[3];
-    dbg_[5] += c1 - c0; dbg_[6] += checks_ - c1;
-    return r;
+    return first_clear(late_list(i, conflict, all_arrived), checker, pass);
   }
-  mutable long long dbg_[8] = {0,0,0,0,0,0,0,0};
 
   // Among the cheapest on-time candidates, then the cheapest late ones, the
   // one that conflicts with the fewest others, all of them variables that

@@ -15,7 +15,6 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -103,6 +102,7 @@ struct PartRun {
   std::vector<int> blockers;  // no plan: the obstacles its plan alone meets
   std::vector<int> left_out;  // placed on the whole plan: members the planner found no place for, ascending
   bool out_of_time = false;   // the deadline ended that placement
+  bool on_whole_plan = false;  // placed by the planner against the whole plan
   std::vector<int> obstacles;
   std::string note;
   double start_s = 0.0;
@@ -376,12 +376,9 @@ class Decomposition {
   bool place_on_whole_plan(const Part& part, PartRun& out) const {
     PriorityOptions options;
     options.deadline = deadline_;
-    long long work = 0;
-    const auto t_dbg = Clock::now();
-    const Placement placed = place_uavs(*plan_index_, placing_order(part), options, &work);
-    if (part.members.size() > 50) { std::FILE* f = std::fopen("/tmp/c2/leftout.txt", "w"); for (int u : placed.left_out) std::fprintf(f, "%d\n", u); std::fclose(f); }
-    if (part.members.size() > 50) std::fprintf(stderr, "DBG place %zu uavs: placed %zu left %zu work %lld in %.3f s\n", part.members.size(), placed.placed.size(), placed.left_out.size(), work, seconds(t_dbg, Clock::now()));
+    const Placement placed = place_uavs(*plan_index_, placing_order(part), options);
     ++out.evaluations;
+    out.on_whole_plan = true;
     if (placed.placed.empty()) {
       out.note = "priority (whole plan): no place found";
       return false;
@@ -492,11 +489,14 @@ class Decomposition {
 
   // ---- the whole plan ----
 
-  void accept(Part& part, const OwnPlan& plan, double cost) {
+  // Part's plan into the whole plan; with a plan index, returns the
+  // conflicts its UAVs now have there (misfits()).
+  std::vector<Conflict> accept(Part& part, const OwnPlan& plan, double cost) {
+    std::vector<Conflict> met;
     if (plan_index_) {
       std::vector<TrajectoryChange> changes;
       for (std::size_t k = 0; k < plan.size(); ++k) changes.push_back(TrajectoryChange{part.members[k], &plan[k]});
-      plan_index_->apply(changes);
+      met = plan_index_->apply(changes);
     }
     for (std::size_t k = 0; k < plan.size(); ++k) {
       const int i = part.members[k];
@@ -511,6 +511,7 @@ class Decomposition {
     part.accepted = true;
     part.accepted_wave = waves_;
     part.cost = cost;
+    return met;
   }
 
   // Merges parts a and b into the one with the smaller first UAV; returns it.
@@ -675,22 +676,34 @@ class Decomposition {
     if (!part.alive || part.accepted || part.members != r.members) return;
     const std::vector<int>& members = r.members;
     if (r.plan) {
-      std::vector<Conflict> misfit = misfits(members, *r.plan);
       // Parts still waiting for their plan fit around this one in their
       // turn, and so do the members the planner left out.
-      misfit.erase(std::remove_if(misfit.begin(), misfit.end(),
-                                  [&](const Conflict& c) {
-                                    return contains(r.left_out, c.a) || contains(r.left_out, c.b) ||
-                                           waiting(contains(members, c.a) ? c.b : c.a);
-                                  }),
-                   misfit.end());
+      const auto fits_later = [&](const Conflict& c) {
+        return contains(r.left_out, c.a) || contains(r.left_out, c.b) || waiting(contains(members, c.a) ? c.b : c.a);
+      };
+      if (r.on_whole_plan) {
+        // Made against the whole plan, it can only meet parts placed
+        // beside it in this wave: it is taken, and the UAVs that met them
+        // are placed again like those left out (refitting the whole part
+        // would cost what placing it did).
+        std::vector<int> again = r.left_out;
+        for (const Conflict& c : accept(part, *r.plan, r.cost))
+          if (!fits_later(c)) again.push_back(contains(members, c.a) ? c.a : c.b);
+        again = sorted_unique(std::move(again));
+        part.seeds = r.seeds;
+        part.seed_s = r.end_s - r.start_s;
+        trace_part(members, "seed", r, true,
+                   again.empty() ? "" : std::to_string(again.size()) + " UAVs to place again, a part of their own");
+        if (!again.empty()) split_left_out(p, again, r.out_of_time);
+        return;
+      }
+      std::vector<Conflict> misfit = misfits(members, *r.plan);
+      misfit.erase(std::remove_if(misfit.begin(), misfit.end(), fits_later), misfit.end());
       if (misfit.empty()) {
         accept(part, *r.plan, r.cost);
         part.seeds = r.seeds;
         part.seed_s = r.end_s - r.start_s;
-        trace_part(members, "seed", r, true,
-                   r.left_out.empty() ? "" : std::to_string(r.left_out.size()) + " UAVs left out, a part again");
-        if (!r.left_out.empty()) split_left_out(p, r.left_out, r.out_of_time);
+        trace_part(members, "seed", r, true, "");
         return;
       }
       std::string note;
