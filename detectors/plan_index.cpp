@@ -22,6 +22,11 @@ std::vector<Vec3> velocities_of(const Trajectory4D& traj) {
   return out;
 }
 
+// A change of at least kWholeReportFrom UAVs and 1/kWholeReportShare of the
+// plan's is judged by a report of the whole plan (PlanIndex::apply).
+constexpr std::size_t kWholeReportFrom = 1000;
+constexpr std::size_t kWholeReportShare = 8;
+
 bool in(const std::vector<int>& sorted_uavs, int uav) {
   return std::binary_search(sorted_uavs.begin(), sorted_uavs.end(), uav);
 }
@@ -369,9 +374,18 @@ std::vector<int> PlanIndex::near(int uav) const {
 }
 
 std::vector<Conflict> PlanIndex::apply(std::span<const TrajectoryChange> changes) {
-  Delta d = delta(changes);
-  std::vector<Conflict> changed_now = changed_only(d.tested, changes);
-  std::vector<Conflict> next = merged(std::move(d));
+  // A change of a large share of the plan is judged by one exact report of
+  // the new plan: its broad phase sweeps every UAV at once, where the delta
+  // looks each changed UAV up on its own and tests the changed ones pair by pair.
+  const bool whole =
+      changes.size() >= kWholeReportFrom && changes.size() * kWholeReportShare >= plan_.trajectories.size();
+  std::vector<Conflict> changed_now;
+  std::vector<Conflict> next;
+  if (!whole) {
+    Delta d = delta(changes);
+    changed_now = changed_only(d.tested, changes);
+    next = merged(std::move(d));
+  }
   std::vector<int> changed;
   for (const TrajectoryChange& c : changes) {
     changed.push_back(c.uav);
@@ -384,6 +398,12 @@ std::vector<Conflict> PlanIndex::apply(std::span<const TrajectoryChange> changes
     velocity_[u] = velocities_of(plan_.trajectories[u]);
     near_.replace(c.uav, plan_.trajectories[u]);
     index_uav(c.uav);
+  }
+  if (whole) {
+    if (std::adjacent_find(changed.begin(), changed.end()) != changed.end())
+      throw std::invalid_argument("PlanIndex: a UAV changed twice");
+    next = ExactDetector().report(*scenario_, plan_);
+    changed_now = changed_only(next, changes);
   }
   set_conflicts(std::move(next));
   horizon_ = starts_.empty() ? Horizon{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}

@@ -469,18 +469,24 @@ class Planner {
     const std::unordered_map<int, int> none;
     std::optional<Trajectory4D> on_time = bumping(i, checker, conflict, -kInfinity, none, victims, true);
     if (!on_time || victims.empty()) return;
-    Board trial = plan;
-    trial.place(i, *on_time);
+    // Tried on the plan itself and undone unless cheaper: a copy of an
+    // indexed board costs what the part's size does.
+    std::vector<std::pair<int, Trajectory4D>> was{{i, plan.at(i)}};
+    for (const int v : victims) was.emplace_back(v, plan.at(v));
+    const auto undo = [&] {
+      for (const auto& [uav, trajectory] : was) plan.place(uav, trajectory);
+    };
     double before = own_cost(sc_, i, plan.at(i));
-    double after = own_cost(sc_, i, trial.at(i));
+    plan.place(i, *on_time);
+    double after = own_cost(sc_, i, plan.at(i));
     for (const int v : victims) {
       before += own_cost(sc_, v, plan.at(v));
-      std::optional<Trajectory4D> t = place_among_all(trial, v);
-      if (!t) return;
+      std::optional<Trajectory4D> t = place_among_all(plan, v);
+      if (!t) return undo();
       after += own_cost(sc_, v, *t);
-      trial.place(v, *t);
+      plan.place(v, *t);
     }
-    if (after < before) plan = std::move(trial);
+    if (after >= before) undo();
   }
 
   // UAV i placed anew against every other UAV's trajectory in plan.
