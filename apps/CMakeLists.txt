@@ -10,7 +10,7 @@ set_source_files_properties(tbb_on_demand.cpp PROPERTIES COMPILE_OPTIONS -fvisib
                             DECONFLICT_TBB_LIBRARY="$<TARGET_SONAME_FILE_NAME:TBB::tbb>")
 target_link_options(deconflict PRIVATE LINKER:--as-needed)
 # The C++ runtime is linked in: loading and relocating libstdc++.so is most
-# of a small run's start (docs/BENCHMARKS.md, "Process start"). The program
+# of a small run's start (docs/benchmarks/pipeline.md, "Process start"). The program
 # exports it (--export-dynamic, optimizers/CMakeLists.txt), so libtbb, the
 # modules and plugins, which load libstdc++.so, bind to this one copy for all
 # it holds: one exception state, one heap, one set of streams. Not under the

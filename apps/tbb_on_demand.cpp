@@ -1,15 +1,16 @@
 // TBB's run-time entry points for the `deconflict` program, loading libtbb
 // at the first call. TBB's templates (parallel_for, task_arena) compile to
-// calls of these twenty functions of libtbb's binary interface; defined here,
-// they leave the program without a link to libtbb, so a run that never works
-// in parallel (a small solve, `list`, `--help`) neither loads nor initialises
-// it: its loading, relocation and static tables cost about a tenth of such a
-// run (docs/BENCHMARKS.md, "Process start"). Each forwards to libtbb's own
-// definition, found by its mangled name; the names are TBB's stable
-// interface ("r1"), all are looked up at the first call, and a missing one
-// stops the program with its name. Modules that link libtbb share the one
-// loaded here. Hidden visibility (apps/CMakeLists.txt) keeps them out of the
-// program's exported symbols, so libtbb and modules bind to libtbb itself.
+// calls of these twenty functions of libtbb's binary interface; defined
+// here, they leave the program without a link to libtbb, so a run that
+// never works in parallel (a small solve, `list`, `--help`) neither loads
+// nor initialises it: its loading, relocation and static tables cost about
+// a tenth of such a run (docs/benchmarks/pipeline.md, "Process start").
+// Each forwards to libtbb's own definition, found by its mangled name; the
+// names are TBB's stable interface ("r1"), all are looked up at the first
+// call, and a missing one stops the program with its name. Modules that
+// link libtbb share the one loaded here. Hidden visibility
+// (apps/CMakeLists.txt) keeps them out of the program's exported symbols,
+// so libtbb and modules bind to libtbb itself.
 #include <tbb/cache_aligned_allocator.h>
 #include <tbb/info.h>
 #include <tbb/task_arena.h>

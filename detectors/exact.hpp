@@ -17,7 +17,8 @@
 namespace deconflict {
 
 // From this many UAVs on the broad phase pays for itself on
-// bench/bench_detectors.cpp's inputs (see docs/BENCHMARKS.md, "Detection").
+// bench/bench_detectors.cpp's inputs (see docs/benchmarks/detection.md,
+// "Detection").
 inline constexpr int kDefaultBroadPhaseMinUavs = 56;
 
 class ExactDetector final : public Detector {

@@ -4,15 +4,16 @@ deconflict_library(optimizers DEPS deconflict_problems deconflict_seeders ${CMAK
 target_link_options(deconflict_optimizers INTERFACE
                     $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:LINKER:--export-dynamic>)
 
-# The adapters of pagmo2, Ceres and NLopt are modules, loaded when a
-# pagmo:* optimizer, a ceres stage or an nlopt:* optimizer is made: loading
-# and initialising libpagmo, or libceres and its dependencies (glog, gflags,
+# The adapters of pagmo2, Ceres and NLopt are modules, loaded when a pagmo:*
+# optimizer, a ceres stage or an nlopt:* optimizer is made: loading and
+# initialising libpagmo, or libceres and its dependencies (glog, gflags,
 # SuiteSparse, LAPACK, BLAS), cost more than a small solve, and even
-# libnlopt would be loaded and relocated at every start (docs/BENCHMARKS.md,
-# "Process start"). Each outside library has a folder of its own:
-# adapter.hpp (the optimizers' interface), catalog.cpp (their entries, in
-# this library), internal.hpp (what the catalogue and the module share),
-# module.cpp (the module) and a CMakeLists.txt that adds them.
+# libnlopt would be loaded and relocated at every start
+# (docs/benchmarks/pipeline.md, "Process start"). Each outside library has a
+# folder of its own: adapter.hpp (the optimizers' interface), catalog.cpp
+# (their entries, in this library), internal.hpp (what the catalogue and the
+# module share), module.cpp (the module) and a CMakeLists.txt that adds
+# them.
 set(DECONFLICT_MODULE_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
 add_subdirectory(ceres)
 add_subdirectory(nlopt)

@@ -13,8 +13,8 @@
 //
 // Defaults: crossover 0.8 and mutation 0.05 per gene are those of Alejo et
 // al.'s GA; pop 40 (the PSO's swarm), tournament 2, 2 elites, BLX-α with
-// α = 0.5 (better than SBX on most runs: the sweep in docs/BENCHMARKS.md,
-// "GA defaults"), polynomial mutation η_m = 20.
+// α = 0.5 (better than SBX on most runs: the sweep in
+// docs/benchmarks/optimizers.md, "GA defaults"), polynomial mutation η_m = 20.
 #pragma once
 
 #include "optimizers/registry.hpp"
@@ -25,7 +25,7 @@ struct GaParams {
   int pop = 40;            // individuals per generation
   double crossover = 0.8;  // probability that a pair of parents is crossed (else copied)
   double mutation = 0.05;  // probability that a gene of a child is mutated
-  int crossover_op = 1;    // 0 = SBX, 1 = BLX-α (the default: docs/BENCHMARKS.md)
+  int crossover_op = 1;    // 0 = SBX, 1 = BLX-α (the default: docs/benchmarks/optimizers.md)
   double eta_c = 15.0;     // SBX distribution index: larger keeps children nearer their parents
   double alpha = 0.5;      // BLX-α: children drawn from the parents' interval widened by α·|p1 − p2| each side
   int mutation_op = 0;     // 0 = polynomial, 1 = Gaussian

@@ -34,7 +34,8 @@
 //   - the chance of a sparse re-spread, above.
 // With a count limit the clock is never read for f, so such runs repeat.
 //
-// Three registered configurations (docs/BENCHMARKS.md, "PSO defaults"):
+// Three registered configurations (docs/benchmarks/optimizers.md, "PSO
+// defaults"):
 //   pso           the tuned default: PsoParams{};
 //   pso:paper     the paper's Algorithm 1 with the parameters it gives
 //                 (φp 0.1, φg 0.9; ω 0.8, swarm 40), seeds as special

@@ -15,7 +15,7 @@ three large-swarm targets on their own squares (40 UAVs on
 40 m, 200 on 120 m, 1,000 on 300 m: targets.csv). `plot` draws the log-log
 plot of the time to the first conflict-free plan and to the budget's end
 against N, with the fitted slopes, and prints markdown tables of every
-figure for docs/BENCHMARKS.md.
+figure for docs/benchmarks/scale.md.
 """
 import argparse
 import csv
