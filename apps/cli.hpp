@@ -12,10 +12,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include <filesystem>
 #include <functional>
-#include <optional>
 #include <string>
+#include <vector>
 
 namespace deconflict::cli {
 
@@ -39,10 +38,12 @@ void add_study(CLI::App& app, Action& action);
 void add_suite(CLI::App& app, Action& action);
 void add_view(CLI::App& app, Action& action);
 
-// scripts/NAME beside an installed executable (PREFIX/bin, PREFIX/share),
-// in the source tree above a build folder (SOURCE/build-x/apps), or in the
-// source tree the build came from (apps/cmd_plot.cpp).
-std::optional<std::filesystem::path> find_script(const std::string& name);
+// Runs the Python tool `python3 -m deconflict_tools.MODULE ARGS` (the
+// package in scripts/, found beside an installed executable or in the source
+// tree: apps/cmd_plot.cpp) with the package on PYTHONPATH, and waits; its
+// exit status, or 2 when it died of a signal. InputError, naming `command`,
+// when Python or the package is missing.
+int run_python_tool(const std::string& module, std::vector<std::string> args, const std::string& command);
 
 // Separation margins of a plan for pictures (apps/cmd_view.cpp): `samples`
 // instants plus the conflicts' ends and middles, the `pairs` closest pairs,

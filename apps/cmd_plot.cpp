@@ -1,10 +1,11 @@
 // `deconflict plot SCENARIO SOL --out DIR`: pictures of a solution (the
-// paper's Figs. 9-13). The drawing is scripts/plot_solution.py (matplotlib);
-// this command reads both files first with the library's own readers, so a
-// bad scenario or solution is refused with the same one line as everywhere
-// else, before Python starts, and hands the script the separation margins
-// over time worked out by the library (detectors/separation.hpp) in a
-// temporary file.
+// paper's Figs. 9-13). The drawing is the Python tool
+// deconflict_tools.plot_solution (matplotlib); this command reads both files
+// first with the library's own readers, so a bad scenario or solution is
+// refused with the same one line as everywhere else, before Python starts,
+// and hands the tool the separation margins over time worked out by the
+// library (detectors/separation.hpp) in a temporary file. Also here: how the
+// CLI finds and starts the Python tools (run_python_tool).
 #include "apps/cli.hpp"
 #include "core/error.hpp"
 #include "core/json_io.hpp"
@@ -20,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -32,7 +34,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kPython = "/usr/bin/python3";
-constexpr const char* kScript = "plot_solution.py";
+constexpr const char* kPackage = "deconflict_tools";
+constexpr std::string_view kPythonPath = "PYTHONPATH=";
 
 struct PlotOptions {
   std::string scenario;
@@ -41,14 +44,18 @@ struct PlotOptions {
 };
 
 
-// Runs argv[0] with argv and waits; its exit status, or 2 when it died of a
-// signal (the script's own errors already exit 2).
-int run_and_wait(std::vector<std::string> args) {
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
+// Runs args[0] with args and the environment env, and waits; its exit
+// status, or 2 when it died of a signal (the tools' own errors already exit 2).
+int run_and_wait(std::vector<std::string> args, std::vector<std::string> env) {
+  const auto pointers = [](std::vector<std::string>& strings) {
+    std::vector<char*> out;
+    for (std::string& s : strings) out.push_back(s.data());
+    out.push_back(nullptr);
+    return out;
+  };
+  std::vector<char*> argv = pointers(args), envp = pointers(env);
   pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), envp.data()) != 0)
     throw InputError(std::string("cannot start ") + argv[0]);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0)
@@ -84,41 +91,61 @@ class TemporaryFile {
 };
 
 int run_plot(const PlotOptions& o) {
-  // The script reads the two files again itself; the margins come from here.
+  // The tool reads the two files again itself; the margins come from here.
   const Scenario scenario = read_scenario(o.scenario);
   const Solution solution = read_solution(o.solution, scenario);
-  if (::access(kPython, X_OK) != 0)
-    throw InputError(std::string("plot needs ") + kPython + " (Python 3 with matplotlib); not found");
-  const auto script = find_script(kScript);
-  if (!script)
-    throw InputError(std::string("plot needs scripts/") + kScript +
-                     " (looked beside the executable and in the source tree); not found");
   const double reach = default_reach(scenario);
   const MarginSeries margins = plan_margins(scenario, solution, ExactDetector().report(scenario, solution),
                                             kPlotSamples, kPlotPairs, reach);
   const TemporaryFile data(nlohmann::json{{"reach", reach}, {"margins", margins_json(margins)}}.dump());
-  return run_and_wait({kPython, script->string(), o.scenario, o.solution, "--out", o.out, "--margins", data.path()});
+  return run_python_tool("plot_solution", {o.scenario, o.solution, "--out", o.out, "--margins", data.path()},
+                         "plot");
+}
+
+// The folder that holds the package deconflict_tools/: scripts/ beside an
+// installed executable (PREFIX/bin, PREFIX/share/deconflict), in the source
+// tree above a build folder (SOURCE/build-x/apps), or in the source tree the
+// build came from.
+std::optional<fs::path> find_python_tools() {
+  std::vector<fs::path> places;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    places.push_back(exe.parent_path() / "../share/deconflict/scripts");
+    places.push_back(exe.parent_path() / "../../scripts");
+  }
+#ifdef DECONFLICT_SOURCE_DIR
+  places.push_back(fs::path(DECONFLICT_SOURCE_DIR) / "scripts");
+#endif
+  for (const fs::path& p : places)
+    if (fs::is_regular_file(p / kPackage / "__init__.py", ec)) return fs::weakly_canonical(p, ec);
+  return std::nullopt;
+}
+
+// This process's environment with `folder` first on PYTHONPATH.
+std::vector<std::string> environment_with_python_path(const fs::path& folder) {
+  std::vector<std::string> env;
+  std::string path = std::string(kPythonPath) + folder.string();
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string_view entry(*e);
+    if (!entry.starts_with(kPythonPath)) env.emplace_back(entry);
+    else if (entry.size() > kPythonPath.size()) path += ":" + std::string(entry.substr(kPythonPath.size()));
+  }
+  env.push_back(std::move(path));
+  return env;
 }
 
 }  // namespace
 
-// scripts/NAME beside an installed executable (PREFIX/bin, PREFIX/share), in
-// the source tree above a build folder (SOURCE/build-x/apps), or in the source
-// tree the build came from.
-std::optional<std::filesystem::path> find_script(const std::string& name) {
-  std::vector<std::filesystem::path> places;
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    places.push_back(exe.parent_path() / "../share/deconflict/scripts" / name);
-    places.push_back(exe.parent_path() / "../../scripts" / name);
-  }
-#ifdef DECONFLICT_SOURCE_DIR
-  places.push_back(std::filesystem::path(DECONFLICT_SOURCE_DIR) / "scripts" / name);
-#endif
-  for (const std::filesystem::path& p : places)
-    if (std::filesystem::is_regular_file(p, ec)) return std::filesystem::weakly_canonical(p, ec);
-  return std::nullopt;
+int run_python_tool(const std::string& module, std::vector<std::string> args, const std::string& command) {
+  if (::access(kPython, X_OK) != 0)
+    throw InputError(command + " needs " + kPython + " (Python 3 with matplotlib); not found");
+  const auto tools = find_python_tools();
+  if (!tools)
+    throw InputError(command + " needs scripts/" + kPackage +
+                     " (looked beside the executable and in the source tree); not found");
+  args.insert(args.begin(), {kPython, "-m", std::string(kPackage) + "." + module});
+  return run_and_wait(std::move(args), environment_with_python_path(*tools));
 }
 
 void add_plot(CLI::App& app, Action& action) {

@@ -2,7 +2,8 @@
 // sweeps (README "Studies"). `run` runs a study file's runs in parallel into a folder,
 // resumably and optionally as one shard of several, or, started by mpirun
 // with several ranks, one shard per rank gathered on rank 0; `merge` joins
-// shard folders; `report` hands a folder to scripts/study_report.py.
+// shard folders; `report` hands a folder to the Python tool
+// deconflict_tools.report.
 #include "apps/cli.hpp"
 #include "cli/progress.hpp"
 #include "core/error.hpp"
@@ -10,21 +11,16 @@
 #include "study/runner.hpp"
 #include "study/study.hpp"
 
-#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <spawn.h>
 #include <stdexcept>
 #include <string>
 #include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
-
-extern char** environ;
 
 namespace deconflict::cli {
 
@@ -38,7 +34,6 @@ constexpr int kExitInternal = 3;       // as main() reports a bug
 // rank's own machine; rank 0 writes the folders it receives into
 // OUT/.ranks/received/ and merges them through OUT/.ranks/merged/.
 constexpr const char* kRanksFolder = ".ranks";
-constexpr const char* kPython = "/usr/bin/python3";
 
 struct StudyRunCli {
   std::string study;
@@ -298,28 +293,10 @@ int merge_command(const std::vector<std::string>& inputs, const std::string& out
 int report_command(const std::string& dir, bool html, const std::string& best) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": no such study folder");
   if (!best.empty() && !fs::exists(best)) throw InputError("--best " + best + ": no such table or study folder");
-  if (::access(kPython, X_OK) != 0)
-    throw InputError(std::string("study report needs ") + kPython + " (Python 3 with matplotlib); not found");
-  const auto script = find_script("study_report.py");
-  if (!script)
-    throw InputError("study report needs scripts/study_report.py (looked beside the executable and in " +
-                     std::string(DECONFLICT_SOURCE_DIR) + "/scripts); not found");
-  std::string python = kPython, path = script->string(), folder = dir;
-  std::string html_flag = "--html", best_flag = "--best", best_path = best;
-  std::vector<char*> argv = {python.data(), path.data(), folder.data()};
-  if (html) argv.push_back(html_flag.data());
-  if (!best.empty()) {
-    argv.push_back(best_flag.data());
-    argv.push_back(best_path.data());
-  }
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, kPython, nullptr, nullptr, argv.data(), environ) != 0)
-    throw InputError(std::string("cannot start ") + kPython);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw InputError(std::string("lost track of ") + kPython);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : kExitBadInput;
+  std::vector<std::string> args = {dir};
+  if (html) args.emplace_back("--html");
+  if (!best.empty()) args.insert(args.end(), {"--best", best});
+  return run_python_tool("report", std::move(args), "study report");
 }
 
 }  // namespace
@@ -347,7 +324,8 @@ void add_study(CLI::App& app, Action& action) {
 
   auto dir = std::make_shared<std::string>();
   auto html = std::make_shared<bool>(false);
-  CLI::App* report = study->add_subcommand("report", "write DIR/report.md and its plots (scripts/study_report.py)");
+  CLI::App* report =
+      study->add_subcommand("report", "write DIR/report.md and its plots (python3 -m deconflict_tools.report)");
   report->add_option("DIR", *dir, "study folder")->required();
   report->add_flag("--html", *html, "also DIR/report.html: the report as one page with interactive plots");
   auto best = std::make_shared<std::string>();

@@ -12,7 +12,7 @@ set_property(SOURCE mpi.cpp APPEND PROPERTY COMPILE_DEFINITIONS DECONFLICT_WITH_
 # after this folder: wire them once the top-level file is done.
 function(deconflict_wire_study)
   target_link_libraries(deconflict PRIVATE deconflict_study)
-  # `study report` runs scripts/study_report.py from the source tree.
+  # `study report` and `plot` run the Python tools from the source tree (scripts/).
   target_compile_definitions(deconflict PRIVATE DECONFLICT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   foreach(test test_study test_study_suite test_study_mpi test_hardening)
     if(TARGET ${test})

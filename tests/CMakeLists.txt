@@ -39,9 +39,15 @@ foreach(source ${test_sources})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The Python tools (scripts/deconflict_tools) run as `python3 -m
+# deconflict_tools.NAME` with the package's folder on the path, and so do the
+# tests that import them.
+set(python_tools_env PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts PYTHONDONTWRITEBYTECODE=1)
+
 # The fuzzing harness, bounded for the suite: a seeded mutation run of the
-# scenario, solution and study readers through the CLI (scripts/fuzz.py says
-# what it checks). A longer run: scripts/fuzz.py build OUT --cases 10000.
+# scenario, solution and study readers through the CLI (deconflict_tools.fuzz
+# says what it checks). A longer run, from the source tree:
+# PYTHONPATH=scripts python3 -m deconflict_tools.fuzz build OUT --cases 10000.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   # Under the sanitizers every process starts and runs several times slower.
@@ -50,15 +56,16 @@ if(Python3_Interpreter_FOUND)
     set(fuzz_slack 8.0)
   endif()
   add_test(NAME fuzz_readers
-           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/fuzz.py ${PROJECT_BINARY_DIR}
+           COMMAND ${Python3_EXECUTABLE} -m deconflict_tools.fuzz ${PROJECT_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/fuzz --cases 300 --seconds 50 --seed 7 --process-slack ${fuzz_slack})
-  set_tests_properties(fuzz_readers PROPERTIES TIMEOUT 400)
+  set_tests_properties(fuzz_readers PROPERTIES TIMEOUT 400 ENVIRONMENT "${python_tools_env}")
 endif()
 
-# The statistics of the study report (scripts/comparison.py: scipy, statsmodels)
-# on cases with known answers.
+# The statistics of the study report (deconflict_tools.comparison: scipy,
+# statsmodels) on cases with known answers.
 if(EXISTS /usr/bin/python3)
   add_test(NAME comparison_statistics COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_comparison.py)
+  set_tests_properties(comparison_statistics PROPERTIES ENVIRONMENT "${python_tools_env}")
 endif()
 
 # The best-known table's solution files, checked with code apart from the
@@ -70,6 +77,7 @@ if(EXISTS /usr/bin/python3)
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_best_known.py $<TARGET_FILE:deconflict>
                      ${PROJECT_SOURCE_DIR}/bench/suite/deconflict-v1-best.json
                      ${CMAKE_CURRENT_BINARY_DIR}/best-known/${family} --family ${family})
+    set_tests_properties(best_known_files_${family} PROPERTIES ENVIRONMENT "${python_tools_env}")
   endforeach()
 endif()
 
@@ -80,13 +88,13 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME view_browser
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_view_browser.py $<TARGET_FILE:deconflict>
                    ${CMAKE_CURRENT_BINARY_DIR}/view)
-  set_tests_properties(view_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+  set_tests_properties(view_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "${python_tools_env}")
 endif()
 if(EXISTS /usr/bin/python3)
   add_test(NAME report_browser
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_browser.py $<TARGET_FILE:deconflict>
                    ${CMAKE_CURRENT_BINARY_DIR}/report-html)
-  set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+  set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "${python_tools_env}")
 endif()
 
 # The external example's plugin, built here for test_cli: loaded by the CLI,

@@ -2,7 +2,7 @@
 """Checks the best-known table's solution files with code apart from the C++
 library: every entry with a cost names a solution file that exists, is a plan
 of the entry's scenario (as `deconflict suite generate` writes it), has no
-conflict by scripts/exact_check.py's test of every pair (which shares no code
+conflict by deconflict_tools.exact_check's test of every pair (which shares no code
 with the detectors), and costs the entry within 1e-9 relative by the cost of
 docs/FORMATS.md computed here.
 
@@ -16,8 +16,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
-import exact_check  # noqa: E402
+from deconflict_tools import exact_check
 
 TOLERANCE = 1e-9
 

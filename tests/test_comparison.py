@@ -1,21 +1,21 @@
 #!/usr/bin/python3
-"""The statistics of scripts/comparison.py on small cases whose answers are
+"""The statistics of deconflict_tools.comparison on small cases whose answers are
 known in closed form: runtimes to targets, ERT, the ECDF, Friedman's
 statistic, the Wilcoxon exact p-value and its Holm correction, the
 rank-biserial effect size, Nemenyi's critical difference (Demsar 2006,
-Table 5) and the groups of a critical-difference diagram. Run by ctest."""
+Table 5) and the groups of a critical-difference diagram. Run by ctest with
+PYTHONPATH=scripts."""
 
 import math
 import os
-import sys
 import tempfile
 import unittest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-import comparison as c  # noqa: E402
+from deconflict_tools import best_table, comparison as c
+from deconflict_tools.files import InputError
+from deconflict_tools.report import precision
 
 INF = math.inf
 
@@ -118,7 +118,7 @@ class IohExport(unittest.TestCase):
             self.__dict__.update(kw)
 
     def test_relative_precision_per_family_and_dimension(self):
-        import precision_report as pr
+        pr = precision
         common = dict(label="pso", uavs=5, wall_s=0.5, evaluations=100, p_raw_final=0.01)
         runs = [self.Run(problem="circle-5u-i0", family="circle", run_id="0", key="0", t_evals=[1, 1, 40],
                          p_raw=[0.5, 0.2, 0.01], t_wall=[0.1, 0.15, 0.3], **common),
@@ -149,8 +149,7 @@ class BestKnown(unittest.TestCase):
             self.t_cost, self.t_feasible = [], []
 
     def best_known(self, runs, table):
-        import precision_report as pr
-        p = pr.Precision.__new__(pr.Precision)
+        p = precision.Precision.__new__(precision.Precision)
         p.runs, p.table_best = runs, table
         return p, p.best_known()
 
@@ -167,16 +166,15 @@ class BestKnown(unittest.TestCase):
         self.assertEqual(best, {"a": 99.0, "b": 50.0, "c": 7.0})
 
     def test_a_study_folder_gives_its_cheapest_feasible_run_per_problem(self):
-        import precision_report as pr
         with tempfile.TemporaryDirectory() as d:
             with open(os.path.join(d, "runs.csv"), "w") as f:
                 f.write("problem,cost,feasible\na,10.5,1\na,9.5,1\na,1.0,0\nb,3.0,1\nc,2.0,0\n")
-            best, path = pr.read_best({}, d)
+            best, path = best_table.read_best({}, d)
         self.assertEqual(best, {"a": 9.5, "b": 3.0})  # an infeasible run's cost is no best known
         self.assertEqual(path, os.path.normpath(d))
         with tempfile.TemporaryDirectory() as d:
-            with self.assertRaises(pr.InputError):
-                pr.read_best({}, d)
+            with self.assertRaises(InputError):
+                best_table.read_best({}, d)
 
 
 if __name__ == "__main__":

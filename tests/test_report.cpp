@@ -1,5 +1,6 @@
-// The report and plot scripts (scripts/study_report.py, plot_solution.py)
-// on small inputs written here: the tables hold hand-computed figures, every
+// The report and plot tools (python3 -m deconflict_tools.report and
+// deconflict_tools.plot_solution, scripts/deconflict_tools/) on small inputs
+// written here: the tables hold hand-computed figures, every
 // figure the report links exists, and bad input is refused with one line,
 // exit status 2 and nothing written. Skipped only when /usr/bin/python3 or
 // matplotlib is missing.
@@ -61,10 +62,12 @@ class Scripts : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_);
   }
 
-  Result script(const std::string& name, const std::string& args) const {
+  // Runs `python3 -m deconflict_tools.MODULE ARGS` with the package on the path.
+  Result tool(const std::string& module, const std::string& args) const {
     const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("/usr/bin/python3 '") + DECONFLICT_SOURCE_DIR + "/scripts/" + name + "' " +
-                            args + " >/dev/null 2>'" + err.string() + "' </dev/null";
+    const std::string cmd = std::string("PYTHONPATH='") + DECONFLICT_SOURCE_DIR + "/scripts' PYTHONDONTWRITEBYTECODE=1 " +
+                            "/usr/bin/python3 -m deconflict_tools." + module + " " + args + " >/dev/null 2>'" +
+                            err.string() + "' </dev/null";
     const int raw = std::system(cmd.c_str());
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(err)};
   }
@@ -124,7 +127,7 @@ void write_study(const fs::path& dir) {
 
 TEST_F(Scripts, ReportTablesHoldHandComputedFigures) {
   write_study(dir_);
-  const Result r = script("study_report.py", quoted(dir_) + " --no-plots");
+  const Result r = tool("report", quoted(dir_) + " --no-plots");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string md = slurp(dir_ / "report.md");
   const std::string A = "| pso[phi_g=0.5,phi_p=0.1] ";
@@ -191,7 +194,7 @@ TEST_F(Scripts, ReportLinksEveryFigureItWrites) {
        R"({"scenario": "p1", "problem": "p1", "optimizer": "pso", "config": "pso[phi_g=0.5,phi_p=0.1]",
            "uavs": [{"id": "a", "trajectory": [[0, 0, 0, 1], [5, 2.5, 0, 1], [10, 10, 0, 1]]},
                     {"id": "b", "trajectory": [[0, 0, 5, 1], [10, 10, 5, 1]]}]})");
-  const Result r = script("study_report.py", quoted(dir_));
+  const Result r = tool("report", quoted(dir_));
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string md = slurp(dir_ / "report.md");
   for (const char* name : {"fig5-cost-vs-evaluations.png", "fig5-cost-vs-time.png", "fig4-time-vs-evaluations.png",
@@ -220,7 +223,7 @@ TEST_F(Scripts, ReportLeavesOutATornLastLine) {
   write_study(dir_);
   // A kill mid-write leaves a last line without its newline: not a run yet.
   std::ofstream(dir_ / "runs.csv", std::ios::app) << "7,p1,2,pso,\"pso[phi_g=0.5";
-  const Result r = script("study_report.py", quoted(dir_) + " --no-plots");
+  const Result r = tool("report", quoted(dir_) + " --no-plots");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string md = slurp(dir_ / "report.md");
   EXPECT_THAT(md, HasSubstr("A torn last line (a write cut short) was left out of runs.csv."));
@@ -231,7 +234,7 @@ TEST_F(Scripts, ReportRefusesBadInputWithOneLineAndKeepsTheOldReport) {
   write_study(dir_);
   spit(dir_ / "report.md", "old report\n");
   const auto refused = [&](const std::string& what) {
-    const Result r = script("study_report.py", quoted(dir_) + " --no-plots");
+    const Result r = tool("report", quoted(dir_) + " --no-plots");
     EXPECT_EQ(r.status, 2) << what;
     EXPECT_EQ(lines(r.err), 1) << what << ": " << r.err;
     EXPECT_EQ(slurp(dir_ / "report.md"), "old report\n") << what;
@@ -252,7 +255,7 @@ TEST_F(Scripts, ReportRefusesBadInputWithOneLineAndKeepsTheOldReport) {
   spit(dir_ / "runs.csv", runs);
   spit(dir_ / "study.json", "{\"checkpoints\": ");
   EXPECT_THAT(refused("malformed study.json"), HasSubstr("study.json: malformed JSON"));
-  EXPECT_EQ(script("study_report.py", quoted(dir_ / "nowhere")).status, 2);
+  EXPECT_EQ(tool("report", quoted(dir_ / "nowhere")).status, 2);
 }
 
 // A two-UAV crossing at 1.5 m: QR1 climbs to 2.5 m over an added waypoint.
@@ -268,7 +271,7 @@ const char* kSolution = R"({"scenario": "cross", "uavs": [
   {"id": "QR1", "trajectory": [[0, 5, 1, 1.5], [5, 5, 5, 2.5], [10, 5, 9, 1.5]]}],
   "conflicts": [{"a": "QR0", "b": "QR1", "t_begin": 4.5, "t_end": 5.5}]})";
 
-// Margins as `deconflict plot` hands them to the script.
+// Margins as `deconflict plot` hands them to the tool.
 const char* kMargins = R"({"reach": 2, "margins": {"times": [0, 5, 10], "worst": [2, -0.1, 2],
   "worst_a": [-1, 0, -1], "worst_b": [-1, 1, -1], "pairs": [{"a": 0, "b": 1, "least": -0.1, "margin": [4, -0.1, 4]}]}})";
 
@@ -276,7 +279,7 @@ TEST_F(Scripts, PlotSolutionWritesEveryView) {
   spit(dir_ / "cross.json", kScenario);
   spit(dir_ / "sol.json", kSolution);
   spit(dir_ / "margins.json", kMargins);
-  const Result r = script("plot_solution.py", quoted(dir_ / "cross.json") + " " + quoted(dir_ / "sol.json") +
+  const Result r = tool("plot_solution", quoted(dir_ / "cross.json") + " " + quoted(dir_ / "sol.json") +
                                                   " --out " + quoted(dir_ / "plots") + " --margins " +
                                                   quoted(dir_ / "margins.json"));
   ASSERT_EQ(r.status, 0) << r.err;
@@ -291,7 +294,7 @@ TEST_F(Scripts, PlotSolutionRefusesBadInputAndWritesNothing) {
   spit(dir_ / "cross.json", kScenario);
   const auto refused = [&](const std::string& solution, const std::string& what) {
     spit(dir_ / "sol.json", solution);
-    const Result r = script("plot_solution.py", quoted(dir_ / "cross.json") + " " + quoted(dir_ / "sol.json") +
+    const Result r = tool("plot_solution", quoted(dir_ / "cross.json") + " " + quoted(dir_ / "sol.json") +
                                                     " --out " + quoted(dir_ / "plots"));
     EXPECT_EQ(r.status, 2) << what;
     EXPECT_EQ(lines(r.err), 1) << what << ": " << r.err;
@@ -307,7 +310,7 @@ TEST_F(Scripts, PlotSolutionRefusesBadInputAndWritesNothing) {
   // Margins of a pair that is not in the scenario.
   spit(dir_ / "sol.json", kSolution);
   spit(dir_ / "margins.json", std::regex_replace(kMargins, std::regex("\"b\": 1,"), "\"b\": 7,"));
-  const Result r = script("plot_solution.py", quoted(dir_ / "cross.json") + " " + quoted(dir_ / "sol.json") +
+  const Result r = tool("plot_solution", quoted(dir_ / "cross.json") + " " + quoted(dir_ / "sol.json") +
                                                   " --out " + quoted(dir_ / "plots") + " --margins " +
                                                   quoted(dir_ / "margins.json"));
   EXPECT_EQ(r.status, 2);

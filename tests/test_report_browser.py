@@ -16,8 +16,7 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "scripts"))
-import browser  # noqa: E402
+from deconflict_tools import browser
 
 check = browser.Checks()
 

@@ -20,8 +20,7 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "scripts"))
-import browser  # noqa: E402
+from deconflict_tools import browser
 
 DATA = os.path.join(HERE, "data", "view")
 REFERENCE = os.path.join(DATA, "reference.png")

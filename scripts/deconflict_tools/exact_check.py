@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """An all-pairs exact conflict check written apart from the C++ detectors, for
 the fuzzing harness: it shares no code with them (no broad phase, no
 prefilter, no envelope bounds), only the definition in docs/FORMATS.md.
@@ -8,10 +7,12 @@ three axes at once, strictly. Positions are piecewise linear, so between the
 merged breakpoints of two trajectories each box pair and axis overlaps on one
 open interval of time; their intersection over the axes is the conflict.
 
-usage: exact_check.py SCENARIO SOLUTION   prints {"conflicting_pairs": N, "worst": depth}
+usage: python3 -m deconflict_tools.exact_check SCENARIO SOLUTION   prints {"conflicting_pairs": N, "worst": depth}
 """
 import json
 import sys
+
+from deconflict_tools import files
 
 
 def position(points, t):
@@ -91,11 +92,12 @@ def main(argv):
     if len(argv) != 3:
         print(__doc__.strip().splitlines()[-1], file=sys.stderr)
         return 2
-    with open(argv[1]) as f:
-        scenario = json.load(f)
-    with open(argv[2]) as f:
-        solution = json.load(f)
-    pairs, worst = check(scenario, solution)
+    try:
+        pairs, worst = check(files.read_json(argv[1]), files.read_json(argv[2]))
+    except files.InputError as e:
+        return files.fail("deconflict_tools.exact_check", str(e))
+    except (KeyError, IndexError, TypeError) as e:
+        return files.fail("deconflict_tools.exact_check", f"not a scenario and its solution: {e!r}")
     print(json.dumps({"conflicting_pairs": pairs, "worst": worst}))
     return 0
 

@@ -1,4 +1,4 @@
-"""The study report as one self-contained HTML page (study_report.py --html).
+"""The study report as one self-contained HTML page (report --html).
 
 The page is the Markdown report turned into HTML (the subset the report
 writes: headings, paragraphs, pipe tables, images, *emphasis*, `code`,
@@ -8,7 +8,7 @@ configuration toggled on or off in every plot at once, linear or log axes,
 zoom by dragging. The other figures are embedded as PNG data. Nothing is
 fetched when the page is opened.
 
-A figure's curves, as study_report.py records them:
+A figure's curves, as report/figures.py records them:
     {"title": ..., "xlabel": ..., "ylabel": ..., "xlog": bool, "ylog": bool,
      "step": bool, "panels": [{"title": "5 UAVs", "series": [
         {"label": config, "x": [...], "y": [...], "lo": [...] or None, "hi": [...] or None}]}]}

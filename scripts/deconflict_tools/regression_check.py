@@ -1,8 +1,7 @@
-#!/usr/bin/env python3
 """Checks that a change to the code leaves the results of `solve` unchanged.
 
-    regression_check.py record DIR [--bin build/apps/deconflict]
-    regression_check.py compare OLD NEW
+    python3 -m deconflict_tools.regression_check record DIR [--bin build/apps/deconflict]
+    python3 -m deconflict_tools.regression_check compare OLD NEW
 
 `record` generates the paper's 200 random five-UAV scenarios (random family,
 seed 1) and a few 30-UAV ones (resolved by parts), solves each under an

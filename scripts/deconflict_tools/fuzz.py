@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Seeded mutation fuzzing of the scenario, solution, study and GeoJSON
 readers, as a hostile user would drive them: through the `deconflict`
 command line.
@@ -15,7 +14,7 @@ input must keep:
 - whatever is accepted is reported with finite numbers only (no NaN, no
   infinity, no null in a number's place);
 - a plan reported feasible has no conflict by an independent all-pairs exact
-  check (scripts/exact_check.py), and `detect` misses no conflict of the
+  check (exact_check.py), and `detect` misses no conflict of the
   nominal plan;
 - every solution `solve` writes is accepted by `evaluate`, which agrees on
   its feasibility;
@@ -29,8 +28,9 @@ input must keep:
 A case that breaks a property is kept in OUT/failures/ with what broke.
 
 usage:
-  fuzz.py BUILD OUT [--cases N] [--seconds S] [--seed K] [--corpus DIR] [--readers scenario,solution,study,geojson]
-          [--solve-every K] [--process-slack S]
+  python3 -m deconflict_tools.fuzz BUILD OUT [--cases N] [--seconds S] [--seed K] [--corpus DIR]
+                                   [--readers scenario,solution,study,geojson] [--solve-every K]
+                                   [--process-slack S]
 
 Exit 0 when no property broke, 1 otherwise, 2 for bad arguments.
 """
@@ -46,8 +46,7 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import exact_check  # noqa: E402
+from deconflict_tools import exact_check, files
 
 SOLVE_TIME = 0.2
 # Process start of the CLI (libraries loaded, files read) on a loaded 2-core
@@ -69,7 +68,7 @@ def parse_args(argv):
     p.add_argument("--cases", type=int, default=1000, help="mutated inputs per reader")
     p.add_argument("--seconds", type=float, default=0.0, help="stop each reader after this long (0 = no limit)")
     p.add_argument("--seed", type=int, default=1, help="the mutations' random seed")
-    p.add_argument("--corpus", type=Path, default=Path(__file__).resolve().parent.parent / "tests" / "fuzz" / "corpus")
+    p.add_argument("--corpus", type=Path, default=files.SOURCE_DIR / "tests" / "fuzz" / "corpus")
     p.add_argument("--readers", default="scenario,solution,study,geojson", help="which readers to fuzz")
     p.add_argument("--solve-every", type=int, default=1,
                    help="run solve on every K-th accepted scenario (detect and evaluate run on all)")

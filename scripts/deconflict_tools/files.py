@@ -1,14 +1,19 @@
-"""Helpers shared by the report and plot scripts of deconflict.
-
-Why a module: both scripts must fail the same way (one line on stderr, exit
-status 2, nothing half-written) and draw with the same headless backend, so
-the rules live here once.
+"""Input and output as every tool does them: bad input is an InputError,
+printed as one line on stderr with exit status 2; JSON and numbers are read
+with a message naming what was wrong; results are written beside their final
+names and renamed into place together, so a failure part way leaves the
+folder as it was.
 """
 import json
 import math
 import os
 import sys
 import tempfile
+from pathlib import Path
+
+# The source tree this package sits in (scripts/deconflict_tools/): where the
+# tools find the suite's tables, the fuzzing corpus and the test data.
+SOURCE_DIR = Path(__file__).resolve().parents[2]
 
 
 class InputError(Exception):
@@ -18,14 +23,6 @@ class InputError(Exception):
 def fail(program, message):
     print(f"{program}: {message}", file=sys.stderr)
     return 2
-
-
-def pyplot():
-    """matplotlib.pyplot on the Agg backend (no display needed)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
 
 
 def read_json(path):
@@ -94,22 +91,3 @@ class StagedOutput:
             except OSError:
                 pass
         self.staged = []
-
-
-def colours(n):
-    """n distinguishable colours: tab10, then tab20, then a continuous map."""
-    import matplotlib
-    if n <= 10:
-        cmap = matplotlib.colormaps["tab10"]
-        return [cmap(i) for i in range(n)]
-    if n <= 20:
-        cmap = matplotlib.colormaps["tab20"]
-        return [cmap(i) for i in range(n)]
-    cmap = matplotlib.colormaps["viridis"]
-    return [cmap(i / (n - 1)) for i in range(n)]
-
-
-def slug(text):
-    """A file-name-safe version of a configuration label."""
-    out = "".join(c if c.isalnum() or c in "-_.=" else "_" for c in text)
-    return out.strip("_") or "config"

@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """The sweep behind the PSO defaults, at equal evaluations.
 
-usage: pso_sweep.py BUILD_DIR OUT [--set sweep|targets|sweep-targets] [--seeds 5] [--jobs 2]
+usage: python3 -m deconflict_tools.pso_sweep BUILD_DIR OUT [--set sweep|targets|sweep-targets] [--seeds 5] [--jobs 2]
 
 Writes a study file (docs/FORMATS.md) per budget, 1,000, 3,000 and 10,000
 evaluations, and runs it with `deconflict study run`: each configuration on
@@ -24,12 +23,13 @@ configuration and, against pso:textbook, the runs (scenario, seed) it won,
 tied and lost.
 """
 import argparse
-import csv
 import json
 import os
 import statistics
 import subprocess
 import sys
+
+from deconflict_tools import markdown, study_files
 
 CHECKPOINTS = [1000, 3000, 10000]
 PATTERNS = ["circle", "crossing", "head-on", "sphere"]
@@ -102,8 +102,7 @@ def run_study(a, configs, evaluations):
     runs_dir = os.path.join(a.out, f"runs-{evaluations}")
     subprocess.run([os.path.join(a.build, "apps", "deconflict"), "study", "run", study_path, "--out", runs_dir,
                     "--jobs", str(a.jobs), "--quiet"], check=True)
-    with open(os.path.join(runs_dir, "runs.csv")) as f:
-        return list(csv.DictReader(f))
+    return study_files.rows(os.path.join(runs_dir, "runs.csv"))
 
 
 def main(argv):
@@ -130,8 +129,7 @@ def main(argv):
           "run by run)\n")
     for e in CHECKPOINTS:
         print(f"{e} evaluations:\n")
-        print("| configuration | " + " | ".join(families) + " |")
-        print("|---|" + "---|" * len(families))
+        print("\n".join(markdown.header(["configuration"] + families)))
         for c in labels:
             cells = []
             for fam in families:
@@ -141,7 +139,7 @@ def main(argv):
                 won = sum(cost[c][e][k] < b[k] - 1e-9 for k in keys)
                 lost = sum(cost[c][e][k] > b[k] + 1e-9 for k in keys)
                 cells.append(f"{med:.2f} ({won}/{len(keys) - won - lost}/{lost})")
-            print(f"| `{c}` | " + " | ".join(cells) + " |")
+            print(markdown.row([f"`{c}`"] + cells))
         print()
     top = CHECKPOINTS[-1]
     circle = sorted(k for k in cost["pso"][top] if family(k[0]) == "circle" and "-8u-" in k[0])

@@ -1,8 +1,7 @@
-#!/usr/bin/python3
 """Every registered optimizer on the same scenarios at equal evaluations and at equal time.
 
-usage: compare_optimizers.py BUILD_DIR [--count 200] [--evaluations 5000] [--time 0.05] [--jobs 2]
-                              [--budgets evaluations,time]
+usage: python3 -m deconflict_tools.compare_optimizers BUILD_DIR [--count 200] [--evaluations 5000] [--time 0.05]
+                                                    [--jobs 2] [--budgets evaluations,time]
 
 Runs deconflict_paper_study once per optimizer (the names `deconflict list`
 prints) on `count` five-UAV random scenarios and prints a markdown table per
@@ -10,13 +9,14 @@ budget: median and IQR of the final cost, success rate (conflict-free and on
 time), median time to the first improvement over the seeds.
 """
 import argparse
-import csv
 import os
 import re
 import statistics
 import subprocess
 import sys
 import tempfile
+
+from deconflict_tools import markdown, study_files
 
 
 def quartiles(xs):
@@ -47,23 +47,22 @@ def main(argv):
               "time": (f"{1e3 * a.time:g} ms", ["--time", str(a.time)])}
     for label, budget in (tables[b] for b in a.budgets.split(",")):
         print(f"\n### {label}, {a.count} five-UAV random scenarios\n")
-        print("| optimizer | median cost | IQR | success | first improvement, median (ms) | improved |")
-        print("|---|---|---|---|---|---|")
+        print("\n".join(markdown.header(["optimizer", "median cost", "IQR", "success", "first improvement, median (ms)",
+                                         "improved"])))
         with tempfile.TemporaryDirectory() as tmp:
             for name in names:
                 out = os.path.join(tmp, name.replace(":", "_"))
                 subprocess.run([exe, "--uavs", "5", "--count", str(a.count), "--optimizer", name, "--jobs",
                                 str(a.jobs), "--out", out] + budget, check=True, stdout=subprocess.DEVNULL,
                                stderr=subprocess.DEVNULL)
-                with open(os.path.join(out, "runs.csv")) as f:
-                    rows = list(csv.DictReader(f))
+                rows = study_files.rows(os.path.join(out, "runs.csv"))
                 costs = [float(r["cost"]) for r in rows]
                 q1, med, q3 = quartiles(costs)
                 ok = sum(r["feasible"] == "1" and r["on_time"] == "1" for r in rows)
                 firsts = [1e3 * float(r["first_improvement_s"]) for r in rows if r["first_improvement_s"]]
                 first = f"{statistics.median(firsts):.2f}" if firsts else "-"
-                print(f"| `{name}` | {med:.3f} | {q1:.3f}-{q3:.3f} | {100 * ok / len(rows):.1f} % | {first} | "
-                      f"{100 * len(firsts) / len(rows):.0f} % |", flush=True)
+                print(markdown.row([f"`{name}`", f"{med:.3f}", f"{q1:.3f}-{q3:.3f}", f"{100 * ok / len(rows):.1f} %", first,
+                                    f"{100 * len(firsts) / len(rows):.0f} %"]), flush=True)
     return 0
 
 

@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """Cost against time of `pso`, `lns` with three repair operators and the seed on the dense structured cases.
 
-usage: cost_time_figure.py BUILD_DIR OUT.png [--time 10] [--work DIR]
+usage: python3 -m deconflict_tools.cost_time_figure BUILD_DIR OUT.png [--time 10] [--work DIR]
 
 Generates circle-20 (20 m), circle-50 (50 m), crossing-12 and crossing-24
 (20 m) with `deconflict generate`, solves each as one problem
@@ -19,9 +18,9 @@ import os
 import subprocess
 import sys
 
-import plotlib
+from deconflict_tools import files, markdown, plots
 
-PROGRAM = "cost_time_figure.py"
+PROGRAM = "deconflict_tools.cost_time_figure"
 SCENARIOS = [("circle", 20, 20), ("circle", 50, 50), ("crossing", 12, 20), ("crossing", 24, 20)]
 # Solved whole (--decompose off): a resolution by parts reports a part's
 # improvements only once the part has ended.
@@ -40,7 +39,7 @@ def scenario_file(cli, work, family, uavs, size):
 def bound(path):
     """Σ route lengths: the nominal plan's cost without conflicts."""
     total = 0.0
-    for u in plotlib.read_json(path)["uavs"]:
+    for u in files.read_json(path)["uavs"]:
         w = u["waypoints"]
         total += sum(sum((b[k] - a[k]) ** 2 for k in range(3)) ** 0.5 for a, b in zip(w, w[1:]))
     return total
@@ -50,7 +49,7 @@ def solve(cli, scenario, args, time_s, out):
     done = subprocess.run([cli, "solve", scenario, "--time", str(time_s), "--json", "--out", out] + args,
                           check=True, capture_output=True, text=True)
     summary = json.loads(done.stdout)
-    solution = plotlib.read_json(out)
+    solution = files.read_json(out)
     return summary, [(e["wall_s"], e["cost"]) for e in solution["trace"] if e["feasible"]]
 
 
@@ -64,9 +63,9 @@ def main(argv):
     cli = os.path.join(a.build, "apps", "deconflict")
     work = a.work or os.path.join(os.path.dirname(os.path.abspath(a.out)), "cost-time")
     os.makedirs(work, exist_ok=True)
-    plt = plotlib.pyplot()
+    plt = plots.pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(11, 8))
-    colour = plotlib.colours(len(CONFIGS))
+    colour = plots.colours(len(CONFIGS))
     rows = []
     for ax, (family, uavs, size) in zip(axes.flat, SCENARIOS):
         path = scenario_file(cli, work, family, uavs, size)
@@ -74,7 +73,7 @@ def main(argv):
         seed = None
         finals = []
         for k, (label, args) in enumerate(CONFIGS):
-            out = os.path.join(work, f"{family}-{uavs}-{plotlib.slug(label)}.sol.json")
+            out = os.path.join(work, f"{family}-{uavs}-{plots.slug(label)}.sol.json")
             summary, trace = solve(cli, path, args, a.time, out)
             seed = summary.get("seed_cost") if seed is None else seed
             xs = [max(t, 1e-3) for t, _ in trace] + [a.time]
@@ -94,21 +93,20 @@ def main(argv):
         rows.append((f"{family} {uavs} on {size} m", low, seed, finals))
     axes.flat[0].legend(fontsize=8)
     fig.tight_layout()
-    staged = plotlib.StagedOutput(os.path.dirname(os.path.abspath(a.out)))
+    staged = files.StagedOutput(os.path.dirname(os.path.abspath(a.out)))
     staged.save_figure(fig, os.path.basename(a.out))
     staged.commit()
-    print("| scenario | bound | seed | " + " | ".join(label for label, _ in CONFIGS) + " |")
-    print("|---|---|---|" + "---|" * len(CONFIGS))
+    print("\n".join(markdown.header(["scenario", "bound", "seed"] + [label for label, _ in CONFIGS])))
     for name, low, seed, finals in rows:
         seed_cell = f"{seed:.1f}" if seed is not None else "-"
-        print(f"| {name} | {low:.1f} | {seed_cell} | " + " | ".join(f"{c:.1f}" for c in finals) + " |")
+        print(markdown.row([name, f"{low:.1f}", seed_cell] + [f"{c:.1f}" for c in finals]))
     return 0
 
 
 if __name__ == "__main__":
     try:
         sys.exit(main(sys.argv[1:]))
-    except plotlib.InputError as e:
-        sys.exit(plotlib.fail(PROGRAM, str(e)))
+    except files.InputError as e:
+        sys.exit(files.fail(PROGRAM, str(e)))
     except subprocess.CalledProcessError as e:
-        sys.exit(plotlib.fail(PROGRAM, f"{' '.join(e.cmd[:3])} ended with status {e.returncode}"))
+        sys.exit(files.fail(PROGRAM, f"{' '.join(e.cmd[:3])} ended with status {e.returncode}"))

@@ -1,11 +1,10 @@
-#!/usr/bin/python3
 """Every registered optimizer against random search on the PSO targets' families.
 
-usage: zoo_vs_random.py BUILD_DIR OUT [--evaluations 10000] [--seeds 5] [--jobs 2] [--skip NAME,...]
-                        [--only NAME,...]
+usage: python3 -m deconflict_tools.zoo_vs_random BUILD_DIR OUT [--evaluations 10000] [--seeds 5] [--jobs 2]
+                                               [--skip NAME,...] [--only NAME,...]
 
 One study (`deconflict study run`) of every optimizer `deconflict list`
-names, default parameters, on the scenarios of `pso_sweep.py --set targets`
+names, default parameters, on the scenarios of `pso_sweep --set targets`
 (circle 8, crossing 6, head-on 4, sphere 8 UAVs; 10 random scenarios each of
 5 and 8 UAVs), optimizer seeds 1..N, at one evaluation budget. Prints the
 median final cost per family, a cell marked `**worse**` where it is above
@@ -17,8 +16,7 @@ import os
 import statistics
 import sys
 
-import compare_optimizers
-import pso_sweep
+from deconflict_tools import compare_optimizers, markdown, pso_sweep
 
 
 def main(argv):
@@ -44,8 +42,7 @@ def main(argv):
         cost.setdefault(r["config"], {}).setdefault(pso_sweep.family(r["problem"]), []).append(float(r["cost"]))
     median = {c: {f: statistics.median(v) for f, v in fams.items()} for c, fams in cost.items()}
     print(f"median final cost at {a.evaluations} evaluations, {a.seeds} seeds\n")
-    print("| optimizer | " + " | ".join(families) + " |")
-    print("|---|" + "---|" * len(families))
+    print("\n".join(markdown.header(["optimizer"] + families)))
     worse = []
     for c in median:
         cells = []
@@ -54,7 +51,7 @@ def main(argv):
             if m > base + 1e-9:
                 worse.append(f"{c} on {f}: {m:.2f} against {base:.2f}")
             cells.append(f"**{m:.2f}**" if m > base + 1e-9 else f"{m:.2f}")
-        print(f"| `{c}` | " + " | ".join(cells) + " |")
+        print(markdown.row([f"`{c}`"] + cells))
     print("\nworse than random search:" + ("" if worse else " none"))
     for w in worse:
         print("- " + w)

@@ -1,12 +1,12 @@
-#!/usr/bin/env python3
 """The default pipeline against the three it must reach, on every instance of
 a suite, as a user runs them: `deconflict solve FILE --time T` with no
 optimizer named, with `--optimizer pso`, `--optimizer lns` and `--optimizer
 pagmo:cmaes --decompose off`, one after the other on each instance (so that
 the machine's load falls on all four alike).
 
-    default_check.py BUILD OUT [--time 10] [--seed 1] [--suite deconflict-v1] [--only SUBSTRING]
-    default_check.py --study DIR
+    python3 -m deconflict_tools.default_check BUILD OUT [--time 10] [--seed 1] [--suite deconflict-v1]
+                                             [--only SUBSTRING]
+    python3 -m deconflict_tools.default_check --study DIR
 
 The second form makes the same table from a study folder instead
 (examples/studies/default-check.json: the four as a study runs them, each
@@ -28,6 +28,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from deconflict_tools import files, markdown, study_files
+
 CONFIGS = {
     "default": [],
     "pso": ["--optimizer", "pso"],
@@ -43,13 +45,13 @@ STUDY_LABELS = {
 }
 FIELDS = ["instance", "config", "seed", "time", "cost", "feasible", "on_time", "wall_s", "evaluations"]
 WITHIN = 0.01
+PROGRAM = "deconflict_tools.default_check"
 
 
 def done_runs(path):
     if not path.exists():
         return {}
-    with open(path, newline="") as f:
-        return {(r["instance"], r["config"], r["seed"], r["time"]): r for r in csv.DictReader(f)}
+    return {(r["instance"], r["config"], r["seed"], r["time"]): r for r in study_files.rows(path)}
 
 
 def solve(exe, scenario, config, seed, time_s, out):
@@ -85,16 +87,15 @@ def verdicts(rows):
 
 
 def table(results):
-    lines = ["| instance | default | pso | lns | cmaes-whole | default's gap to the best of the three | holds |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
-
     def cell(r):
         mark = "" if r["feasible"] == "1" and r["on_time"] == "1" else " (late)" if r["feasible"] == "1" else " (conflicts)"
         return f"{float(r['cost']):.6g}{mark}"
 
-    for name, runs, best, gap, ok in results:
-        g = "-" if gap is None else f"{100 * gap:+.3f} %"
-        lines.append(f"| {name} | " + " | ".join(cell(runs[c]) for c in CONFIGS) + f" | {g} | {'yes' if ok else 'NO'} |")
+    rows = [[name] + [cell(runs[c]) for c in CONFIGS] + ["-" if gap is None else f"{100 * gap:+.3f} %",
+                                                        "yes" if ok else "NO"]
+            for name, runs, best, gap, ok in results]
+    lines = markdown.table(["instance", "default", "pso", "lns", "cmaes-whole",
+                            "default's gap to the best of the three", "holds"], rows, spaced=True)
     held = sum(ok for *_, ok in results)
     lines.append("")
     lines.append(f"The default is within {100 * WITHIN:g} % of the best of pso, lns and cmaes-whole, and on time "
@@ -106,14 +107,13 @@ def study_rows(folder):
     """The four configurations' rows of a study folder, in this script's names."""
     path = Path(folder) / "runs.csv"
     if not path.exists():
-        sys.exit(f"default_check: {path}: no such file (run the study first)")
+        sys.exit(files.fail(PROGRAM, f"{path}: no such file (run the study first)"))
     rows = []
-    with open(path, newline="") as f:
-        for r in csv.DictReader(f):
-            config = STUDY_LABELS.get(r["config"])
-            if config is not None:
-                rows.append({"instance": r["problem"], "config": config, "cost": r["cost"],
-                             "feasible": r["feasible"], "on_time": r["on_time"]})
+    for r in study_files.rows(path):
+        config = STUDY_LABELS.get(r["config"])
+        if config is not None:
+            rows.append({"instance": r["problem"], "config": config, "cost": r["cost"],
+                         "feasible": r["feasible"], "on_time": r["on_time"]})
     return rows
 
 

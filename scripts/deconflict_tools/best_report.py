@@ -1,19 +1,16 @@
-#!/usr/bin/env python3
 """The best-known table as Markdown: per family the gaps between best-known cost
 and lower bound, the share of instances whose gap is below 1 %, 10 % and
 100 %, what found the entries and the effort spent; with --instances, one row
 per instance (cost, bound, gap, status, configuration, effort).
 
-    best_report.py [TABLE] [--instances]      (TABLE: bench/suite/deconflict-v1-best.json)
+    python3 -m deconflict_tools.best_report [TABLE] [--instances]      (TABLE: bench/suite/deconflict-v1-best.json)
 """
 import argparse
-import json
 import statistics
 import sys
 from collections import Counter
-from pathlib import Path
 
-DEFAULT = Path(__file__).resolve().parent.parent / "bench/suite/deconflict-v1-best.json"
+from deconflict_tools import best_table, files, markdown
 
 
 def gap(entry):
@@ -21,21 +18,20 @@ def gap(entry):
 
 
 def family_rows(instances):
-    rows = ["| family | instances with a cost | gap: lowest | median | highest | below 1 % | below 10 % | below 100 % |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    rows = []
     by = {}
     for e in instances.values():
         by.setdefault(e["family"], []).append(e)
     for family, entries in sorted(by.items()):
         gaps = sorted(gap(e) for e in entries if "cost" in e)
         if not gaps:
-            rows.append(f"| {family} | 0 of {len(entries)} | | | | | | |")
+            rows.append([family, f"0 of {len(entries)}"] + [""] * 6)
             continue
         below = [sum(g < t for g in gaps) for t in (0.01, 0.1, 1.0)]
-        rows.append(f"| {family} | {len(gaps)} of {len(entries)} | {100 * gaps[0]:.3g} % | "
-                    f"{100 * statistics.median(gaps):.3g} % | {100 * gaps[-1]:.3g} % | "
-                    + " | ".join(f"{b}" for b in below) + " |")
-    return rows
+        rows.append([family, f"{len(gaps)} of {len(entries)}", f"{100 * gaps[0]:.3g} %",
+                     f"{100 * statistics.median(gaps):.3g} %", f"{100 * gaps[-1]:.3g} %"] + below)
+    return markdown.table(["family", "instances with a cost", "gap: lowest", "median", "highest", "below 1 %",
+                           "below 10 %", "below 100 %"], rows, spaced=True)
 
 
 def summary(instances):
@@ -62,26 +58,30 @@ def summary(instances):
 
 
 def instance_rows(instances):
-    rows = ["| instance | best known | bound | gap | status | configuration (seed, budget) | study | runs, CPU s |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    rows = []
     for name, e in sorted(instances.items(), key=lambda kv: (kv[1]["family"], kv[1]["uavs"], kv[0])):
         effort = e.get("effort", {})
+        spent = f"{effort.get('runs', 0)}, {effort.get('cpu_s', 0):.0f}"
         if "cost" not in e:
-            rows.append(f"| {name} | - | {e['bound']:.6g} | | | | | {effort.get('runs', 0)}, {effort.get('cpu_s', 0):.0f} |")
+            # An entry refresh-best never filled has only the route-length bound.
+            rows.append([name, "-", f"{e.get('bound', e['lower_bound']):.6g}", "", "", "", "", spent])
             continue
         budget = ", ".join(f"{k} {v:g}" for k, v in e["budget"].items())
-        rows.append(f"| {name} | {e['cost']:.6g} | {e['bound']:.6g} | {100 * gap(e):.3g} % | {e['status']} | "
-                    f"`{e['config']}` ({e['seed']}, {budget}) | {e['study']} | "
-                    f"{effort.get('runs', 0)}, {effort.get('cpu_s', 0):.0f} |")
-    return rows
+        rows.append([name, f"{e['cost']:.6g}", f"{e['bound']:.6g}", f"{100 * gap(e):.3g} %", e["status"],
+                     f"`{e['config']}` ({e['seed']}, {budget})", e["study"], spent])
+    return markdown.table(["instance", "best known", "bound", "gap", "status", "configuration (seed, budget)", "study",
+                           "runs, CPU s"], rows, spaced=True)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("table", nargs="?", default=str(DEFAULT))
+    ap.add_argument("table", nargs="?", default=best_table.path_of())
     ap.add_argument("--instances", action="store_true", help="one row per instance as well")
     a = ap.parse_args()
-    instances = json.loads(Path(a.table).read_text())["instances"]
+    try:
+        instances = best_table.load(a.table)["instances"]
+    except files.InputError as e:
+        return files.fail("deconflict_tools.best_report", str(e))
     lines = summary(instances) + [""] + family_rows(instances)
     if a.instances:
         lines += [""] + instance_rows(instances)

@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """Pictures of one solution of a deconfliction scenario (the paper's Figs. 9-13).
 
-usage: plot_solution.py SCENARIO SOLUTION [--out DIR] [--margins FILE]
+usage: python3 -m deconflict_tools.plot_solution SCENARIO SOLUTION [--out DIR] [--margins FILE]
 
 Writes into DIR (default: the current folder):
   top.png             top view (x, y) of every trajectory in the workspace, the
@@ -31,11 +30,10 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import plotlib  # noqa: E402
-from plotlib import InputError, number  # noqa: E402
+from deconflict_tools import files, plots
+from deconflict_tools.files import InputError, number
 
-PROGRAM = "plot_solution.py"
+PROGRAM = "deconflict_tools.plot_solution"
 MAX_PAIR_ROWS = 10  # more pairs than this: only the closest ones are drawn
 MAX_LEGEND_UAVS = 12  # more UAVs than this: a colour bar instead of legend entries
 
@@ -100,8 +98,8 @@ def route_flags(points, route):
 
 
 def load(scenario_path, solution_path):
-    scenario = plotlib.read_json(scenario_path)
-    solution = plotlib.read_json(solution_path)
+    scenario = files.read_json(scenario_path)
+    solution = files.read_json(solution_path)
     try:
         specs = scenario["uavs"]
         workspace = (vector(scenario["workspace"]["min"], 3, f"{scenario_path}: workspace.min"),
@@ -295,7 +293,7 @@ def draw_altitude_speed(plt, uavs, colours, name):
 
 def read_margins(path, count):
     """The margins file of `deconflict plot` (see the module's docstring)."""
-    data = plotlib.read_json(path)
+    data = files.read_json(path)
     try:
         reach = number(data["reach"], f"{path}: reach")
         m = data["margins"]
@@ -366,11 +364,11 @@ def main(argv):
         except OSError as e:
             raise InputError(f"{a.out}: cannot create the folder: {e.strerror}")
     except InputError as e:
-        return plotlib.fail(PROGRAM, str(e))
-    plt = plotlib.pyplot()
+        return files.fail(PROGRAM, str(e))
+    plt = plots.pyplot()
     # Above MAX_LEGEND_UAVS the colour bar is the key: the colours follow it.
-    colours = plotlib.colours(len(uavs)) if not many(uavs) else viridis(len(uavs))
-    out = plotlib.StagedOutput(a.out)
+    colours = plots.colours(len(uavs)) if not many(uavs) else viridis(len(uavs))
+    out = files.StagedOutput(a.out)
     try:
         out.save_figure(draw_top(plt, uavs, workspace, colours, name), "top.png")
         out.save_figure(draw_3d(plt, uavs, workspace, colours, name), "3d.png")
@@ -381,7 +379,7 @@ def main(argv):
         out.commit()
     except OSError as e:
         out.discard()
-        return plotlib.fail(PROGRAM, f"{a.out}: cannot write: {e.strerror}")
+        return files.fail(PROGRAM, f"{a.out}: cannot write: {e.strerror}")
     finally:
         out.discard()
     for path in written:

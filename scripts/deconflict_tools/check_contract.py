@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Solve generated scenarios with the CLI, as a user would, and have an
 outside checker judge every solution file.
 
@@ -11,9 +10,9 @@ UAV count: scenarios, accepted (conflict-free and on time), slowest solve.
 Scenario files in --examples folders are solved and checked the same way.
 
 usage:
-  check_contract.py BUILD VERIFIER OUT [--random 2,3,4,5,6,7,8] [--count 200]
-                    [--symmetric 2,4,6,8] [--examples DIR] [--time-limit 1.0]
-                    [--solve-args "..."]
+  python3 -m deconflict_tools.check_contract BUILD VERIFIER OUT [--random 2,3,4,5,6,7,8] [--count 200]
+                                              [--symmetric 2,4,6,8] [--examples DIR] [--time-limit 1.0]
+                                              [--solve-args "..."]
 
 Exit 0 when at least --require (default 0.99) of the random scenarios and
 every other one are accepted, each within --time-limit seconds; 1 otherwise;
@@ -26,6 +25,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+from deconflict_tools import markdown
 
 
 def int_list(text):
@@ -106,8 +107,8 @@ def check_set(args, label, scenarios):
         slowest = max(slowest, wall)
         if not (ok and in_time):
             failures.append(f"{scenario.name}: " + (why if not ok else f"took {wall:.3f} s"))
-    print(f"| {label} | {len(scenarios)} | {accepted} | {100.0 * accepted / max(1, len(scenarios)):.1f} % "
-          f"| {slowest:.3f} |", flush=True)
+    print(markdown.row([label, len(scenarios), accepted, f"{100.0 * accepted / max(1, len(scenarios)):.1f} %",
+                        f"{slowest:.3f}"]), flush=True)
     for line in failures:
         print(f"    {line}", file=sys.stderr)
     return accepted, len(scenarios)
@@ -116,7 +117,7 @@ def check_set(args, label, scenarios):
 def main(argv):
     args = parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
-    print("| scenarios | count | accepted | share | slowest solve (s) |\n|---|---|---|---|---|", flush=True)
+    print("\n".join(markdown.header(["scenarios", "count", "accepted", "share", "slowest solve (s)"])), flush=True)
     passed = True
     for uavs in args.random:
         files = generate(args, "random", uavs, args.count, args.out / f"random-{uavs}")

@@ -1,10 +1,12 @@
-#!/usr/bin/env python3
 """Problem.evaluate from Python against the C++ benchmark of the same batch
 (bench/bench_problem.cpp: 64 vectors of a 5-UAV problem), in turns in one
 run, serial and on TBB; prints the time per evaluation of each and their
 ratio (median over the repetitions).
 
-    /usr/bin/python3 scripts/bench_python.py build [--repetitions 7] [--seconds 0.5]
+    PYTHONPATH=scripts:build/python /usr/bin/python3 -m deconflict_tools.bench_python build [--repetitions 7]
+                                                                                   [--seconds 0.5]
+
+The module `deconflict` comes from the path (build/python for a build tree).
 """
 import argparse
 import json
@@ -14,6 +16,8 @@ import statistics
 import subprocess
 import sys
 import time
+
+from deconflict_tools import files
 
 
 def golden_batch(lower, upper, rows):
@@ -51,9 +55,11 @@ def main():
     ap.add_argument("--repetitions", type=int, default=7)
     ap.add_argument("--seconds", type=float, default=0.5)
     args = ap.parse_args()
-    sys.path.insert(0, os.path.join(args.build, "python"))
     import numpy as np
-    import deconflict
+    try:
+        import deconflict
+    except ImportError as e:
+        sys.exit(files.fail("deconflict_tools.bench_python", f"{e} (put the build's python folder on PYTHONPATH)"))
 
     problem = deconflict.Problem(deconflict.Scenario.generate("random", uavs=5, seed=1))
     lower, upper = problem.bounds

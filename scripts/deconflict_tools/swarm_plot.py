@@ -1,9 +1,8 @@
-#!/usr/bin/python3
 """Large swarms: resolution by parts against the number of UAVs.
 
-usage: swarm_plot.py run BUILD_DIR OUT_DIR [--uavs 10,40,200,1000] [--count 5]
-                                           [--iterations 100] [--monolithic 10,40,200]
-       swarm_plot.py plot OUT_DIR [--png docs/swarm_scaling.png]
+usage: python3 -m deconflict_tools.swarm_plot run BUILD_DIR OUT_DIR [--uavs 10,40,200,1000] [--count 5]
+                                                              [--iterations 100] [--monolithic 10,40,200]
+       python3 -m deconflict_tools.swarm_plot plot OUT_DIR [--png docs/swarm_scaling.png]
 
 `run` calls bench/deconflict_swarm_study once per UAV count (one process per
 count, so that its peak memory is that count's) on the `random` family's
@@ -18,12 +17,13 @@ against N, with the fitted slopes, and prints markdown tables of every
 figure for docs/BENCHMARKS.md.
 """
 import argparse
-import csv
 import math
 import os
 import statistics
 import subprocess
 import sys
+
+from deconflict_tools import markdown, plots, study_files
 
 TARGETS = [(40, 40.0, 1.0), (200, 120.0, 10.0), (1000, 300.0, 60.0)]  # UAVs, square (m), time target (s)
 
@@ -51,10 +51,7 @@ def run(a):
 
 
 def rows(path):
-    if not os.path.exists(path):
-        return []
-    with open(path) as f:
-        return list(csv.DictReader(f))
+    return study_files.rows(path) if os.path.exists(path) else []
 
 
 def by_uavs(table):
@@ -81,27 +78,22 @@ def slope(ns, ts):
 
 def table(groups, title):
     print(f"\n{title}\n")
-    print("| UAVs | square (m) | in conflict | parts (largest) | first conflict-free (s) "
-          "| first conflict-free and on time (s) | budget's end (s) | feasible, on time | seed cost → cost "
-          "| evaluations | peak memory (MiB) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("\n".join(markdown.header(["UAVs", "square (m)", "in conflict", "parts (largest)", "first conflict-free (s)",
+                                     "first conflict-free and on time (s)", "budget's end (s)", "feasible, on time",
+                                     "seed cost → cost", "evaluations", "peak memory (MiB)"])))
     for n, g in groups.items():
         ok = sum(1 for r in g if r["feasible"] == "1" and r["on_time"] == "1")
         on_time = median(g, "first_on_time_s")
-        print(f"| {n} | {median(g, 'size'):.0f} | {median(g, 'in_conflict'):.0f} "
-              f"| {median(g, 'parts'):.0f} ({max(int(r['largest_part']) for r in g)}) "
-              f"| {median(g, 'first_feasible_s'):.3g} | {'-' if math.isnan(on_time) else f'{on_time:.3g}'} "
-              f"| {median(g, 'total_s'):.3g} | {ok}/{len(g)} "
-              f"| {median(g, 'seed_cost'):.0f} → {median(g, 'cost'):.0f} | {median(g, 'evaluations'):.0f} "
-              f"| {max(float(r['peak_mib']) for r in g):.0f} |")
+        print(markdown.row([n, f"{median(g, 'size'):.0f}", f"{median(g, 'in_conflict'):.0f}",
+                            f"{median(g, 'parts'):.0f} ({max(int(r['largest_part']) for r in g)})",
+                            f"{median(g, 'first_feasible_s'):.3g}", "-" if math.isnan(on_time) else f"{on_time:.3g}",
+                            f"{median(g, 'total_s'):.3g}", f"{ok}/{len(g)}",
+                            f"{median(g, 'seed_cost'):.0f} → {median(g, 'cost'):.0f}", f"{median(g, 'evaluations'):.0f}",
+                            f"{max(float(r['peak_mib']) for r in g):.0f}"]))
 
 
 def plot(a):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = plots.pyplot()
     parts = by_uavs(rows(os.path.join(a.out, "scaling.csv")))
     whole = by_uavs(rows(os.path.join(a.out, "scaling_monolithic.csv")))
     targets = by_uavs(rows(os.path.join(a.out, "targets.csv")))

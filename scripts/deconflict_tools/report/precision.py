@@ -1,5 +1,5 @@
 """The report's comparison on precision relative to each instance's best
-known cost (scripts/comparison.py has the statistics and says what each is).
+known cost (comparison.py has the statistics and says what each is).
 
 Best known, per problem: the lower of the suite's best-known table
 (bench/suite/SUITE-best.json, or --best: a table or the folder of a longer
@@ -7,20 +7,14 @@ study) and the cheapest feasible cost any run of this study found. Protocols (a 
 protocol=search runs without a seed) are reported apart: they answer
 different questions.
 """
-
-import csv
 import math
 import os
 import re
 
-from plotlib import InputError
-import plotlib
+import numpy as np
 
-try:
-    import comparison as cmp
-    import statsmodels.stats.multitest  # noqa: F401  (comparison.pairwise's Holm correction)
-except ImportError as e:
-    raise InputError(f"the report needs scipy and statsmodels (Debian: python3-scipy python3-statsmodels): {e}")
+from deconflict_tools import best_table, comparison as cmp, plots
+from deconflict_tools.markdown import fmt_evals, fmt_gap, table
 
 NAME = re.compile(r"^(?P<family>.+)-(?P<uavs>\d+)u-i\d+$")
 MAX_PAIRS = 45  # pairwise tests listed in full up to this many
@@ -34,53 +28,6 @@ def protocol_of(label):
 def family_of(problem):
     m = NAME.match(problem)
     return m.group("family") if m else "(other)"
-
-
-def suite_of(study):
-    for entry in study.get("problems", []) if isinstance(study.get("problems"), list) else []:
-        if isinstance(entry, dict) and isinstance(entry.get("suite"), str):
-            return entry["suite"]
-    return None
-
-
-def best_of_study(folder):
-    """The cheapest feasible final cost per problem in a study folder's
-    runs.csv: best-known costs from a longer study of the same problems."""
-    path = os.path.join(folder, "runs.csv")
-    if not os.path.exists(path):
-        raise InputError(f"{folder}: not a study folder (no runs.csv)")
-    best = {}
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            try:
-                cost, feasible = float(row["cost"]), row["feasible"] == "1"
-            except (KeyError, ValueError):
-                raise InputError(f"{path}: not a runs.csv (needs cost and feasible)") from None
-            if feasible and math.isfinite(cost):
-                best[row["problem"]] = min(best.get(row["problem"], math.inf), cost)
-    return best
-
-
-def read_best(study, path):
-    """Best-known costs by instance name from the table at path, or beside
-    this script for the study's suite; {} and None when there is none."""
-    if path is None:
-        suite = suite_of(study)
-        if suite is None:
-            return {}, None
-        path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench", "suite", f"{suite}-best.json")
-        if not os.path.exists(path):
-            return {}, None
-    if os.path.isdir(path):
-        return best_of_study(path), os.path.normpath(path)
-    table = plotlib.read_json(path)
-    if not isinstance(table, dict) or not isinstance(table.get("instances"), dict):
-        raise InputError(f"{path}: not a best-known table (needs \"instances\")")
-    best = {}
-    for name, e in table["instances"].items():
-        if isinstance(e, dict) and "cost" in e:
-            best[name] = plotlib.number(e["cost"], f"{path}: {name}.cost")
-    return best, os.path.normpath(path)
 
 
 def ioh_name(text):
@@ -143,45 +90,14 @@ def ioh_export(runs, variables):
     return files
 
 
-def fmt_gap(x):
-    if not math.isfinite(x):
-        return "inf"
-    if x == 0:
-        return "0"
-    return f"{x:.2e}"
-
-
-def fmt_evals(x):
-    if not math.isfinite(x):
-        return "–"
-    return f"{x:.0f}" if x < 1e6 else f"{x:.2e}"
-
-
-def table(header, rows):
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
-    return out + [""]
-
-
-# The relative tolerance of `deconflict suite refresh-best` (study/best_known.cpp):
-# a cost read back from runs.csv and one recomputed from its solution file
-# differ by rounding only.
-REFRESH_TOLERANCE = 1e-9
-
-
-def beats_table(cost, table_cost):
-    """Whether `cost` improves on the table's, as refresh-best decides it."""
-    return cost < table_cost - REFRESH_TOLERANCE * max(1.0, abs(table_cost))
-
-
 class Precision:
     """Builds the section's lines and figures from the report's runs (with
     their traces) and checkpoints."""
 
-    def __init__(self, np, runs, study, checkpoints, best_path, plots):
-        self.np, self.runs, self.study, self.plots = np, runs, study, plots
+    def __init__(self, runs, study, checkpoints, best_path, draw):
+        self.runs, self.study, self.draw = runs, study, draw
         self.checkpoints = [c for c in checkpoints if c > 0]
-        self.table_best, self.table_path = read_best(study, best_path)
+        self.table_best, self.table_path = best_table.read_best(study, best_path)
         self.targets = cmp.targets(7)
         self.lines, self.figures = [], []
 
@@ -201,7 +117,7 @@ class Precision:
         for p in list(best):
             if p not in self.table_best:
                 continue
-            if beats_table(best[p], self.table_best[p]):
+            if best_table.beats(best[p], self.table_best[p]):
                 self.beaten += 1
             else:
                 best[p] = self.table_best[p]
@@ -209,7 +125,6 @@ class Precision:
         return best
 
     def measure(self):
-        np = self.np
         best = self.best_known()
         for r in self.runs:
             f = best.get(r.problem)
@@ -234,15 +149,14 @@ class Precision:
     def gap_at(self, r, budget):
         """The incumbent's gap after `budget` evaluations (inf before the
         first feasible one)."""
-        k = int(self.np.searchsorted(self.np.asarray(r.t_evals, dtype=float), budget, side="right"))
+        k = int(np.searchsorted(np.asarray(r.t_evals, dtype=float), budget, side="right"))
         if k == 0 or r.p_gap_trace.size == 0:  # nothing yet, or no best known (no feasible run at all)
             return math.inf
-        return float(self.np.min(r.p_gap_trace[:k]))
+        return float(np.min(r.p_gap_trace[:k]))
 
     # --- the section ----------------------------------------------------
 
     def build(self):
-        np = self.np
         best = self.measure()
         lines = self.lines
         lines += ["## Precision against the best known", ""]
@@ -275,7 +189,6 @@ class Precision:
         return by
 
     def protocol_section(self, protocol, runs):
-        np = self.np
         lines = self.lines
         by = self.groups(runs)
         labels = sorted(by)
@@ -303,7 +216,7 @@ class Precision:
                   "(run, target) pairs reached by the end, and the ECDF's area (over log10 evaluations, 1 = every "
                   "target at the first evaluation):", ""]
         lines += table(["configuration", "runs", "feasible", "final gap [95 % CI]", "ERT 1e-2", "ERT 1e-3",
-                        "ERT 1e-4", "targets reached", "ECDF area"], rows)
+                        "ERT 1e-4", "targets reached", "ECDF area"], rows) + [""]
 
         # Fixed budgets.
         # The final gap is in the table above: checkpoints at the budget's end would repeat it.
@@ -321,7 +234,7 @@ class Precision:
             rows.append(row)
         lines += ["Relative gap after a fixed number of evaluations (median [95 % bootstrap CI]; inf: the median "
                   "run has no feasible solution yet):", ""]
-        lines += table(["configuration"] + [f"{cp:.0f} evaluation{'s' if cp != 1 else ''}" for cp in cps], rows)
+        lines += table(["configuration"] + [f"{cp:.0f} evaluation{'s' if cp != 1 else ''}" for cp in cps], rows) + [""]
 
         # Rank tests over problems.
         problems = sorted({r.problem for r in runs})
@@ -337,11 +250,10 @@ class Precision:
         scores = scores[complete]
         self.rank_tests(protocol, labels, scores)
         self.breakdowns(protocol, labels, by)
-        if self.plots:
+        if self.draw:
             self.fig_ecdf(protocol, labels, by, budgets)
 
     def rank_tests(self, protocol, labels, scores):
-        np = self.np
         lines = self.lines
         n, k = scores.shape
         if k < 2 or n < 2:
@@ -358,7 +270,7 @@ class Precision:
         order = np.argsort(ranks)
         lines += table(["rank", "configuration", "mean rank", "median score (gap)"],
                        [[m + 1, labels[i], f"{ranks[i]:.2f}", fmt_gap(float(np.median(scores[:, i])))]
-                        for m, i in enumerate(order)])
+                        for m, i in enumerate(order)]) + [""]
         shown = pairs
         if len(pairs) > MAX_PAIRS:
             top = labels[order[0]]
@@ -367,9 +279,9 @@ class Precision:
                       f"Significant after Holm: {sum(q['significant'] for q in pairs)}.", ""]
         lines += table(["a", "b", "median a − b", "p", "p (Holm)", "r", "differ"],
                        [[q["a"], q["b"], f"{q['median_diff']:.3g}", f"{q['p']:.3g}", f"{q['p_holm']:.3g}",
-                         f"{q['effect']:+.2f}", "yes" if q["significant"] else "no"] for q in shown])
-        if self.plots:
-            plt = plotlib.pyplot()
+                         f"{q['effect']:+.2f}", "yes" if q["significant"] else "no"] for q in shown]) + [""]
+        if self.draw:
+            plt = plots.pyplot()
             groups = cmp.cliques(labels, list(ranks), pairs)
             fig, ax = plt.subplots(figsize=(9.0, 1.3 + 0.3 * ((k + 1) // 2)), layout="constrained")
             cmp.draw_cd(ax, labels, list(ranks), groups, cd)
@@ -381,7 +293,6 @@ class Precision:
             lines += [f"![{cap}]({name})", "", f"*{cap}.*", ""]
 
     def breakdowns(self, protocol, labels, by):
-        np = self.np
         lines = self.lines
         for title, key in (("family", lambda r: r.family), ("UAV count", lambda r: r.uavs)):
             cells = sorted({key(r) for rs in by.values() for r in rs}, key=lambda v: (str(type(v)), v))
@@ -400,13 +311,12 @@ class Precision:
                     row.append(f"{fmt_gap(med)} ({100 * reached:.0f} %)")
                 rows.append(row)
             lines += [f"Per {title}: median final gap (targets reached):", ""]
-            lines += table(["configuration"] + [str(c) for c in cells], rows)
+            lines += table(["configuration"] + [str(c) for c in cells], rows) + [""]
 
     def fig_ecdf(self, protocol, labels, by, budgets):
-        np = self.np
-        plt = plotlib.pyplot()
+        plt = plots.pyplot()
         shown = sorted(labels, key=lambda lab: -self.area[lab])[:MAX_ECDF_CURVES]
-        colours = dict(zip(shown, plotlib.colours(len(shown))))
+        colours = dict(zip(shown, plots.colours(len(shown))))
         width = 6.5 + 0.07 * max(len(lab) for lab in shown)
         fig, ax = plt.subplots(figsize=(width, 4.2), layout="constrained")
         for lab in shown:

@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """Turns a deconflict_paper_study output folder into the paper's tables and figure.
 
-usage: paper_report.py DIR [--reference CSV] [--out report.md]
+usage: python3 -m deconflict_tools.paper_report DIR [--reference CSV] [--out report.md]
 
 Reads DIR/runs.csv and DIR/iterations.csv and writes DIR/report.md (or --out)
 and DIR/fig7-normalised-cost.png:
@@ -16,11 +15,13 @@ With --reference (columns scenario,best_cost), also the median gap of the
 final cost to the reference best.
 """
 import argparse
-import csv
 import os
 import statistics
 import sys
 from collections import defaultdict
+
+from deconflict_tools import markdown, plots
+from deconflict_tools.study_files import rows as read_csv
 
 
 def median(xs):
@@ -35,11 +36,6 @@ def quantile(xs, q):
     return s[k]
 
 
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
-
-
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dir")
@@ -52,7 +48,7 @@ def main(argv):
         iters = read_csv(os.path.join(a.dir, "iterations.csv"))
         ref = {r["scenario"]: float(r["best_cost"]) for r in read_csv(a.reference)} if a.reference else {}
     except (OSError, KeyError) as e:
-        print(f"paper_report.py: {e}", file=sys.stderr)
+        print(f"deconflict_tools.paper_report: {e}", file=sys.stderr)
         return 2
     by_run = defaultdict(list)
     for r in iters:
@@ -67,34 +63,34 @@ def main(argv):
             by_run[key].append((0, float(r["first_feasible_s"] or r["seed_s"]), float(r["seed_cost"])))
     counts = sorted({int(r["uavs"]) for r in runs})
     lines = [f"# {a.title}", ""]
-    lines.append("| UAVs | runs | feasible | on time | first feasible median (ms) | p99 (ms) | max (ms) | "
-                 "wall median (ms) | evaluations median |")
-    lines.append("|---|---|---|---|---|---|---|---|---|")
+    lines += markdown.header(["UAVs", "runs", "feasible", "on time", "first feasible median (ms)", "p99 (ms)", "max (ms)",
+                              "wall median (ms)", "evaluations median"])
     for n in counts:
         rs = [r for r in runs if int(r["uavs"]) == n]
         ff = [1e3 * float(r["first_feasible_s"]) for r in rs if r["first_feasible_s"]]
         feas = sum(r["feasible"] == "1" for r in rs)
         ont = sum(r["feasible"] == "1" and r["on_time"] == "1" for r in rs)
-        lines.append(f"| {n} | {len(rs)} | {100 * feas / len(rs):.1f} % | {100 * ont / len(rs):.1f} % | "
-                     f"{median(ff):.3f} | {quantile(ff, 0.99):.3f} | {max(ff) if ff else float('nan'):.3f} | "
-                     f"{1e3 * median([float(r['wall_s']) for r in rs]):.2f} | "
-                     f"{median([int(r['evaluations']) for r in rs]):.0f} |")
+        lines.append(markdown.row([n, len(rs), f"{100 * feas / len(rs):.1f} %", f"{100 * ont / len(rs):.1f} %",
+                                   f"{median(ff):.3f}", f"{quantile(ff, 0.99):.3f}",
+                                   f"{max(ff) if ff else float('nan'):.3f}",
+                                   f"{1e3 * median([float(r['wall_s']) for r in rs]):.2f}",
+                                   f"{median([int(r['evaluations']) for r in rs]):.0f}"]))
     if ref:
-        lines += ["", "Final cost against the reference best (long multi-start runs):", "",
-                  "| UAVs | median gap | p90 gap | within 2 % |", "|---|---|---|---|"]
+        lines += ["", "Final cost against the reference best (long multi-start runs):", ""]
+        lines += markdown.header(["UAVs", "median gap", "p90 gap", "within 2 %"])
         for n in counts:
             gaps = [(float(r["cost"]) - ref[r["scenario"]]) / ref[r["scenario"]]
                     for r in runs if int(r["uavs"]) == n and r["scenario"] in ref]
             if gaps:
-                lines.append(f"| {n} | {100 * median(gaps):.2f} % | {100 * quantile(gaps, 0.9):.2f} % | "
-                             f"{100 * sum(g <= 0.02 for g in gaps) / len(gaps):.1f} % |")
+                lines.append(markdown.row([n, f"{100 * median(gaps):.2f} %", f"{100 * quantile(gaps, 0.9):.2f} %",
+                                           f"{100 * sum(g <= 0.02 for g in gaps) / len(gaps):.1f} %"]))
     curves = {}
     for n in counts:
         keys = [k for k in by_run if k[0] == n]
         last = min(max(i for i, _, _ in by_run[k]) for k in keys) if keys else 0
         step = max(1, last // 10)
-        lines += ["", f"## {n} UAVs: time against cost (the paper's Table {counts.index(n) + 1} layout)", "",
-                  "| iteration | median time (ms) | median best cost |", "|---|---|---|"]
+        lines += ["", f"## {n} UAVs: time against cost (the paper's Table {counts.index(n) + 1} layout)", ""]
+        lines += markdown.header(["iteration", "median time (ms)", "median best cost"])
         table = defaultdict(lambda: ([], []))
         norm = defaultdict(list)
         for k in keys:
@@ -109,7 +105,7 @@ def main(argv):
                     norm[i].append((c - best) / (first - best) if first > best else 0.0)
         for i in sorted(table):
             if i <= last:
-                lines.append(f"| {i} | {1e3 * median(table[i][0]):.2f} | {median(table[i][1]):.3f} |")
+                lines.append(markdown.row([i, f"{1e3 * median(table[i][0]):.2f}", f"{median(table[i][1]):.3f}"]))
         curve = [(i, median(norm[i])) for i in sorted(norm)]
         curves[n] = curve
         reach = next((i for i, v in curve if v <= 0.1), None)
@@ -117,9 +113,7 @@ def main(argv):
                   f"{reach if reach is not None else 'not reached'}."]
     fig = os.path.join(a.dir, "fig7-normalised-cost.png")
     try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = plots.pyplot()
         plt.figure(figsize=(6, 4))
         for n, curve in curves.items():
             plt.plot([i for i, _ in curve], [v for _, v in curve], label=f"{n} UAVs")

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Re-runs every entry of a best-known table from its recorded configuration.
 
-    check_best.py BUILD OUT [--table FILE] [--jobs N] [--only SUBSTRING] [--replace]
+    python3 -m deconflict_tools.check_best BUILD OUT [--table FILE] [--jobs N] [--only SUBSTRING] [--replace]
 
 An entry of the suite's best-known table names the configuration, protocol,
 budget and seed that found its cost. This script groups the entries by those
@@ -23,14 +22,13 @@ give with this build, even where that is worse than the entry it replaces.
 """
 
 import argparse
-import csv
 import json
 import os
 import subprocess
 import sys
 from pathlib import Path
 
-TOLERANCE = 1e-9  # relative, as refresh-best takes a tie
+from deconflict_tools import best_table, files, study_files
 
 
 def group_key(entry):
@@ -53,8 +51,7 @@ def run_group(exe, out, index, key, names, study_name, instances, jobs):
     with open(folder / "study.log", "w") as log:
         subprocess.run([exe, "study", "run", str(folder / "study.json"), "--out", str(folder / "run"), "--jobs",
                         str(jobs), "--quiet"], check=True, stdout=log, stderr=subprocess.STDOUT)
-    with open(folder / "run" / "runs.csv", newline="") as f:
-        return {row["problem"]: float(row["cost"]) for row in csv.DictReader(f)}
+    return {row["problem"]: float(row["cost"]) for row in study_files.rows(folder / "run" / "runs.csv")}
 
 
 def replace_entries(exe, path, names, folders):
@@ -77,14 +74,17 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("build", help="the build folder (holds apps/deconflict)")
     ap.add_argument("out", help="a folder for the studies and check.json")
-    ap.add_argument("--table", default=str(Path(__file__).resolve().parent.parent / "bench/suite/deconflict-v1-best.json"))
+    ap.add_argument("--table", default=best_table.path_of())
     ap.add_argument("--jobs", type=int, default=max(1, (os.cpu_count() or 1)))
     ap.add_argument("--only", default="", help="check only the instances whose name holds this")
     ap.add_argument("--replace", action="store_true", help="replace the entries that do not come back by the runs made")
     a = ap.parse_args()
 
     exe = str(Path(a.build) / "apps" / "deconflict")
-    table = json.loads(Path(a.table).read_text())
+    try:
+        table = best_table.load(a.table)
+    except files.InputError as e:
+        return files.fail("deconflict_tools.check_best", str(e))
     out = Path(a.out)
     instances = out / "instances"
     if not instances.exists():
@@ -112,7 +112,7 @@ def main():
         for name in names:
             want = table["instances"][name]["cost"]
             got = found.get(name)
-            same = got is not None and abs(got - want) <= TOLERANCE * abs(want)
+            same = got is not None and best_table.ties(got, want)
             verdict = "reproduced" if same else "no run" if got is None else "better" if got < want else "worse"
             verdicts[name] = {"config": key[0], "table": want, "found": got, "verdict": verdict}
             if not same:

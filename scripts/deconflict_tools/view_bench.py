@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """Frame rate of `deconflict view` pages in headless Chromium.
 
-usage: view_bench.py BUILD_DIR OUT_DIR [--uavs N] [--seconds S] [--repetitions R]
+usage: python3 -m deconflict_tools.view_bench BUILD_DIR OUT_DIR [--uavs N] [--seconds S] [--repetitions R]
 
 Writes two pages into OUT_DIR: the nominal plan of a `random` scenario of N
 UAVs (default 1,000) on local missions (`--set route_length=20`, seed 1),
@@ -18,15 +17,14 @@ import os
 import subprocess
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-import browser  # noqa: E402
+from deconflict_tools import browser, files
 
-DATA = os.path.join(HERE, "..", "tests", "data", "view")
+PROGRAM = "deconflict_tools.view_bench"
+DATA = str(files.SOURCE_DIR / "tests" / "data" / "view")
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(prog="view_bench.py", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog=PROGRAM, description=__doc__.splitlines()[0])
     ap.add_argument("build")
     ap.add_argument("out")
     ap.add_argument("--uavs", type=int, default=1000)
@@ -34,8 +32,7 @@ def main(argv):
     ap.add_argument("--repetitions", type=int, default=3)
     a = ap.parse_args(argv)
     if not browser.available():
-        print(f"view_bench.py: needs {browser.CHROMIUM} (Debian package chromium)", file=sys.stderr)
-        return 2
+        return files.fail(PROGRAM, f"needs {browser.CHROMIUM} (Debian package chromium)")
     deconflict = os.path.join(a.build, "apps", "deconflict")
     os.makedirs(a.out, exist_ok=True)
     scenarios = os.path.join(a.out, "scenarios")
