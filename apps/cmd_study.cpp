@@ -1,13 +1,16 @@
-// `deconflict study run | merge | report`: comparison studies and parameter
-// sweeps (README "Studies"). `run` runs a study file's runs in parallel into a folder,
+// `deconflict study run | merge | report | ioh`: comparison studies and
+// parameter sweeps (README "Studies"). `run` runs a study file's runs in parallel into a folder,
 // resumably and optionally as one shard of several, or, started by mpirun
 // with several ranks, one shard per rank gathered on rank 0; `merge` joins
 // shard folders; `report` hands a folder to the Python tool
-// deconflict_tools.report.
+// deconflict_tools.report; `ioh` writes a folder's IOH export again, in raw
+// costs or in relative precision (study/ioh.hpp).
 #include "apps/cli.hpp"
 #include "cli/progress.hpp"
 #include "core/error.hpp"
+#include "study/ioh.hpp"
 #include "study/mpi.hpp"
+#include "study/results.hpp"
 #include "study/runner.hpp"
 #include "study/study.hpp"
 
@@ -290,12 +293,40 @@ int merge_command(const std::vector<std::string>& inputs, const std::string& out
   return kExitOk;
 }
 
+// DIR's runs.csv and traces.csv exported again for IOHanalyzer: raw costs
+// into DIR/ioh, or with a best-known table the relative gaps into `out`.
+int ioh_command(const std::string& dir, const std::string& best, std::string out) {
+  const fs::path runs_path = fs::path(dir) / "runs.csv", traces_path = fs::path(dir) / "traces.csv";
+  if (!fs::is_regular_file(runs_path)) throw InputError(dir + ": not a study folder (no runs.csv)");
+  TableNotes notes;
+  const Table runs = read_table(runs_path.string(), {}, notes);
+  const Table traces = read_table(traces_path.string(), {}, notes);
+  if (best.empty()) {
+    if (!out.empty()) throw InputError("--out goes with --best (the export in raw costs is DIR/ioh)");
+    write_ioh_export(runs, traces, dir);
+    std::cout << "wrote " << (fs::path(dir) / "ioh").string() << " (IOHanalyzer, raw costs): " << runs.rows.size()
+              << " runs\n";
+    return kExitOk;
+  }
+  if (out.empty()) out = (fs::path(dir) / "ioh-precision").string();
+  const long long left_out = write_ioh_precision(runs, traces, read_best_costs(best), out);
+  std::cout << "wrote " << out << " (IOHanalyzer, relative precision): "
+            << static_cast<long long>(runs.rows.size()) - left_out << " runs";
+  if (left_out > 0) std::cout << "; " << left_out << " runs of problems " << best << " has no cost for left out";
+  std::cout << "\n";
+  return kExitOk;
+}
+
 int report_command(const std::string& dir, bool html, const std::string& best) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": no such study folder");
   if (!best.empty() && !fs::exists(best)) throw InputError("--best " + best + ": no such table or study folder");
   std::vector<std::string> args = {dir};
   if (html) args.emplace_back("--html");
   if (!best.empty()) args.insert(args.end(), {"--best", best});
+  // The report's IOH export is this program's `study ioh`.
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) args.insert(args.end(), {"--cli", self.string()});
   return run_python_tool("report", std::move(args), "study report");
 }
 
@@ -334,6 +365,20 @@ void add_study(CLI::App& app, Action& action) {
                      "(longer) study whose cheapest feasible run per problem is taken (default: the suite's table)");
   report->callback([dir, html, best, &action] {
     action = [dir, html, best] { return report_command(*dir, *html, *best); };
+  });
+
+  auto ioh_dir = std::make_shared<std::string>();
+  auto ioh_best = std::make_shared<std::string>();
+  auto ioh_out = std::make_shared<std::string>();
+  CLI::App* ioh = study->add_subcommand(
+      "ioh", "export DIR's traces for IOHanalyzer again: raw costs into DIR/ioh, or relative precision with --best");
+  ioh->add_option("DIR", *ioh_dir, "study folder")->required();
+  ioh->add_option("--best", *ioh_best,
+                  "best-known costs, a table like bench/suite/deconflict-v1-best.json: raw_y is then each cost's "
+                  "relative gap to its problem's");
+  ioh->add_option("--out", *ioh_out, "with --best, the folder to write (default DIR/ioh-precision)");
+  ioh->callback([ioh_dir, ioh_best, ioh_out, &action] {
+    action = [ioh_dir, ioh_best, ioh_out] { return ioh_command(*ioh_dir, *ioh_best, *ioh_out); };
   });
 }
 

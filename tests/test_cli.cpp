@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <set>
 #include <string>
@@ -63,6 +64,43 @@ TEST_F(Cli, StudyReportWithAMissingBestKnownSourceIsExitTwo) {
   EXPECT_EQ(lines(r.err), 1);
   EXPECT_THAT(r.err, HasSubstr("--best"));
   EXPECT_FALSE(fs::exists(dir_ / "study" / "report.md"));
+}
+
+// `study report` writes DIR/ioh-precision through `study ioh`: per run the
+// gap to the problem's best known (here the study's cheapest feasible cost,
+// smoke.json naming no suite), so each problem's best run ends at 0.
+TEST_F(Cli, StudyReportWritesTheIohExportInRelativePrecision) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib, scipy, statsmodels' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no matplotlib, scipy or statsmodels for /usr/bin/python3";
+  const std::string study = (dir_ / "smoke").string();
+  ASSERT_EQ(run("study run '" + std::string(DECONFLICT_SOURCE_DIR) + "/examples/studies/smoke.json' --out '" + study +
+                "' --quiet").status, 0);
+  const Result r = run("study report '" + study + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path folder = dir_ / "smoke" / "ioh-precision" / "pso_swarm=10_";
+  const auto meta = nlohmann::json::parse(std::ifstream(folder / "IOHprofiler_f1_random.json"));
+  EXPECT_EQ(meta["algorithm"]["info"], "deconflict study, relative precision");
+  EXPECT_EQ(meta["attributes"], nlohmann::json::parse(R"(["evaluations", "raw_y", "wall_s"])"));
+  ASSERT_EQ(meta["scenarios"].size(), 1u);
+  EXPECT_EQ(meta["scenarios"][0]["dimension"], 2);
+  std::map<int, double> least;  // by instance: the lowest final gap of its runs
+  for (const auto& run : meta["scenarios"][0]["runs"]) {
+    const double y = run["best"]["y"].get<double>();
+    EXPECT_GE(y, 0.0);
+    const int instance = run["instance"].get<int>();
+    least[instance] = least.contains(instance) ? std::min(least[instance], y) : y;
+  }
+  EXPECT_EQ(least.size(), 2u);
+  for (const auto& [instance, y] : least) EXPECT_EQ(y, 0.0) << "instance " << instance;
+  EXPECT_TRUE(fs::exists(dir_ / "smoke" / "ioh-precision" / "none" / "IOHprofiler_f1_random.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "smoke" / ".ioh-precision.tmp"));
+
+  // `study ioh` itself: a file that is no best-known table is refused.
+  std::ofstream(dir_ / "table.json") << "[1, 2]";
+  const Result bad = run("study ioh '" + study + "' --best '" + (dir_ / "table.json").string() + "'");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(lines(bad.err), 1);
+  EXPECT_THAT(bad.err, HasSubstr("not a best-known table"));
 }
 
 TEST_F(Cli, UsageErrorsAreExitTwo) {

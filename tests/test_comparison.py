@@ -112,33 +112,6 @@ class RankTests(unittest.TestCase):
         self.assertEqual(c.cliques(self.labels, ranks, pairs), [])
 
 
-class IohExport(unittest.TestCase):
-    class Run:
-        def __init__(self, **kw):
-            self.__dict__.update(kw)
-
-    def test_relative_precision_per_family_and_dimension(self):
-        pr = precision
-        common = dict(label="pso", uavs=5, wall_s=0.5, evaluations=100, p_raw_final=0.01)
-        runs = [self.Run(problem="circle-5u-i0", family="circle", run_id="0", key="0", t_evals=[1, 1, 40],
-                         p_raw=[0.5, 0.2, 0.01], t_wall=[0.1, 0.15, 0.3], **common),
-                self.Run(problem="loops-5u-i1", family="loops", run_id="1", key="1", t_evals=[3],
-                         p_raw=[0.01], t_wall=[0.2], **common)]
-        files = pr.ioh_export(runs, {"0": 12, "1": 30})
-        self.assertEqual(sorted(files), ["pso/IOHprofiler_f1_circle.json", "pso/IOHprofiler_f2_loops.json",
-                                         "pso/data_f1_circle/IOHprofiler_f1_DIM12.dat",
-                                         "pso/data_f2_loops/IOHprofiler_f2_DIM30.dat"])
-        # Two improvements at one count keep the later; a last line at the run's end.
-        self.assertEqual(files["pso/data_f1_circle/IOHprofiler_f1_DIM12.dat"],
-                         "evaluations raw_y wall_s\n1 0.2 0.15\n40 0.01 0.3\n100 0.01 0.5\n")
-        import json
-        meta = json.loads(files["pso/IOHprofiler_f2_loops.json"])
-        self.assertEqual(meta["attributes"], ["evaluations", "raw_y", "wall_s"])
-        self.assertEqual(meta["scenarios"][0]["dimension"], 30)
-        self.assertEqual(meta["scenarios"][0]["runs"][0], {"instance": 1, "evals": 100,
-                                                           "best": {"evals": 3, "y": 0.01, "x": []}})
-
-
 class BestKnown(unittest.TestCase):
     """The report's best known per problem: the table's unless a run beats
     it by more than refresh-best's rounding tolerance."""

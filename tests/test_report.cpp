@@ -178,6 +178,9 @@ TEST_F(Scripts, ReportTablesHoldHandComputedFigures) {
   EXPECT_THAT(md, HasSubstr("no `solutions/` folder in the study output: Fig. 6 skipped"));
   EXPECT_THAT(md, Not(HasSubstr("![")));
   EXPECT_FALSE(fs::exists(dir_ / "fig5-cost-vs-time.png")) << "--no-plots draws nothing";
+  // The IOH export is the program's (`study ioh`): without --cli, none.
+  EXPECT_FALSE(fs::exists(dir_ / "ioh-precision"));
+  EXPECT_THAT(r.err, HasSubstr("without --cli (the deconflict program) ioh-precision/ is not written"));
 }
 
 TEST_F(Scripts, ReportLinksEveryFigureItWrites) {

@@ -295,27 +295,27 @@ TEST_F(StudyTest, RunWritesEveryRunWithTheSpecColumnsAndTheIohExport) {
   EXPECT_EQ(m["scenarios"][0]["dimension"], 2);
   EXPECT_EQ(m["scenarios"][0]["runs"].size(), 4u);
   const std::string dat = slurp(dir_ / "out/ioh/pso_swarm=10_" / m["scenarios"][1]["path"].get<std::string>());
-  EXPECT_EQ(count_of(dat, "evaluations raw_y\n"), 4);
+  EXPECT_EQ(count_of(dat, "evaluations raw_y wall_s\n"), 4);
   EXPECT_TRUE(fs::exists(dir_ / "out/ioh/none/IOHprofiler_f1_random.json"));
   // What IOHanalyzer's reader needs: a version from 0.3.3 on (else it takes
-  // the old five-column format), the two columns named, and per scenario one
+  // the old five-column format), the columns named, and per scenario one
   // .dat block per run in the meta file's order, counts from 1 rising, the
   // last one the run's "evals" (its budget), the block's best the run's best.
   EXPECT_EQ(m["version"], "0.3.3");
-  EXPECT_EQ(m["attributes"], json::parse(R"(["evaluations", "raw_y"])"));
+  EXPECT_EQ(m["attributes"], json::parse(R"(["evaluations", "raw_y", "wall_s"])"));
   for (const json& scenario : m["scenarios"]) {
     std::istringstream in(slurp(dir_ / "out/ioh/pso_swarm=10_" / scenario["path"].get<std::string>()));
     std::vector<std::vector<std::pair<long long, double>>> blocks;
     for (std::string line; std::getline(in, line);) {
-      if (line == "evaluations raw_y") {
+      if (line == "evaluations raw_y wall_s") {
         blocks.emplace_back();
         continue;
       }
       ASSERT_FALSE(blocks.empty()) << line;
       std::istringstream fields(line);
       long long e = 0;
-      double y = 0.0;
-      ASSERT_TRUE(fields >> e >> y) << line;
+      double y = 0.0, wall = 0.0;
+      ASSERT_TRUE(fields >> e >> y >> wall) << line;
       blocks.back().emplace_back(e, y);
     }
     ASSERT_EQ(blocks.size(), scenario["runs"].size());
@@ -339,47 +339,91 @@ TEST_F(StudyTest, RunWritesEveryRunWithTheSpecColumnsAndTheIohExport) {
   EXPECT_EQ(again.ran, 0);
 }
 
-// The IOH export's edge cases, on result files written by hand: a best before
-// the first evaluation (a decomposition with nothing to solve) is counted at 1,
-// as IOH counts and as IOHanalyzer needs (it drops running times below 1); two
-// improvements at one count keep the later; every run's block ends at its
-// final count, which the meta file gives as its "evals"; a run with no trace
-// is one line at that count.
+// Result files written by hand for the IOH export: p and r share an instance
+// index in one set and UAV count (as two families of a suite do), q is the
+// next; run 3 (on r) has no trace.
+void write_ioh_results(const fs::path& dir) {
+  spit(dir / "runs.csv",
+       "run_id,problem,config,set,set_name,uavs,instance,evaluations,cost,wall_s\n"
+       "0,p,a,0,s,2,0,0,4.9,0.5\n"
+       "1,p,a,0,s,2,0,10,5.000000000001,1.5\n"
+       "2,q,a,0,s,2,1,10,3,2\n"
+       "3,r,a,0,s,2,0,10,4,1\n");
+  spit(dir / "traces.csv",
+       "run_id,evaluations,wall_s,cost\n"
+       "0,0,0.1,4.9\n"
+       "1,0,0.1,9\n"
+       "1,1,0.2,8\n"
+       "1,4,0.7,5.000000000001\n");
+}
+
+// The IOH export's edge cases: a best before the first evaluation (a
+// decomposition with nothing to solve) is counted at 1, as IOH counts and as
+// IOHanalyzer needs (it drops running times below 1); two improvements at one
+// count keep the later; every run's block ends at its final count and wall
+// time, which the meta file gives as its "evals"; a run with no trace is one
+// line at that count; instances are numbered apart within a set and UAV count
+// even where their indices are the same.
 TEST_F(StudyTest, IohExportCountsFromOneAndEndsEachRunAtItsFinalCount) {
-  spit(dir_ / "runs.csv",
-       "run_id,config,set,set_name,uavs,instance,evaluations,cost\n"
-       "0,a,0,s,2,0,0,5\n"
-       "1,a,0,s,2,0,10,7\n"
-       "2,a,0,s,2,1,10,3\n");
-  spit(dir_ / "traces.csv",
-       "run_id,evaluations,cost\n"
-       "0,0,5\n"
-       "1,0,9\n"
-       "1,1,8\n"
-       "1,4,7\n");
+  write_ioh_results(dir_);
   TableNotes notes;
   const Table runs = read_table((dir_ / "runs.csv").string(), {}, notes);
   const Table traces = read_table((dir_ / "traces.csv").string(), {}, notes);
   write_ioh_export(runs, traces, dir_.string());
 
   EXPECT_EQ(slurp(dir_ / "ioh/a/data_f1_s/IOHprofiler_f1_DIM2.dat"),
-            "evaluations raw_y\n1 5\n"
-            "evaluations raw_y\n1 8\n4 7\n10 7\n"
-            "evaluations raw_y\n10 3\n");
+            "evaluations raw_y wall_s\n1 4.9 0.1\n"
+            "evaluations raw_y wall_s\n1 8 0.2\n4 5.000000000001 0.7\n10 5.000000000001 1.5\n"
+            "evaluations raw_y wall_s\n10 3 2\n"
+            "evaluations raw_y wall_s\n10 4 1\n");
   const json m = json::parse(slurp(dir_ / "ioh/a/IOHprofiler_f1_s.json"));
   EXPECT_EQ(m["function_id"], 1);
   EXPECT_EQ(m["function_name"], "s");
+  EXPECT_EQ(m["attributes"], json::parse(R"(["evaluations", "raw_y", "wall_s"])"));
   ASSERT_EQ(m["scenarios"].size(), 1u);
+  EXPECT_EQ(m["scenarios"][0]["dimension"], 2);
   EXPECT_EQ(m["scenarios"][0]["path"], "data_f1_s/IOHprofiler_f1_DIM2.dat");
   const json& r = m["scenarios"][0]["runs"];
-  ASSERT_EQ(r.size(), 3u);
-  const std::vector<std::array<double, 4>> expected = {{1, 1, 1, 5}, {1, 10, 4, 7}, {2, 10, 10, 3}};
-  for (std::size_t k = 0; k < 3; ++k) {  // instance, evals, best evals, best y
+  ASSERT_EQ(r.size(), 4u);
+  const std::vector<std::array<double, 4>> expected = {
+      {1, 1, 1, 4.9}, {1, 10, 4, 5.000000000001}, {3, 10, 10, 3}, {2, 10, 10, 4}};
+  for (std::size_t k = 0; k < 4; ++k) {  // instance, evals, best evals, best y
     EXPECT_EQ(r[k]["instance"], expected[k][0]) << k;
     EXPECT_EQ(r[k]["evals"], expected[k][1]) << k;
     EXPECT_EQ(r[k]["best"]["evals"], expected[k][2]) << k;
     EXPECT_EQ(r[k]["best"]["y"], expected[k][3]) << k;
   }
+}
+
+// In relative precision raw_y is the gap to the problem's best known: 0 for
+// a cost below it or within rounding (1e-12) above it; a problem with no
+// best known (r) is left out. Instances keep their numbers.
+TEST_F(StudyTest, IohPrecisionExportWritesTheGapToTheBestKnown) {
+  write_ioh_results(dir_);
+  TableNotes notes;
+  const Table runs = read_table((dir_ / "runs.csv").string(), {}, notes);
+  const Table traces = read_table((dir_ / "traces.csv").string(), {}, notes);
+  const fs::path out = dir_ / "precision";
+  EXPECT_EQ(write_ioh_precision(runs, traces, {{"p", 5.0}, {"q", 2.0}}, out.string()), 1);
+
+  EXPECT_EQ(slurp(out / "a/data_f1_s/IOHprofiler_f1_DIM2.dat"),
+            "evaluations raw_y wall_s\n1 0 0.1\n"
+            "evaluations raw_y wall_s\n1 0.6 0.2\n4 0 0.7\n10 0 1.5\n"
+            "evaluations raw_y wall_s\n10 0.5 2\n");
+  const json m = json::parse(slurp(out / "a/IOHprofiler_f1_s.json"));
+  EXPECT_EQ(m["algorithm"]["info"], "deconflict study, relative precision");
+  const json& r = m["scenarios"][0]["runs"];
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r[1]["best"]["y"], 0.0);
+  EXPECT_EQ(r[2]["instance"], 3);
+  EXPECT_EQ(r[2]["best"]["y"], 0.5);
+
+  // The costs come from a best-known table: the entries with one.
+  spit(dir_ / "best.json", R"({"suite": "x", "instances": {"p": {"cost": 5}, "q": {"cost": 2.5}, "r": {"uavs": 2}}})");
+  const std::map<std::string, double> costs = read_best_costs((dir_ / "best.json").string());
+  EXPECT_EQ(costs, (std::map<std::string, double>{{"p", 5.0}, {"q", 2.5}}));
+  spit(dir_ / "best.json", R"({"p": 5})");
+  EXPECT_THROW(read_best_costs((dir_ / "best.json").string()), InputError);
 }
 
 TEST_F(StudyTest, ResumeAfterAKillLosesNothingAndRepeatsNothing) {

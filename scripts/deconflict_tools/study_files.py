@@ -124,8 +124,7 @@ class Run:
                  # the normalised cost within the study (report/normalised.py)
                  "norm", "norm_final", "gap", "hits",
                  # the precision against the best known (report/precision.py)
-                 "protocol", "family", "p_gap_trace", "p_final", "p_hits_e", "p_hits_t", "p_raw",
-                 "p_raw_final")
+                 "protocol", "family", "p_gap_trace", "p_final", "p_hits_e", "p_hits_t")
 
     @property
     def success(self):

@@ -1,6 +1,7 @@
 """Tables and figures of a `deconflict study run` folder.
 
-usage: python3 -m deconflict_tools.report DIR [--targets 0.5,0.1,0.01] [--best TABLE|STUDY_DIR] [--no-plots] [--html]
+usage: python3 -m deconflict_tools.report DIR [--targets 0.5,0.1,0.01] [--best TABLE|STUDY_DIR] [--no-plots]
+                                            [--html] [--cli DECONFLICT]
 
 First, the comparison on precision against each problem's best-known cost
 (report/precision.py, comparison.py): per protocol, the
@@ -14,10 +15,11 @@ Reads DIR/runs.csv and DIR/traces.csv (docs/FORMATS.md), and when present
 DIR/study.json (for its name and checkpoints) and DIR/solutions/ (for the
 speed changes of Fig. 6), and writes DIR/report.md with its PNG figures (with
 --html also DIR/report.html, the same as one page with interactive plots:
-report/page.py), and
-DIR/ioh-precision/: the runs for IOHanalyzer in relative precision (raw_y =
-the gap to the best known, wall_s an extra attribute, DIM the vector's
-dimension, one function per family).
+report/page.py), and DIR/ioh-precision/: the runs for IOHanalyzer in
+relative precision to the best known costs, written by the program's own
+exporter (`deconflict study ioh DIR --best TABLE`, study/ioh.hpp), so only
+when --cli names the program (`deconflict study report` gives its own path);
+without it stderr says the folder is not written.
 
 Per optimizer configuration and UAV count the report gives:
   * the success rate: runs whose final solution is feasible and on time;

@@ -3,15 +3,13 @@ docstring says what it holds). Reads DIR, builds every section, then writes
 the report, its figures and the IOH export together, or nothing at all.
 """
 import argparse
-import csv
 import os
-import shutil
 import sys
 import time
 
 from deconflict_tools import files
 from deconflict_tools.files import InputError
-from deconflict_tools.report import __doc__ as REPORT_DOC, page
+from deconflict_tools.report import __doc__ as REPORT_DOC, ioh, page
 
 PROGRAM = "deconflict_tools.report"
 
@@ -25,8 +23,8 @@ except ImportError as missing:
 
 
 class Report:
-    """The report's text, its figures (name, matplotlib figure) and the
-    curves of the interactive page."""
+    """The report's text, its figures (name, matplotlib figure), the
+    curves of the interactive page and the best-known cost per problem."""
 
     def __init__(self, data, targets, draw, best):
         self.study = data
@@ -34,6 +32,7 @@ class Report:
         section = precision.Precision(data.runs, data.study, data.checkpoints, best, draw)
         more, self.figures = section.build()
         lines += more
+        self.best = section.best
         tables = within.WithinStudy(data, targets)
         lines += tables.tables()
         self.curves = {}
@@ -52,35 +51,11 @@ def read_study(folder):
     return study.Study(folder, study_files.read_study_file(folder), list(runs.values()), orphans, torn)
 
 
-def stage_ioh(folder, runs):
-    """Writes the IOH export in relative precision (precision.ioh_export)
-    into a hidden folder beside DIR/ioh-precision, to be moved in by
-    commit_ioh()."""
-    variables = {}
-    with open(os.path.join(folder, "runs.csv"), newline="") as f:
-        for row in csv.DictReader(f):
-            if row.get("run_id") and row.get("variables", "").strip():
-                variables[row["run_id"]] = int(float(row["variables"]))
-    staged = os.path.join(folder, ".ioh-precision.tmp")
-    shutil.rmtree(staged, ignore_errors=True)
-    for name, text in precision.ioh_export(runs, variables).items():
-        path = os.path.join(staged, name)
-        os.makedirs(os.path.dirname(path), exist_ok=True)
-        with open(path, "w") as out:
-            out.write(text)
-    return staged
-
-
-def commit_ioh(folder, staged):
-    final = os.path.join(folder, "ioh-precision")
-    shutil.rmtree(final, ignore_errors=True)
-    if os.path.isdir(staged):
-        os.replace(staged, final)
-
-
-def write(folder, report, with_html):
-    """Every output staged, then renamed into place together."""
+def write(folder, report, with_html, cli):
+    """Every output staged, then renamed into place together; the IOH
+    export only with the deconflict program (cli)."""
     out = files.StagedOutput(folder)
+    staged = None
     try:
         for name, fig in report.figures:
             out.save_figure(fig, name)
@@ -93,11 +68,15 @@ def write(folder, report, with_html):
                         images[os.path.basename(final)] = f.read()
             out.write_text("report.html", page.page(f"Study report: {report.study.name}", report.text, images,
                                                     report.curves))
-        ioh = stage_ioh(folder, report.study.runs)
+        if cli is not None:
+            staged = ioh.stage(cli, folder, report.best)
         out.commit()
-        commit_ioh(folder, ioh)
+        if staged is not None:
+            ioh.commit(folder, staged)
+            staged = None
     finally:
         out.discard()
+        ioh.discard(staged)
 
 
 def parse_args(argv):
@@ -110,6 +89,8 @@ def parse_args(argv):
     ap.add_argument("--timing", action="store_true", help="print the time taken on stderr")
     ap.add_argument("--html", action="store_true",
                     help="also write DIR/report.html: the report as one page with interactive plots")
+    ap.add_argument("--cli", help="the deconflict program, whose `study ioh` writes DIR/ioh-precision "
+                    "(`deconflict study report` gives its own path)")
     return ap.parse_args(argv)
 
 
@@ -125,16 +106,18 @@ def main(argv):
             raise InputError("--html draws the figures: it cannot go with --no-plots")
         if a.html and not os.path.isfile(os.path.join(page.DYGRAPHS, "dygraph.min.js")):
             raise InputError(f"--html needs {page.DYGRAPHS}/dygraph.min.js (apt-get install libjs-dygraphs)")
+        cli = ioh.check_cli(a.cli)
         report = Report(data, targets, not a.no_plots, a.best)
+        write(a.dir, report, a.html, cli)
     except InputError as e:
         return files.fail(PROGRAM, str(e))
-    try:
-        write(a.dir, report, a.html)
     except OSError as e:
         return files.fail(PROGRAM, f"{a.dir}: cannot write: {e.strerror}")
     print(os.path.join(a.dir, "report.md"))
     if a.html:
         print(os.path.join(a.dir, "report.html"))
+    if cli is None:
+        print(f"{PROGRAM}: without --cli (the deconflict program) {ioh.FOLDER}/ is not written", file=sys.stderr)
     if a.timing:
         print(f"{PROGRAM}: {len(data.runs)} runs in {time.monotonic() - started:.2f} s", file=sys.stderr)
     return 0

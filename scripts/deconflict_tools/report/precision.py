@@ -30,69 +30,9 @@ def family_of(problem):
     return m.group("family") if m else "(other)"
 
 
-def ioh_name(text):
-    return re.sub(r"[^A-Za-z0-9.+=-]", "_", text) or "_"
-
-
-def ioh_export(runs, variables):
-    """The runs in IOHprofiler's format in relative precision, as
-    {relative path: text}: per configuration (IOH's algorithm) and family
-    (its function), one .dat file per vector dimension (DIM: the variables
-    the optimizer changes), each run a block "evaluations raw_y wall_s" with
-    raw_y = the incumbent's relative gap to the best known (of its penalised
-    cost while infeasible: what the optimizer minimises) at each improvement,
-    and a last line at the run's final evaluation count. Instances are
-    numbered by problem name within a family."""
-    files = {}
-    families = sorted({r.family for r in runs})
-    instance = {}
-    for fam in families:
-        for k, p in enumerate(sorted({r.problem for r in runs if r.family == fam})):
-            instance[p] = k + 1
-    by = {}
-    for r in sorted(runs, key=lambda r: (r.label, r.family, r.run_id if r.run_id is not None else 0)):
-        by.setdefault((r.label, r.family), []).append(r)
-    folders = {}
-    for (label, fam), rs in by.items():
-        folder = folders.setdefault(label, ioh_name(label))
-        fid = families.index(fam) + 1
-        data_dir = f"data_f{fid}_{ioh_name(fam)}"
-        dims = {}
-        for r in rs:
-            dims.setdefault(variables.get(r.key, r.uavs), []).append(r)
-        scenarios = []
-        for dim, group in sorted(dims.items()):
-            path = f"{data_dir}/IOHprofiler_f{fid}_DIM{dim}.dat"
-            text, meta_runs = [], []
-            for r in group:
-                text.append("evaluations raw_y wall_s")
-                last, best, best_at = 0, math.inf, 1
-                for e, g_all, w in zip(r.t_evals, r.p_raw, r.t_wall):
-                    e = max(int(e), 1)
-                    if e == last and text[-1] != "evaluations raw_y wall_s":
-                        text.pop()
-                    text.append(f"{e} {g_all!r} {w!r}")
-                    last, best, best_at = e, g_all, e
-                end = max(int(r.evaluations), last, 1)
-                if last < end:
-                    text.append(f"{end} {(best if math.isfinite(best) else r.p_raw_final)!r} {r.wall_s!r}")
-                    if not math.isfinite(best):
-                        best, best_at = r.p_raw_final, end
-                meta_runs.append({"instance": instance[r.problem], "evals": end,
-                                  "best": {"evals": best_at, "y": best, "x": []}})
-            files[f"{folder}/{path}"] = "\n".join(text) + "\n"
-            scenarios.append({"dimension": dim, "path": path, "runs": meta_runs})
-        meta = {"version": "0.3.3", "suite": "deconflict", "function_id": fid, "function_name": ioh_name(fam),
-                "maximization": False, "algorithm": {"name": label, "info": "deconflict study, relative precision"},
-                "attributes": ["evaluations", "raw_y", "wall_s"], "scenarios": scenarios}
-        import json
-        files[f"{folder}/IOHprofiler_f{fid}_{ioh_name(fam)}.json"] = json.dumps(meta, indent=1) + "\n"
-    return files
-
-
 class Precision:
     """Builds the section's lines and figures from the report's runs (with
-    their traces) and checkpoints."""
+    their traces) and checkpoints; best is then f* by problem."""
 
     def __init__(self, runs, study, checkpoints, best_path, draw):
         self.runs, self.study, self.draw = runs, study, draw
@@ -131,14 +71,11 @@ class Precision:
             r.protocol = protocol_of(r.label)
             r.family = family_of(r.problem)
             if f is None:
-                r.p_raw, r.p_raw_final = [], 1e300
                 r.p_gap_trace, r.p_final = np.zeros(0), math.inf
                 r.p_hits_e = np.full(len(self.targets), math.inf)
                 r.p_hits_t = r.p_hits_e.copy()
                 continue
             g = cmp.gaps(r.t_cost, f) if r.t_cost else np.zeros(0)
-            r.p_raw = g.tolist()
-            r.p_raw_final = float(cmp.gaps([r.cost], f)[0]) if math.isfinite(r.cost) else 1e300
             feas = np.array(r.t_feasible, dtype=bool)
             r.p_gap_trace = np.where(feas, g, math.inf) if g.size else g
             r.p_final = float(cmp.gaps([r.cost], f)[0]) if r.feasible and math.isfinite(r.cost) else math.inf
@@ -157,7 +94,7 @@ class Precision:
     # --- the section ----------------------------------------------------
 
     def build(self):
-        best = self.measure()
+        self.best = best = self.measure()
         lines = self.lines
         lines += ["## Precision against the best known", ""]
         kind = "the cheapest feasible runs of the study" if os.path.isdir(self.table_path or "") else \
