@@ -48,7 +48,7 @@ int run_python_tool(const std::string& module, std::vector<std::string> args, co
 // Separation margins of a plan for pictures (apps/cmd_view.cpp): `samples`
 // instants plus the conflicts' ends and middles, the `pairs` closest pairs,
 // margins above `reach` not examined; default_reach() is twice the largest
-// envelope. margins_json() gives them as the page and plot_solution.py read
+// envelope. margins_json() gives them as the page and deconflict_tools.plot_solution read
 // them: times, worst, worst_a, worst_b, pairs [{a, b, least, margin}].
 MarginSeries plan_margins(const Scenario& sc, const Solution& plan, const std::vector<Conflict>& conflicts,
                           int samples, int pairs, double reach);

@@ -1,7 +1,7 @@
 // Evaluating one batch of 64 vectors of a 5-UAV problem (random family,
 // seed 1, scenario 0, the problem solve() builds), serial and on TBB: the
 // C++ side of the Python module's Problem.evaluate target.
-// scripts/bench_python.py runs this and the same batch from Python in turns
+// deconflict_tools.bench_python runs this and the same batch from Python in turns
 // and prints the ratio; the counter cost_sum shows both saw the same batch.
 #include "generators/families.hpp"
 #include "solver/solve.hpp"

@@ -2,7 +2,7 @@
 // `count` generated random scenarios for each UAV count, each solved by the
 // chosen optimizer under the given budget, recording the best cost after
 // every iteration. Writes runs.csv (one row per run) and iterations.csv (one
-// row per run and iteration) into --out; scripts/paper_report.py turns them
+// row per run and iteration) into --out; deconflict_tools.paper_report turns them
 // into the paper's Tables 1-4 and Fig. 7. Runs go in parallel over scenarios
 // (--jobs), each single-threaded so wall times stay comparable.
 #include "cli/solve_options.hpp"

@@ -6,7 +6,7 @@
 // conflict-free plan, time to the budget's end, cost, conflicts before and
 // after, the parts, and the process's peak memory so far (getrusage
 // ru_maxrss, which only grows: run one UAV count per process to read it per
-// count, as scripts/swarm_plot.py does). Paths of the generated scenarios
+// count, as deconflict_tools.swarm_plot does). Paths of the generated scenarios
 // and solutions go to --keep when given, for checking them apart.
 #include "cli/solve_options.hpp"
 #include "core/error.hpp"
