@@ -144,7 +144,9 @@ int run_python_tool(const std::string& module, std::vector<std::string> args, co
   if (!tools)
     throw InputError(command + " needs scripts/" + kPackage +
                      " (looked beside the executable and in the source tree); not found");
-  args.insert(args.begin(), {kPython, "-m", std::string(kPackage) + "." + module});
+  // -P: the current folder (a study folder, say) does not go on the path,
+  // where a file named like a standard module would shadow it.
+  args.insert(args.begin(), {kPython, "-P", "-m", std::string(kPackage) + "." + module});
   return run_and_wait(std::move(args), environment_with_python_path(*tools));
 }
 

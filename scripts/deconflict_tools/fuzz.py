@@ -37,7 +37,6 @@ Exit 0 when no property broke, 1 otherwise, 2 for bad arguments.
 import argparse
 import json
 import math
-import os
 import random
 import shutil
 import subprocess

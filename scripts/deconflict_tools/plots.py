@@ -10,6 +10,16 @@ def pyplot():
     return plt
 
 
+def ecdf_axes(ax):
+    """The axes of an ECDF of runtimes: log evaluations against the fraction
+    of (run, target) pairs reached."""
+    ax.set_xscale("log")
+    ax.set_ylim(0, 1.02)
+    ax.set_xlabel("evaluations")
+    ax.set_ylabel("fraction of (run, target) pairs")
+    ax.grid(alpha=0.3, which="both")
+
+
 def colours(n):
     """n distinguishable colours: tab10, then tab20, then a continuous map."""
     import matplotlib

@@ -116,11 +116,10 @@ class Figures:
             {"label": label, "x": values(xs), "y": values(y), "lo": values(lo) if lo is not None else None,
              "hi": values(hi) if hi is not None else None})
 
-    def finish(self, fig, axes, title, handles_from=None):
+    def finish(self, fig, axes, title):
         fig.suptitle(title)
         if self.pending is not None:
             self.pending["title"] = title
-        ax = handles_from or next(iter(axes.values()))
         handles, labels = [], []
         for a in axes.values():
             for h, lab in zip(*a.get_legend_handles_labels()):
@@ -253,12 +252,8 @@ class Figures:
             axes[g.uavs].step(xs, frac, where="post", color=self.colour[g.label], linewidth=1.6,
                               label=g.label)
         for n, ax in axes.items():
-            ax.set_xscale("log")
-            ax.set_ylim(0, 1.02)
-            ax.set_xlabel("evaluations")
-            ax.set_ylabel("fraction of (run, target) pairs")
+            plots.ecdf_axes(ax)
             ax.set_title(f"{n} UAVs")
-            ax.grid(alpha=0.3, which="both")
         return self.finish(fig, axes, "ECDF of runtimes to normalised-cost targets")
 
     def fig_heatmap(self, name, x, y, rest, configs):

@@ -259,11 +259,7 @@ class Precision:
         for lab in shown:
             hits = np.array([r.p_hits_e for r in by[lab]])
             ax.step(budgets, cmp.ecdf(hits, budgets), where="post", color=colours[lab], lw=1.6, label=lab)
-        ax.set_xscale("log")
-        ax.set_ylim(0, 1.02)
-        ax.set_xlabel("evaluations")
-        ax.set_ylabel("fraction of (run, target) pairs")
-        ax.grid(alpha=0.3, which="both")
+        plots.ecdf_axes(ax)
         ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
         name = f"ecdf-precision-{protocol}.png"
         self.figures.append((name, fig))
