@@ -50,6 +50,9 @@ struct Point {
   double wall_s;
 };
 
+// Each run's improvements by run id.
+using Traces = std::unordered_map<long long, std::vector<Point>>;
+
 // raw_y of a run's cost: the cost itself, or its gap to the problem's f*.
 using RawY = std::function<double(const RunInfo&, double)>;
 
@@ -112,10 +115,10 @@ void number_instances(std::vector<RunInfo>& runs) {
   for (RunInfo& r : runs) r.instance = numbers[{r.set, r.uavs}][{r.instance, r.problem}];
 }
 
-std::unordered_map<long long, std::vector<Point>> read_traces(const Table& traces) {
+Traces read_traces(const Table& traces) {
   const std::size_t evaluations = traces.column("evaluations"), cost = traces.column("cost"),
                     wall_s = traces.column("wall_s");
-  std::unordered_map<long long, std::vector<Point>> out;
+  Traces out;
   std::vector<std::string_view> f;  // numbers are never quoted: views are their values
   for (std::size_t k = 0; k < traces.rows.size(); ++k) {
     const long long id = traces.ids[k];
@@ -138,7 +141,7 @@ std::unordered_map<long long, std::vector<Point>> read_traces(const Table& trace
 struct Block {
   std::string text;
   long long evals = 0;  // its last line's count: the run's final evaluation count
-  Point best{};         // the last improvement, or the final cost of a run with no trace
+  Point best{};         // the last improvement (its raw_y), or that of the final cost of a run with no trace
 };
 
 std::string block_line(long long evaluations, double raw_y, double wall_s) {
@@ -171,8 +174,8 @@ double relative_gap(double cost, double best) {
 
 // Replaces root with the export of `infos` (their traces in `points`), raw_y
 // as raw_y() makes it; `info` is each algorithm's description.
-void write_export(const std::vector<const RunInfo*>& infos, const std::unordered_map<long long, std::vector<Point>>& points,
-                  const fs::path& root, const RawY& raw_y, const std::string& info) {
+void write_export(const std::vector<const RunInfo*>& infos, const Traces& points, const fs::path& root,
+                  const RawY& raw_y, const std::string& info) {
   // configuration -> set -> UAV count -> runs, each in run-id order.
   std::map<std::string, std::map<int, std::map<int, std::vector<const RunInfo*>>>> groups;
   for (const RunInfo* r : infos) groups[r->config][r->set][r->uavs].push_back(r);

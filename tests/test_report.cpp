@@ -65,9 +65,9 @@ class Scripts : public ::testing::Test {
   // Runs `python3 -m deconflict_tools.MODULE ARGS` with the package on the path.
   Result tool(const std::string& module, const std::string& args) const {
     const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("PYTHONPATH='") + DECONFLICT_SOURCE_DIR + "/scripts' PYTHONDONTWRITEBYTECODE=1 " +
-                            "/usr/bin/python3 -m deconflict_tools." + module + " " + args + " >/dev/null 2>'" +
-                            err.string() + "' </dev/null";
+    const std::string cmd = std::string("PYTHONPATH='") + DECONFLICT_SOURCE_DIR +
+                            "/scripts' PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 -m deconflict_tools." + module + " " +
+                            args + " >/dev/null 2>'" + err.string() + "' </dev/null";
     const int raw = std::system(cmd.c_str());
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(err)};
   }
