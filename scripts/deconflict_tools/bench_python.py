@@ -3,8 +3,8 @@
 run, serial and on TBB; prints the time per evaluation of each and their
 ratio (median over the repetitions).
 
-    PYTHONPATH=scripts:build/python /usr/bin/python3 -m deconflict_tools.bench_python build [--repetitions 7]
-                                                                                   [--seconds 0.5]
+    PYTHONPATH=scripts:build/python /usr/bin/python3 -m deconflict_tools.bench_python build
+        [--repetitions 7] [--seconds 0.5]
 
 The module `deconflict` comes from the path (build/python for a build tree).
 """
