@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Seeded mutation fuzzing of the scenario, solution, study and GeoJSON
 readers, as a hostile user would drive them: through the `deconflict`
 command line.
@@ -15,7 +14,7 @@ input must keep:
 - whatever is accepted is reported with finite numbers only (no NaN, no
   infinity, no null in a number's place);
 - a plan reported feasible has no conflict by an independent all-pairs exact
-  check (scripts/exact_check.py), and `detect` misses no conflict of the
+  check (exact_check.py), and `detect` misses no conflict of the
   nominal plan;
 - every solution `solve` writes is accepted by `evaluate`, which agrees on
   its feasibility;
@@ -29,16 +28,15 @@ input must keep:
 A case that breaks a property is kept in OUT/failures/ with what broke.
 
 usage:
-  fuzz.py BUILD OUT [--cases N] [--seconds S] [--seed K] [--corpus DIR] [--readers scenario,solution,study,geojson]
-          [--solve-every K] [--process-slack S]
+  python3 -m deconflict_tools.fuzz BUILD OUT [--cases N] [--seconds S] [--seed K] [--corpus DIR]
+                                   [--readers scenario,solution,study,geojson] [--solve-every K]
+                                   [--process-slack S]
 
 Exit 0 when no property broke, 1 otherwise, 2 for bad arguments.
 """
 import argparse
-import copy
 import json
 import math
-import os
 import random
 import shutil
 import subprocess
@@ -46,8 +44,8 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import exact_check  # noqa: E402
+from deconflict_tools import exact_check, files
+from deconflict_tools.fuzz_mutations import mutant, paths_of
 
 SOLVE_TIME = 0.2
 # Process start of the CLI (libraries loaded, files read) on a loaded 2-core
@@ -55,11 +53,6 @@ SOLVE_TIME = 0.2
 PROCESS_SLACK = 1.0
 # Depth below which an overlap found by the checker may be rounding.
 DEPTH_TOLERANCE = 1e-9
-
-EXTREME_NUMBERS = [0, -0.0, 1e-300, 1e-9, 0.5, -1, 1e9, 1e16, -1e16, 1e300, -1e300, 1.7e308, -1.7e308,
-                   2 ** 31, 2 ** 53 + 1, 2 ** 63, -(2 ** 63), 1e6, -1e6, 1e7 + 1]
-HOSTILE_STRINGS = ["", "a\nb", "x\ry", "\u0000", "\u001b[31mred", "..", "../x", "a/b", "é", "x" * 300, "pso", "none"]
-HOSTILE_VALUES = [None, True, [], {}, "1", [1, 2, 3], {"x": 1}]
 
 
 def parse_args(argv):
@@ -69,7 +62,7 @@ def parse_args(argv):
     p.add_argument("--cases", type=int, default=1000, help="mutated inputs per reader")
     p.add_argument("--seconds", type=float, default=0.0, help="stop each reader after this long (0 = no limit)")
     p.add_argument("--seed", type=int, default=1, help="the mutations' random seed")
-    p.add_argument("--corpus", type=Path, default=Path(__file__).resolve().parent.parent / "tests" / "fuzz" / "corpus")
+    p.add_argument("--corpus", type=Path, default=files.SOURCE_DIR / "tests" / "fuzz" / "corpus")
     p.add_argument("--readers", default="scenario,solution,study,geojson", help="which readers to fuzz")
     p.add_argument("--solve-every", type=int, default=1,
                    help="run solve on every K-th accepted scenario (detect and evaluate run on all)")
@@ -86,114 +79,6 @@ def parse_args(argv):
         if r not in ("scenario", "solution", "study", "geojson"):
             p.error(f"--readers: unknown reader '{r}'")
     return args
-
-
-# ------------------------------------------------------------ mutations
-
-def paths_of(node, prefix=()):
-    """Every (path, value) in a JSON tree, the root included."""
-    yield prefix, node
-    if isinstance(node, dict):
-        for k, v in node.items():
-            yield from paths_of(v, prefix + (k,))
-    elif isinstance(node, list):
-        for i, v in enumerate(node):
-            yield from paths_of(v, prefix + (i,))
-
-
-def set_at(root, path, value):
-    if not path:
-        return value
-    node = root
-    for key in path[:-1]:
-        node = node[key]
-    node[path[-1]] = value
-    return root
-
-
-def mutate_json(doc, rng):
-    doc = copy.deepcopy(doc)
-    nodes = list(paths_of(doc))
-    path, value = rng.choice(nodes)
-    kind = rng.random()
-    if isinstance(value, (int, float)) and not isinstance(value, bool) and kind < 0.6:
-        choice = rng.random()
-        if choice < 0.4:  # gentle: most such files stay valid and reach the solver
-            new = value + rng.uniform(-0.2, 0.2) * max(1.0, abs(value))
-        elif choice < 0.7:
-            new = rng.choice(EXTREME_NUMBERS)
-        elif choice < 0.9:
-            new = value * rng.choice([-1, 10, 1e3, 1e6, 1e-6, 1 + 1e-12])
-        else:
-            new = value + rng.choice([-1e-9, 1e-9, -1, 1])
-        return set_at(doc, path, new)
-    if isinstance(value, str) and kind < 0.6:
-        return set_at(doc, path, rng.choice(HOSTILE_STRINGS))
-    if isinstance(value, dict) and value and kind < 0.5:
-        key = rng.choice(list(value))
-        action = rng.random()
-        if action < 0.4:
-            del value[key]
-        elif action < 0.8:
-            value[key[:-1] + "x" if len(key) > 1 else key + "x"] = value[key]  # a misspelling beside or instead
-            if rng.random() < 0.5:
-                del value[key]
-        else:
-            value["x-note"] = "annotations are allowed"
-        return doc
-    if isinstance(value, list) and kind < 0.5:
-        action = rng.random()
-        if action < 0.3 and value:
-            del value[rng.randrange(len(value))]
-        elif action < 0.6 and value:
-            value.insert(rng.randrange(len(value) + 1), copy.deepcopy(rng.choice(value)))
-        elif action < 0.8:
-            value.clear()
-        else:
-            value.reverse()
-        return doc
-    return set_at(doc, path, rng.choice(HOSTILE_VALUES + EXTREME_NUMBERS[:4]))
-
-
-def mutate_bytes(text, rng):
-    data = bytearray(text.encode())
-    action = rng.random()
-    if not data:
-        return b"{"
-    if action < 0.4:
-        return bytes(data[: rng.randrange(len(data))])
-    if action < 0.7:
-        at = rng.randrange(len(data))
-        return bytes(data[:at] + b"\x00" + data[at:])
-    at = rng.randrange(len(data))
-    data[at] ^= 1 << rng.randrange(8)
-    return bytes(data)
-
-
-def swap_routes(doc, rng):
-    """Two UAVs trade routes, or one takes another's reversed: new conflicts."""
-    uavs = doc.get("uavs") if isinstance(doc, dict) else None
-    if not isinstance(uavs, list) or len(uavs) < 2 or not all(isinstance(u, dict) and "waypoints" in u for u in uavs):
-        return doc
-    a, b = rng.sample(range(len(uavs)), 2)
-    if rng.random() < 0.5:
-        uavs[a]["waypoints"], uavs[b]["waypoints"] = uavs[b]["waypoints"], uavs[a]["waypoints"]
-    else:
-        uavs[a]["waypoints"] = list(reversed(copy.deepcopy(uavs[b]["waypoints"])))
-    return doc
-
-
-def mutant(doc, rng):
-    """Bytes of a mutated copy of doc: one to three JSON mutations, sometimes
-    a byte-level one on top, sometimes NaN/Infinity (which JSON lacks)."""
-    if rng.random() < 0.2:
-        doc = swap_routes(copy.deepcopy(doc), rng)
-    for _ in range(rng.choice([0, 1, 1, 2, 3])):
-        doc = mutate_json(doc, rng)
-    text = json.dumps(doc, allow_nan=True, indent=1)
-    if rng.random() < 0.1:
-        return mutate_bytes(text, rng)
-    return text.encode()
 
 
 # ------------------------------------------------------------ properties
