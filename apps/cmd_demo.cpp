@@ -76,7 +76,7 @@ int run_demo(DemoOptions& o) {
     print_row({sc.name, std::to_string(sc.size()), std::to_string(r.summary.conflicts_before),
                std::to_string(r.summary.conflicts_after),
                r.summary.seed_cost ? fixed(*r.summary.seed_cost, 2) : "-", fixed(rec.cost.total(), 2),
-               fixed(r.summary.total_s * 1e3, 1),
+               fixed(r.summary.wall_s * 1e3, 1),
                rec.feasible ? (rec.on_time ? "ok, on time" : "ok, late") : "NOT feasible"});
     if (!o.out.empty())
       write_solution((std::filesystem::path(o.out) / (sc.name + ".sol.json")).string(), sc, rec);

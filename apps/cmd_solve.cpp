@@ -8,6 +8,7 @@
 #include "core/params.hpp"
 #include "geo/geo_files.hpp"
 #include "solver/solve.hpp"
+#include "solver/summary.hpp"
 
 #include <filesystem>
 #include <iostream>
@@ -58,13 +59,13 @@ int run_solve(SolveCliOptions& o) {
   progress.finish();
   if (out == "-") {  // the solution is the output; the summary goes to stderr
     std::cout << solution_file_text(sc, result.record) << std::flush;
-    if (!o.quiet) print_solve_summary(std::cerr, sc, result, "standard output");
+    if (!o.quiet) std::cerr << summary_text(result, "standard output");
   } else {
     write_solution_file(out, sc, result.record, origin_for(file, origin));
     if (o.json)
-      std::cout << solve_summary_json(sc, result, out).dump() << "\n";
+      std::cout << summary_json(result, out).dump() << "\n";
     else if (!o.quiet)
-      print_solve_summary(std::cout, sc, result, out);
+      std::cout << summary_text(result, out);
   }
   return result.record.feasible ? kExitOk : kExitNoFeasible;
 }

@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
                << (s.seed_cost ? csv_number(*s.seed_cost) : "") << ","
                << (s.first_feasible_s ? csv_number(*s.first_feasible_s) : "") << "," << csv_number(s.seed_s) << ","
                << csv_number(rec.cost.total()) << "," << rec.feasible << "," << rec.on_time << "," << s.evaluations
-               << "," << s.iterations << "," << csv_number(s.total_s) << "," << first_improvement(rec.trace, s.seeds)
+               << "," << s.iterations << "," << csv_number(s.wall_s) << "," << first_improvement(rec.trace, s.seeds)
                << "\n";
       for (const IterationRow& it : r.iterations)
         iter_csv << r.uavs << "," << r.index << "," << rec.seed << "," << it.iteration << "," << csv_number(it.wall_s)

@@ -124,7 +124,7 @@ int run(const StudyOptions& o) {
           << r.summary.components << "," << largest_part(rec) << "," << number(generate_s) << ","
           << (r.summary.first_feasible_s ? number(*r.summary.first_feasible_s) : "") << ","
           << (rec.extra.contains("first_on_time_s") ? number(rec.extra["first_on_time_s"].get<double>()) : "") << ","
-          << number(r.summary.total_s) << "," << (rec.feasible ? 1 : 0) << "," << (rec.on_time ? 1 : 0) << ","
+          << number(r.summary.wall_s) << "," << (rec.feasible ? 1 : 0) << "," << (rec.on_time ? 1 : 0) << ","
           << (r.summary.seed_cost ? number(*r.summary.seed_cost) : "") << "," << number(rec.cost.total()) << ","
           << r.summary.conflicts_after << "," << r.summary.evaluations << "," << number(peak_mib()) << std::endl;
     }

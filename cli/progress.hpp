@@ -1,17 +1,12 @@
 // What a person sees while `solve` and `demo` run: a progress line on stderr
-// (only when it is a terminal), Ctrl-C turned into a clean stop, and the
-// summary printed afterwards.
+// (only when it is a terminal) and Ctrl-C turned into a clean stop. The
+// summary printed afterwards is solver/summary.hpp's.
 #pragma once
 
 #include "optimizers/run.hpp"
-#include "solver/solve.hpp"
-
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <csignal>
-#include <ostream>
-#include <string>
 
 namespace deconflict::cli {
 
@@ -48,9 +43,5 @@ class InterruptGuard {
  private:
   struct sigaction previous_[3];
 };
-
-void print_solve_summary(std::ostream& out, const Scenario& sc, const SolveResult& result, const std::string& path);
-// The same as one JSON object (`solve --json`, docs/FORMATS.md).
-nlohmann::json solve_summary_json(const Scenario& sc, const SolveResult& result, const std::string& path);
 
 }  // namespace deconflict::cli

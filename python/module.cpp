@@ -17,6 +17,7 @@
 #include "seeders/catalog.hpp"
 #include "solver/catalog.hpp"
 #include "solver/solve.hpp"
+#include "solver/summary.hpp"
 #include "study/results.hpp"
 #include "study/runner.hpp"
 
@@ -427,29 +428,12 @@ py::list seeds_of(const PyProblem& self) {
 
 // ---- solve and studies
 
+// The summary is summary_json()'s, the same object `solve --json` prints.
 struct PySolveResult {
   PySolution solution;
-  SolveSummary summary;
+  nlohmann::json summary;
+  std::string text;  // summary_text(): the lines `solve` prints
 };
-
-py::dict summary_dict(const SolveSummary& s) {
-  py::dict d;
-  d["uavs"] = s.uavs;
-  d["variables"] = s.variables;
-  d["conflicts_before"] = s.conflicts_before;
-  d["conflicts_after"] = s.conflicts_after;
-  d["seeds"] = s.seeds;
-  d["seed_cost"] = s.seed_cost ? py::object(py::float_(*s.seed_cost)) : py::none();
-  d["seed_origin"] = s.seed_origin;
-  d["seed_note"] = s.seed_note;
-  d["seed_s"] = s.seed_s;
-  d["total_s"] = s.total_s;
-  d["evaluations"] = s.evaluations;
-  d["iterations"] = s.iterations;
-  d["first_feasible_s"] = s.first_feasible_s ? py::object(py::float_(*s.first_feasible_s)) : py::none();
-  d["components"] = s.components;
-  return d;
-}
 
 PySolveResult solve_py(const py::handle& scenario, const Choices& choices, const py::handle& params,
                        const py::handle& budget, long long seed, const py::object& callback, bool all_uavs,
@@ -468,7 +452,9 @@ PySolveResult solve_py(const py::handle& scenario, const Choices& choices, const
     result = solve(*sc.scenario, o);
   }
   observer.rethrow();
-  return {{sc.scenario, std::move(result.record)}, result.summary};
+  nlohmann::json summary = summary_json(result);
+  std::string text = summary_text(result);
+  return {{sc.scenario, std::move(result.record)}, std::move(summary), std::move(text)};
 }
 
 // Runs work on a thread of its own while this one, holding the GIL now and
@@ -633,12 +619,13 @@ void bind_solve_and_study(py::module_& m) {
   py::class_<PySolveResult>(m, "SolveResult")
       .def_readonly("solution", &PySolveResult::solution)
       .def_property_readonly("trace", [](const PySolveResult& r) { return trace_list(r.solution.record.trace); })
-      .def_property_readonly("summary", [](const PySolveResult& r) { return summary_dict(r.summary); })
+      .def_property_readonly("summary", [](const PySolveResult& r) { return object_of(r.summary); })
       .def_property_readonly("cost", [](const PySolveResult& r) { return r.solution.record.cost.total(); })
       .def_property_readonly("feasible", [](const PySolveResult& r) { return r.solution.record.feasible; })
+      .def("__str__", [](const PySolveResult& r) { return r.text; })
       .def("__repr__", [](const PySolveResult& r) {
         return "<deconflict.SolveResult cost " + py::str(py::float_(r.solution.record.cost.total())).cast<std::string>() +
-               ", " + std::to_string(r.summary.evaluations) + " evaluations>";
+               ", " + r.summary.at("evaluations").dump() + " evaluations>";
       });
 
   m.def("solve",

@@ -3,20 +3,7 @@
 #include "core/cost.hpp"
 #include "detectors/exact.hpp"
 
-#include <cmath>
-
 namespace deconflict {
-
-nlohmann::json stages_json(const std::vector<StageUse>& stages) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const StageUse& u : stages)
-    out.push_back({{"name", u.name},
-                   {"evaluations", u.evaluations},
-                   {"iterations", u.iterations},
-                   {"wall_s", u.wall_s},
-                   {"best_cost", std::isfinite(u.best_cost) ? nlohmann::json(u.best_cost) : nlohmann::json()}});
-  return out;
-}
 
 std::string stop_message(StopReason reason, const Budget& budget) {
   std::string text;
@@ -65,6 +52,7 @@ SolveResult assemble_result(const Scenario& sc, const SolveOptions& o, SolveSumm
   rec.seed = static_cast<long long>(o.seed);
   rec.trace = std::move(outcome.trace);
 
+  s.scenario = sc.name;
   s.conflicts_after = conflicting_pairs(rec.conflicts);
   s.evaluations = outcome.evaluations;
   s.iterations = outcome.iterations;
@@ -72,18 +60,11 @@ SolveResult assemble_result(const Scenario& sc, const SolveOptions& o, SolveSumm
   s.stop = outcome.stop;
   s.stop_message = stop_message(s.stop, o.budget);
   s.stages = std::move(outcome.stages);
+  s.wall_s = seconds_since(t0);
 
   rec.extra["encoding"] = o.encoding;
   rec.extra["detector"] = o.detector;
-  rec.extra["variables"] = s.variables;
-  rec.extra["evaluations"] = s.evaluations;
-  rec.extra["iterations"] = s.iterations;
-  rec.extra["seed_origin"] = s.seed_origin;
-  if (!s.seed_note.empty()) rec.extra["seeder_note"] = s.seed_note;
-  rec.extra["stop"] = {{"reason", stop_reason_name(s.stop)}, {"message", s.stop_message}};
-  if (!s.stages.empty()) rec.extra["stages"] = stages_json(s.stages);
-  s.total_s = seconds_since(t0);
-  rec.extra["wall_s"] = s.total_s;
+  rec.extra.update(solution_fields(result));
   return result;
 }
 

@@ -31,15 +31,11 @@ struct RunOutcome {
 // (2000) is spent", ...
 std::string stop_message(StopReason reason, const Budget& budget);
 
-// A chain's stages as the solution file and `solve --json` give them: per
-// stage its name, evaluations, iterations, wall time (s) and the best cost
-// once it had ended (null before any solution).
-nlohmann::json stages_json(const std::vector<StageUse>& stages);
-
 // The record and summary of `outcome` on `scenario`: `summary` holds what
-// the resolution knows of its seeding and variables; the rest (conflicts
-// after, counters, stop, total time from t0) is filled in here, and the
-// record's extra fields common to both resolutions are set.
+// the resolution knows of its seeding and variables; the rest (scenario,
+// conflicts after, counters, stop, wall time from t0) is filled in here, and
+// the record's extra fields common to both resolutions are set, the
+// summary's among them (solution_fields()).
 SolveResult assemble_result(const Scenario& scenario, const SolveOptions& options, SolveSummary summary,
                             RunOutcome outcome, std::chrono::steady_clock::time_point t0);
 

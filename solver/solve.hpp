@@ -11,6 +11,7 @@
 #include "core/scenario.hpp"
 #include "optimizers/optimizer.hpp"
 #include "optimizers/run.hpp"
+#include "solver/summary.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -62,31 +63,6 @@ inline constexpr int kDecomposeMinUavs = 13;
 
 // Whether solve() resolves this scenario by parts.
 bool decomposes(const SolveOptions& options, int uavs);
-
-struct SolveSummary {
-  int uavs = 0;
-  int variables = 0;             // UAVs the optimizer could change
-  int conflicts_before = 0;      // conflicting pairs of the nominal plan
-  int conflicts_after = 0;       // conflicting pairs of the result
-  int seeds = 0;                    // seeders that gave a plan
-  std::optional<double> seed_cost;  // the best seed's
-  std::string seed_origin;          // which seeder gave it
-  std::string seed_note;            // what each seeder did
-  double seed_s = 0.0;           // wall time spent seeding
-  double total_s = 0.0;
-  long long evaluations = 0;
-  long long iterations = 0;
-  std::optional<double> first_feasible_s;
-  int components = 0;            // sub-problems solved by parts (0: monolithic)
-  StopReason stop = StopReason::finished;  // why the optimisation ended
-  std::string stop_message;                // the same in words, with the limit
-  std::vector<StageUse> stages;  // what each stage of a chain used (empty for one optimizer, and by parts)
-};
-
-struct SolveResult {
-  SolutionRecord record;
-  SolveSummary summary;
-};
 
 // Throws InputError for unknown names or parameters (before any work).
 SolveResult solve(const Scenario& scenario, const SolveOptions& options);

@@ -2,9 +2,11 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "solver/summary.hpp"
 #include "study/csv.hpp"
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -27,15 +29,39 @@ std::string cost_at(const Trace& trace, Within within) {
   return csv::number(cost);
 }
 
+// The columns runs.csv takes from the run's summary (solver/summary.hpp),
+// under the summary's names, in two groups around the run's own columns.
+constexpr std::array<std::string_view, 6> kOutcomeColumns = {"cost",   "feasible", "on_time", "evaluations",
+                                                               "wall_s", "first_feasible_s"};
+constexpr std::array<std::string_view, 13> kEffortColumns = {
+    "iterations", "improvements",    "seed_cost", "seed_origin", "seed_s", "variables", "conflicts_before",
+    "conflicts_after", "length", "speed", "eta", "collision", "stop"};
+
+// The summary's value of a column: the cost terms are its breakdown's and
+// `stop` is its reason.
+const nlohmann::json& summary_value(const nlohmann::json& summary, const std::string& column) {
+  if (column == "stop") return summary.at("stop").at("reason");
+  if (summary.contains(column)) return summary.at(column);
+  return summary.at("breakdown").at(column);
+}
+
+// As a CSV field: booleans are 1/0, null (no seed, never feasible) is empty.
+std::string summary_field(const nlohmann::json& summary, std::string_view column) {
+  const nlohmann::json& value = summary_value(summary, std::string(column));
+  if (value.is_null()) return "";
+  if (value.is_boolean()) return flag(value.get<bool>());
+  if (value.is_string()) return csv::field(value.get_ref<const std::string&>());
+  if (value.is_number_integer()) return csv::number(value.get<long long>());
+  return csv::number(value.get<double>());
+}
+
 }  // namespace
 
 std::vector<std::string> runs_header(const Checkpoints& checkpoints) {
-  std::vector<std::string> h = {"run_id",     "problem",  "uavs",           "optimizer",       "config",
-                                "seed",       "cost",     "feasible",       "on_time",         "evaluations",
-                                "wall_s",     "first_feasible_s", "cpu_s", "repetition", "set",         "set_name",
-                                "instance",   "iterations", "improvements", "seed_cost",       "seed_origin",
-                                "seed_s",     "variables", "conflicts_before", "conflicts_after", "length",
-                                "speed",      "eta",      "collision"};
+  std::vector<std::string> h = {"run_id", "problem", "uavs", "optimizer", "config", "seed"};
+  h.insert(h.end(), kOutcomeColumns.begin(), kOutcomeColumns.end());
+  h.insert(h.end(), {"cpu_s", "repetition", "set", "set_name", "instance"});
+  h.insert(h.end(), kEffortColumns.begin(), kEffortColumns.end());
   for (const long long e : checkpoints.evaluations) h.push_back("cost_e" + std::to_string(e));
   for (const double t : checkpoints.time_s) h.push_back("cost_t" + csv::number(t));
   return h;
@@ -55,37 +81,19 @@ std::string run_row(const Study& study, const RunSpec& spec, const SolveResult& 
   const StudyProblem& p = study.problems[static_cast<std::size_t>(spec.problem)];
   const StudyConfig& c = study.configs[static_cast<std::size_t>(spec.config)];
   const SolutionRecord& rec = result.record;
-  const SolveSummary& s = result.summary;
-  std::vector<std::string> f = {
-      csv::number(spec.id),
-      csv::field(p.name),
-      csv::number(static_cast<long long>(p.uavs)),
-      csv::field(c.options.optimizer),
-      csv::field(c.label),
-      csv::number(static_cast<long long>(spec.seed)),
-      csv::number(rec.cost.total()),
-      flag(rec.feasible),
-      flag(rec.on_time),
-      csv::number(s.evaluations),
-      csv::number(s.total_s),
-      csv::number(s.first_feasible_s),
-      csv::number(cpu_s),
-      csv::number(static_cast<long long>(spec.repetition)),
-      csv::number(static_cast<long long>(p.set)),
-      csv::field(study.problem_sets[static_cast<std::size_t>(p.set)].name),
-      csv::number(static_cast<long long>(p.instance)),
-      csv::number(s.iterations),
-      csv::number(static_cast<long long>(rec.trace.size())),
-      csv::number(s.seed_cost),
-      csv::field(s.seed_origin),
-      csv::number(s.seed_s),
-      csv::number(static_cast<long long>(s.variables)),
-      csv::number(static_cast<long long>(s.conflicts_before)),
-      csv::number(static_cast<long long>(s.conflicts_after)),
-      csv::number(rec.cost.length),
-      csv::number(rec.cost.speed),
-      csv::number(rec.cost.eta),
-      csv::number(rec.cost.collision)};
+  const nlohmann::json summary = summary_json(result);
+  std::vector<std::string> f = {csv::number(spec.id),
+                                csv::field(p.name),
+                                csv::number(static_cast<long long>(p.uavs)),
+                                csv::field(c.options.optimizer),
+                                csv::field(c.label),
+                                csv::number(static_cast<long long>(spec.seed))};
+  for (const std::string_view name : kOutcomeColumns) f.push_back(summary_field(summary, name));
+  f.insert(f.end(), {csv::number(cpu_s), csv::number(static_cast<long long>(spec.repetition)),
+                     csv::number(static_cast<long long>(p.set)),
+                     csv::field(study.problem_sets[static_cast<std::size_t>(p.set)].name),
+                     csv::number(static_cast<long long>(p.instance))});
+  for (const std::string_view name : kEffortColumns) f.push_back(summary_field(summary, name));
   for (const long long e : study.checkpoints.evaluations)
     f.push_back(cost_at(rec.trace, [e](const TraceEntry& t) { return t.evaluations <= e; }));
   for (const double t : study.checkpoints.time_s)
@@ -210,6 +218,54 @@ Table read_table(const std::string& path, const std::vector<std::string>& header
     t.rows.push_back(row);
   }
   return t;
+}
+
+namespace {
+
+std::string first_line(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+// `old`'s rows with an empty field put in at column `at`, in a text of their own.
+Table with_empty_column(const Table& old, std::vector<std::string> header, std::size_t at) {
+  auto text = std::make_shared<std::string>();
+  std::vector<std::size_t> ends;
+  std::vector<std::string_view> fields;
+  for (const std::string_view row : old.rows) {
+    csv::scan(row, fields);  // valid: read_table() kept only rows of the old header's width
+    if (at < fields.size()) {
+      const auto split = static_cast<std::size_t>(fields[at].data() - row.data());
+      *text += row.substr(0, split);
+      *text += ',';
+      *text += row.substr(split);
+    } else {
+      *text += row;
+      *text += ',';
+    }
+    ends.push_back(text->size());
+  }
+  Table t{std::move(header), old.ids, {}, {text}};
+  std::size_t begin = 0;
+  for (const std::size_t end : ends) {
+    t.rows.emplace_back(text->data() + begin, end - begin);
+    begin = end;
+  }
+  return t;
+}
+
+}  // namespace
+
+Table read_runs_table(const std::string& path, const Checkpoints& checkpoints, TableNotes& notes) {
+  std::vector<std::string> header = runs_header(checkpoints);
+  const auto stop = static_cast<std::size_t>(std::find(header.begin(), header.end(), "stop") - header.begin());
+  std::vector<std::string> before = header;
+  before.erase(before.begin() + static_cast<std::ptrdiff_t>(stop));
+  if (first_line(path) != csv::join(before)) return read_table(path, header, notes);
+  notes.without_stop = true;
+  return with_empty_column(read_table(path, before, notes), std::move(header), stop);
 }
 
 }  // namespace deconflict

@@ -9,9 +9,10 @@
 // cpu_s (the run's thread CPU time: comparable even on a busy machine),
 // repetition, set, set_name, instance, iterations, improvements, seed_cost,
 // seed_origin, seed_s, variables, conflicts_before, conflicts_after, length,
-// speed, eta, collision, and one cost_eN / cost_tS column per checkpoint (the
-// best cost after N evaluations / S seconds; the final one for a run that
-// ended before; empty before the first solution).
+// speed, eta, collision, stop (the stop reason), and one cost_eN / cost_tS
+// column per checkpoint (the best cost after N evaluations / S seconds; the
+// final one for a run that ended before; empty before the first solution).
+// The result columns are the run's summary fields (solver/summary.hpp).
 // traces.csv: run_id, docs/FORMATS.md's problem, optimizer, config, seed,
 // evaluations, wall_s, cost, feasible, then iteration, uavs.
 #pragma once
@@ -61,10 +62,16 @@ void write_table(const std::string& path, const Table& table);
 struct TableNotes {
   int torn = 0;     // a last line without '\n' (a write cut short), dropped
   int invalid = 0;  // lines that are not a row of this header, dropped
+  bool without_stop = false;  // a runs.csv of before its stop column, read with it empty: rewrite it
 };
 
 // Reads path, whose header must be `header` (InputError otherwise). A missing
 // or empty file is an empty table. With an empty `header`, takes the file's.
 Table read_table(const std::string& path, const std::vector<std::string>& header, TableNotes& notes);
+
+// A study's runs.csv, as read_table() with runs_header(checkpoints); one
+// written before runs.csv had its stop column is read too, each row with an
+// empty stop (the reason was not recorded then), so that its folder resumes.
+Table read_runs_table(const std::string& path, const Checkpoints& checkpoints, TableNotes& notes);
 
 }  // namespace deconflict

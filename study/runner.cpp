@@ -209,14 +209,15 @@ bool prepare_folder(const Study& study, const Shard& shard, const fs::path& out,
 
 // The rows already in the folder that belong to this shard, each run once,
 // checked against the study; traces only of those runs. Rewrites a file
-// only when something was dropped (a torn line, a run not finished).
+// only when something was dropped (a torn line, a run not finished) or
+// runs.csv lacked its stop column (written before it had one).
 std::vector<char> recover(const Study& study, const Shard& shard, const fs::path& out, int& dropped) {
   const long long total = run_count(study);
   std::vector<char> done(static_cast<std::size_t>(total), 0);
   TableNotes notes;
   const std::string runs_path = path_in(out, kRuns), traces_path = path_in(out, kTraces);
   const bool had_runs = exists(runs_path), had_traces = exists(traces_path);
-  Table runs = read_table(runs_path, runs_header(study.checkpoints), notes);
+  Table runs = read_runs_table(runs_path, study.checkpoints, notes);
   Table kept = runs.empty_like();
   int extra = 0;
   for (std::size_t k = 0; k < runs.rows.size(); ++k) {
@@ -236,7 +237,7 @@ std::vector<char> recover(const Study& study, const Shard& shard, const fs::path
     kept.ids.push_back(id);
     kept.rows.push_back(runs.rows[k]);
   }
-  if (!had_runs || notes.torn + notes.invalid + extra > 0) write_table(runs_path, kept);
+  if (!had_runs || notes.without_stop || notes.torn + notes.invalid + extra > 0) write_table(runs_path, kept);
   dropped += notes.torn + notes.invalid + extra;
 
   TableNotes trace_notes;

@@ -218,7 +218,7 @@ TEST(Ceres, StopsOnTime) {
   o.params["ceres"] = {{"patience", 1000}, {"shrink", 0.95}, {"min_margin", 1e-5}, {"iterations", 100000}};
   const SolveResult r = solve(random_scenario(5, 0), o);
   EXPECT_TRUE(r.record.feasible);
-  EXPECT_LT(r.summary.total_s, 0.5);
+  EXPECT_LT(r.summary.wall_s, 0.5);
 }
 
 TEST(Ceres, SameInputSameResult) {

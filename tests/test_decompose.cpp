@@ -249,7 +249,7 @@ void expect_resolved(const Scenario& sc, const SolveResult& r) {
   ASSERT_TRUE(r.summary.seed_cost.has_value()) << sc.name;
   EXPECT_LE(r.record.cost.total(), *r.summary.seed_cost) << sc.name;
   ASSERT_TRUE(r.summary.first_feasible_s.has_value()) << sc.name;
-  EXPECT_LE(*r.summary.first_feasible_s, r.summary.total_s) << sc.name;
+  EXPECT_LE(*r.summary.first_feasible_s, r.summary.wall_s) << sc.name;
   // The anytime record of the whole: feasible from its first entry, improving.
   ASSERT_FALSE(r.record.trace.empty()) << sc.name;
   EXPECT_TRUE(r.record.trace.front().feasible) << sc.name;
@@ -553,7 +553,7 @@ TEST(Decompose, TheTimeBudgetEndsTheSeedingOfManyParts) {
   EXPECT_FALSE(r.record.feasible);
   // Seeding all of them takes about 1 s on one core; the bound is generous
   // for a loaded machine.
-  EXPECT_LT(r.summary.total_s, 0.02 + 0.8);
+  EXPECT_LT(r.summary.wall_s, 0.02 + 0.8);
 }
 
 // An evaluation budget holds across the parts: each gets its share, and a

@@ -111,8 +111,8 @@ TEST(Nlopt, ATimeBudgetIsHonouredAndSpent) {
     o.optimizer = std::string("nlopt:") + algorithm;
     o.budget.time_s = 0.1;
     const SolveResult r = solve(sc, o);
-    EXPECT_GE(r.summary.total_s, 0.1) << algorithm;  // restarts use all of it
-    EXPECT_LE(r.summary.total_s, 0.15) << algorithm;
+    EXPECT_GE(r.summary.wall_s, 0.1) << algorithm;  // restarts use all of it
+    EXPECT_LE(r.summary.wall_s, 0.15) << algorithm;
     EXPECT_TRUE(r.record.feasible) << algorithm;
   }
 }

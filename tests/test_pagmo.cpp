@@ -122,8 +122,8 @@ TEST_P(EveryPagmoAlgorithm, HonoursATimeBudgetWithin50ms) {
   o.optimizer = "pagmo:" + GetParam();
   o.budget.time_s = 0.1;
   const SolveResult r = solve(random_scenario(3, 2), o);
-  EXPECT_GE(r.summary.total_s, 0.1);  // it keeps improving until the time is up
-  EXPECT_LT(r.summary.total_s, 0.1 + 0.05);
+  EXPECT_GE(r.summary.wall_s, 0.1);  // it keeps improving until the time is up
+  EXPECT_LT(r.summary.wall_s, 0.1 + 0.05);
   EXPECT_TRUE(r.record.feasible);
 }
 

@@ -90,8 +90,8 @@ TEST(Solve, TimeBudgetIsHonouredWithinASmallMargin) {
   SolveOptions o;
   o.budget.time_s = 0.2;
   const SolveResult r = solve(random_scenario(5, 3), o);
-  EXPECT_GE(r.summary.total_s, 0.2);
-  EXPECT_LT(r.summary.total_s, 0.2 + 0.1);
+  EXPECT_GE(r.summary.wall_s, 0.2);
+  EXPECT_LT(r.summary.wall_s, 0.2 + 0.1);
 }
 
 TEST(Solve, TargetCostStopsTheRun) {
@@ -111,7 +111,7 @@ TEST(Solve, AnEmptyBudgetRunsTheDefaultOne) {
   const Scenario sc = random_scenario(4, 6);
   const SolveResult r = solve(sc, SolveOptions{});
   EXPECT_EQ(r.summary.iterations, kDefaultIterations);
-  EXPECT_LT(r.summary.total_s, kDefaultTimeCap);
+  EXPECT_LT(r.summary.wall_s, kDefaultTimeCap);
   EXPECT_TRUE(r.record.feasible);
   SolveOptions target_only;
   target_only.budget.target_cost = 0.0;  // below any plan's cost: never reached

@@ -6,6 +6,7 @@
 #include "study/ioh.hpp"
 #include "study/results.hpp"
 #include "study/runner.hpp"
+#include "solver/summary.hpp"
 #include "study/study.hpp"
 #include "tests/study_support.hpp"
 
@@ -427,6 +428,71 @@ TEST_F(StudyTest, ResumeAfterAKillLosesNothingAndRepeatsNothing) {
   EXPECT_EQ(refill.ran, 10);
   expect_same_rows(dir_ / "whole/runs.csv", cut / "runs.csv");
   expect_same_rows(dir_ / "whole/traces.csv", cut / "traces.csv");
+}
+
+// runs.csv's result columns are the run's summary fields (solver/summary.hpp)
+// under the same names: the cost terms its breakdown's, stop its reason.
+TEST_F(StudyTest, ARunsRowHoldsTheSummaryOfItsRun) {
+  const Study s = study_of(tiny_study());
+  const RunSpec spec = run_spec(s, 0);
+  SolveOptions options = s.configs[static_cast<std::size_t>(spec.config)].options;
+  options.budget = s.budget;
+  options.seed = spec.seed;
+  const SolveResult result = solve(*s.problems[static_cast<std::size_t>(spec.problem)].scenario, options);
+  const json summary = summary_json(result);
+  const std::vector<std::string> header = runs_header(s.checkpoints);
+  const std::vector<std::string> row = *csv::split(run_row(s, spec, result, 0.0));
+  ASSERT_EQ(row.size(), header.size());
+  const auto at = [&](const std::string& c) {
+    return row[static_cast<std::size_t>(std::find(header.begin(), header.end(), c) - header.begin())];
+  };
+  // Numbers are compared as numbers: both forms read back exactly.
+  const auto number = [](const json& v) { return v.is_null() ? std::nullopt : std::optional(v.get<double>()); };
+  for (const char* c : {"cost", "evaluations", "iterations", "improvements", "seed_cost", "variables",
+                        "conflicts_before", "conflicts_after"})
+    EXPECT_EQ(csv::to_double(at(c)), number(summary[c])) << c;
+  for (const char* c : {"length", "speed", "eta", "collision"})
+    EXPECT_EQ(csv::to_double(at(c)), number(summary["breakdown"][c])) << c;
+  EXPECT_EQ(at("feasible"), summary["feasible"].get<bool>() ? "1" : "0");
+  EXPECT_EQ(at("seed_origin"), summary["seed_origin"]);
+  EXPECT_EQ(at("stop"), summary["stop"]["reason"]);
+  EXPECT_EQ(at("stop"), "evaluations");  // pso under 200 evaluations
+}
+
+// A folder whose runs.csv was written before it had the stop column is
+// resumed, and one complete then is run again: the rows it had get an empty
+// stop, the runs made now their reason, and every other column is what a
+// run of today writes.
+TEST_F(StudyTest, AFolderWrittenBeforeTheStopColumnResumes) {
+  const Study s = study_of(tiny_study());
+  ASSERT_TRUE(run(s, "whole").complete);
+  const Table whole = table_of(dir_ / "whole/runs.csv");
+  const std::size_t stop = whole.column("stop");
+  const auto without_stop = [stop](std::vector<std::string> fields) {
+    fields.erase(fields.begin() + static_cast<std::ptrdiff_t>(stop));
+    return csv::join(fields) + "\n";
+  };
+  for (const std::size_t kept : {std::size_t{6}, whole.rows.size()}) {
+    const fs::path folder = dir_ / ("old" + std::to_string(kept));
+    fs::copy(dir_ / "whole", folder, fs::copy_options::recursive);
+    std::string old = without_stop(whole.header);
+    for (std::size_t k = 0; k < kept; ++k) old += without_stop(*csv::split(whole.rows[k]));
+    spit(folder / "runs.csv", old);
+
+    const StudyRunSummary again = run(s, folder.filename().string());
+    EXPECT_TRUE(again.complete);
+    EXPECT_EQ(again.resumed, static_cast<long long>(kept));
+    EXPECT_EQ(again.ran, static_cast<long long>(whole.rows.size() - kept));
+    const Table runs = table_of(folder / "runs.csv");
+    ASSERT_EQ(runs.header, whole.header);
+    ASSERT_EQ(runs.rows.size(), whole.rows.size());
+    for (std::size_t k = 0; k < runs.rows.size(); ++k) {
+      const std::vector<std::string> f = *csv::split(runs.rows[k]), w = *csv::split(whole.rows[k]);
+      EXPECT_EQ(f[stop], k < kept ? "" : w[stop]) << "run " << runs.ids[k];
+      for (std::size_t c = 0; c < f.size(); ++c)
+        if (c != stop && !timing_column(runs.header[c])) EXPECT_EQ(f[c], w[c]) << runs.header[c] << " of run " << k;
+    }
+  }
 }
 
 TEST_F(StudyTest, ShardsMergeToTheWholeRun) {

@@ -4,6 +4,7 @@ a run, and Python optimizers that run like C++ ones (also in studies with
 several jobs). Run by ctest with PYTHONPATH=build/python."""
 import json
 import os
+import re
 import signal
 import subprocess
 import time
@@ -102,6 +103,46 @@ def test_solve_keeps_its_budget_and_repeats_itself(tmp_path):
     assert deconflict.solve(five()).summary["iterations"] == 100  # the CLI's default budget
     pagmo = deconflict.solve(five(), optimizer="pagmo:sade", budget={"evaluations": 600})  # the module loaded on demand
     assert pagmo.feasible and pagmo.summary["evaluations"] == 600
+
+
+# What depends on the clock in a summary (docs/FORMATS.md, "Run summary").
+CLOCK_FIELDS = {"wall_s", "seed_s", "first_feasible_s"}
+
+
+def shape(value):
+    """The keys of every object in value, nested, with the values left out."""
+    if isinstance(value, dict):
+        return {k: shape(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [shape(v) for v in value]
+    return None
+
+
+def without(value, keys):
+    if isinstance(value, dict):
+        return {k: without(v, keys) for k, v in value.items() if k not in keys}
+    if isinstance(value, list):
+        return [without(v, keys) for v in value]
+    return value
+
+
+def test_the_summary_is_the_one_solve_json_prints(tmp_path):
+    scenario, out = tmp_path / "five.json", tmp_path / "five.sol.json"
+    five().save(scenario)
+    budget = ["--evaluations", "1500", "--seed", "3", "--out", str(out)]
+    printed = subprocess.run([CLI, "solve", str(scenario), *budget, "--json"], capture_output=True, text=True, check=True)
+    cli = json.loads(printed.stdout)
+    result = deconflict.solve(scenario, budget={"evaluations": 1500}, seed=3)
+    py = result.summary
+    assert shape(py) == shape(cli)
+    assert "stages" in py and py["stop"]["reason"] == "evaluations"  # auto is a chain: its stages are compared too
+    assert cli["out"] == str(out) and py["out"] is None
+    assert without(py, CLOCK_FIELDS | {"out"}) == without(cli, CLOCK_FIELDS | {"out"})
+
+    # print(result) is the text `solve` prints, but for where it wrote the plan.
+    text = subprocess.run([CLI, "solve", str(scenario), *budget], capture_output=True, text=True, check=True).stdout
+    times = re.compile(r"\d+\.\d+ m?s\b")
+    assert times.sub("T", str(result)) == times.sub("T", text.replace(f"  wrote {out}\n", ""))
 
 
 def test_a_callback_sees_the_run_and_can_stop_it():
