@@ -34,6 +34,7 @@ struct Loaded {
   std::map<std::string, void*> modules;             // by module name
   std::vector<std::string> module_files;            // where each came from
   std::vector<void*> plugin_handles;
+  std::vector<fs::path> host_module_dirs;  // add_module_dir()'s
   bool host_global = false;
 };
 
@@ -77,9 +78,9 @@ void make_host_global(Loaded& l) {
   if (map && map->l_name && map->l_name[0] != '\0') dlopen(map->l_name, RTLD_NOW | RTLD_NOLOAD | RTLD_GLOBAL);
 }
 
-std::vector<fs::path> module_dirs() {
+std::vector<fs::path> module_dirs(const Loaded& l) {
   if (const char* dir = std::getenv("DECONFLICT_MODULE_DIR"); dir && *dir) return {fs::path(dir)};
-  std::vector<fs::path> dirs;
+  std::vector<fs::path> dirs = l.host_module_dirs;
   if (const std::optional<fs::path> host = host_file()) dirs.push_back(host->parent_path() / DECONFLICT_MODULE_RELDIR);
   dirs.emplace_back();  // the bare file name: the run path of the program, LD_LIBRARY_PATH
   for (const char* dir : {DECONFLICT_MODULE_INSTALL_DIR, DECONFLICT_MODULE_BUILD_DIR})
@@ -92,7 +93,7 @@ std::string where(const fs::path& dir) { return dir.empty() ? std::string("the r
 void* open_module(Loaded& l, const std::string& name) {
   const std::string file = "deconflict_" + name + ".so";
   std::string searched;
-  for (const fs::path& dir : module_dirs()) {
+  for (const fs::path& dir : module_dirs(l)) {
     searched += (searched.empty() ? "" : ", ") + where(dir);
     std::error_code ec;
     if (!dir.empty() && !fs::exists(dir / file, ec)) continue;
@@ -121,6 +122,12 @@ void* load_module(const std::string& name) {
   void* handle = open_module(l, name);
   l.modules.emplace(name, handle);
   return handle;
+}
+
+void add_module_dir(const std::string& dir) {
+  Loaded& l = loaded();
+  const std::lock_guard lock(l.mutex);
+  l.host_module_dirs.emplace_back(dir);
 }
 
 void* module_symbol(const std::string& name, const char* symbol) {

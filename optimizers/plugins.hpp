@@ -27,12 +27,18 @@
 namespace deconflict {
 
 // The module deconflict_NAME.so, loaded once: from DECONFLICT_MODULE_DIR
-// when that is set, else next to the program or library that holds this
-// code (its ../lib/deconflict, the layout of both the build tree and an
-// install), else through the program's run path (a program built against
-// the installed package), else the configured install and build folders.
-// InputError, one line, when it is missing or does not load.
+// when that is set, else from the folders add_module_dir() named, else next
+// to the program or library that holds this code (its ../lib/deconflict,
+// the layout of both the build tree and an install), else through the
+// program's run path (a program built against the installed package), else
+// the configured install and build folders. InputError, one line, when it
+// is missing or does not load.
 void* load_module(const std::string& name);
+
+// A folder of modules for load_module() to search first: where a host
+// installed outside that layout keeps them (the Python package installed by
+// pip has them in its deconflict/modules/).
+void add_module_dir(const std::string& dir);
 
 // The address of `symbol` in module NAME (loaded if need be); InputError when
 // the module lacks it.

@@ -41,6 +41,18 @@ foreach(source ${package_sources})
   file(CREATE_LINK ${source} ${package_dir}/${file} SYMBOLIC)
 endforeach()
 
+# What `pip install .` puts into the package (setup.py): this module and the
+# library's modules, which the target python_package builds; pip_files.txt
+# lists their files, the module first.
+get_property(library_modules GLOBAL PROPERTY DECONFLICT_MODULES)
+add_custom_target(python_package)
+add_dependencies(python_package _deconflict ${library_modules})
+set(pip_files "$<TARGET_FILE:_deconflict>")
+foreach(module ${library_modules})
+  string(APPEND pip_files "\n$<TARGET_FILE:${module}>")
+endforeach()
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pip_files.txt CONTENT "${pip_files}\n")
+
 # Debian's interpreter reads /usr/lib/python3/dist-packages and, under
 # /usr/local, /usr/local/lib/python3.X/dist-packages.
 if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
@@ -75,4 +87,20 @@ if(DECONFLICT_BUILD_TESTS)
   set(prefix ${CMAKE_CURRENT_BINARY_DIR}/installed)
   add_test(NAME python_installed
            COMMAND sh -c "rm -rf '${prefix}' && '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${prefix}' --component python >/dev/null && cd / && PYTHONPATH='${prefix}/${DECONFLICT_PYTHON_INSTALL_DIR}' '${Python3_EXECUTABLE}' -c \"import deconflict; assert deconflict.__file__.startswith('${prefix}/'); assert deconflict.solve(deconflict.Scenario.generate('random', uavs=3)).feasible\"")
+endif()
+
+# `pip install .` into a fresh virtual environment, taking the package from
+# this build (tests/pip_install.py). Needs Debian's python3-venv (ensurepip),
+# python3-pip, python3-setuptools and python3-wheel (scripts/setup.sh).
+if(DECONFLICT_BUILD_TESTS)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import importlib.util as u, sys; sys.exit(not all(u.find_spec(m) for m in ('ensurepip', 'pip', 'setuptools', 'wheel')))"
+                  RESULT_VARIABLE pip_missing OUTPUT_QUIET ERROR_QUIET)
+  if(pip_missing)
+    message(STATUS "deconflict: the pip install test is not registered (Debian: python3-venv python3-pip python3-setuptools python3-wheel)")
+  else()
+    add_test(NAME python_pip_install
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/pip_install.py ${PROJECT_SOURCE_DIR}
+                     ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip-install)
+    set_tests_properties(python_pip_install PROPERTIES TIMEOUT 300)
+  endif()
 endif()

@@ -12,6 +12,7 @@
 #include "core/json_io.hpp"
 #include "detectors/catalog.hpp"
 #include "generators/families.hpp"
+#include "optimizers/plugins.hpp"
 #include "optimizers/registry.hpp"
 #include "problems/catalog.hpp"
 #include "seeders/catalog.hpp"
@@ -642,6 +643,7 @@ void bind_solve_and_study(py::module_& m) {
 
   m.def("_run_study", &run_study_py, py::arg("study"), py::arg("out"), py::arg("jobs"), py::arg("shard"));
   m.def("_timing_column", &timing_column, py::arg("name"));
+  m.def("_add_module_dir", &add_module_dir, py::arg("dir"));
 }
 
 }  // namespace

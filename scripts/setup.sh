@@ -10,11 +10,13 @@ cd "$(dirname "$0")/.."
 # libopenmpi-dev and openmpi-bin are optional for the build (`mpirun -n P
 # deconflict study run`, docs/CLUSTER.md; -DDECONFLICT_MPI=OFF builds without).
 # libjs-three and libjs-dygraphs are embedded into `deconflict view` pages at
-# build time; chromium runs the browser tests of those pages.
+# build time; chromium runs the browser tests of those pages. python3-pip,
+# python3-venv, python3-setuptools and python3-wheel are what `pip install .`
+# of the Python module needs (README, "From Python"), and its test.
 packages=(cmake g++ make libeigen3-dev libnlopt-cxx-dev libceres-dev libtbb-dev libbenchmark-dev
           libgtest-dev googletest nlohmann-json3-dev libcli11-dev libpagmo-dev python3 python3-matplotlib
           python3-numpy python3-scipy python3-pandas python3-statsmodels python3-dev pybind11-dev
-          python3-pytest python3-optuna
+          python3-pytest python3-optuna python3-pip python3-venv python3-setuptools python3-wheel
           libgeographiclib-dev libopenmpi-dev openmpi-bin libjs-three libjs-dygraphs chromium)
 missing=()
 for p in "${packages[@]}"; do

@@ -36,6 +36,13 @@ from ._deconflict import (  # noqa: F401  (the public names)
 )
 from . import _deconflict
 
+# A package installed by pip carries the library's modules (the pagmo, Ceres,
+# NLopt and MPI adapters, loaded on demand) in its modules/ folder; the build
+# tree's and a CMake install's are found where the library looks by itself.
+_MODULES = os.path.join(os.path.dirname(__file__), "modules")
+if os.path.isdir(_MODULES):
+    _deconflict._add_module_dir(_MODULES)
+
 __all__ = [
     "Evaluation", "InputError", "Param", "Problem", "Run", "Scenario", "Solution", "SolveResult",
     "StudyResult", "catalog", "detector_catalog", "encoding_catalog", "evaluate", "family_catalog",
