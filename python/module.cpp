@@ -6,6 +6,7 @@
 // The GIL is released wherever the library works (evaluation, solve, study),
 // so TBB and Python optimizers on other threads can run meanwhile.
 #include "python/bindings.hpp"
+#include "python/docstrings.hpp"
 
 #include "cli/solve_options.hpp"
 #include "core/error.hpp"
@@ -536,93 +537,95 @@ py::list catalog_list(const std::vector<ComponentInfo>& catalog) {
 }
 
 void bind_scenarios(py::module_& m) {
-  py::class_<PyScenario>(m, "Scenario", "A scenario of docs/FORMATS.md: UAVs with routes, time windows and envelopes.")
-      .def(py::init([](const py::handle& h) { return scenario_arg(h); }), py::arg("source"),
-           "From a path or a dict in the scenario file's form (or a copy of a Scenario).")
+  py::class_<PyScenario>(m, "Scenario", doc::scenario)
+      .def(py::init([](const py::handle& h) { return scenario_arg(h); }), py::arg("source"))
       .def_static("load", [](const py::handle& path) { return PyScenario{std::make_shared<const Scenario>(read_scenario(path_of(path)))}; },
-                  py::arg("path"))
-      .def_static("from_dict", [](const py::dict& d) { return scenario_arg(d); }, py::arg("data"))
-      .def_static("generate", &generated, py::arg("family"), py::arg("index") = 0,
-                  "Scenario `index` of a generated family; keyword options as `deconflict generate --set` "
-                  "(uavs=5, seed=1, size=..., see family_catalog()).")
-      .def_property_readonly("name", [](const PyScenario& s) { return s.scenario->name; })
+                  py::arg("path"), doc::scenario_load)
+      .def_static("from_dict", [](const py::dict& d) { return scenario_arg(d); }, py::arg("data"), doc::scenario_from_dict)
+      .def_static("generate", &generated, py::arg("family"), py::arg("index") = 0, doc::scenario_generate)
+      .def_property_readonly("name", [](const PyScenario& s) { return s.scenario->name; }, doc::scenario_name)
       .def_property_readonly("uavs", [](const PyScenario& s) {
         std::vector<std::string> ids;
         for (const UavSpec& u : s.scenario->uavs) ids.push_back(u.id);
         return ids;
-      }, "the UAV ids, in order")
+      }, doc::scenario_uavs)
       .def("__len__", [](const PyScenario& s) { return s.scenario->size(); })
-      .def("to_dict", [](const PyScenario& s) { return object_of(scenario_to_json(*s.scenario)); })
+      .def("to_dict", [](const PyScenario& s) { return object_of(scenario_to_json(*s.scenario)); }, doc::scenario_to_dict)
       .def("save", [](const PyScenario& s, const py::handle& path) { write_scenario(path_of(path), *s.scenario); },
-           py::arg("path"), "Writes the scenario file (atomically).")
+           py::arg("path"), doc::scenario_save)
       .def("__repr__", [](const PyScenario& s) {
         return "<deconflict.Scenario '" + s.scenario->name + "', " + std::to_string(s.scenario->size()) + " UAVs>";
       });
 
-  py::class_<PySolution>(m, "Solution", "A plan with the exact detector's verdict, as a solution file states it.")
-      .def_property_readonly("cost", [](const PySolution& s) { return s.record.cost.total(); })
-      .def_property_readonly("breakdown", [](const PySolution& s) { return breakdown_dict(s.record.cost); })
-      .def_property_readonly("feasible", [](const PySolution& s) { return s.record.feasible; })
-      .def_property_readonly("on_time", [](const PySolution& s) { return s.record.on_time; })
-      .def_property_readonly("conflicting_pairs", [](const PySolution& s) { return conflicting_pairs(s.record.conflicts); })
-      .def_property_readonly("trace", [](const PySolution& s) { return trace_list(s.record.trace); })
-      .def_property_readonly("optimizer", [](const PySolution& s) { return s.record.optimizer; })
-      .def("to_dict", [](const PySolution& s) { return object_of(solution_to_json(*s.scenario, s.record)); })
+  py::class_<PySolution>(m, "Solution", doc::solution)
+      .def_property_readonly("cost", [](const PySolution& s) { return s.record.cost.total(); }, doc::solution_cost)
+      .def_property_readonly("breakdown", [](const PySolution& s) { return breakdown_dict(s.record.cost); },
+                             doc::solution_breakdown)
+      .def_property_readonly("feasible", [](const PySolution& s) { return s.record.feasible; }, doc::solution_feasible)
+      .def_property_readonly("on_time", [](const PySolution& s) { return s.record.on_time; }, doc::solution_on_time)
+      .def_property_readonly("conflicting_pairs", [](const PySolution& s) { return conflicting_pairs(s.record.conflicts); },
+                             doc::solution_conflicting_pairs)
+      .def_property_readonly("trace", [](const PySolution& s) { return trace_list(s.record.trace); }, doc::solution_trace)
+      .def_property_readonly("optimizer", [](const PySolution& s) { return s.record.optimizer; }, doc::solution_optimizer)
+      .def("to_dict", [](const PySolution& s) { return object_of(solution_to_json(*s.scenario, s.record)); },
+           doc::solution_to_dict)
       .def("save", [](const PySolution& s, const py::handle& path) { write_solution(path_of(path), *s.scenario, s.record); },
-           py::arg("path"), "Writes the solution file (atomically).")
+           py::arg("path"), doc::solution_save)
       .def("__repr__", [](const PySolution& s) {
         return "<deconflict.Solution cost " + py::str(py::float_(s.record.cost.total())).cast<std::string>() +
                (s.record.feasible ? ", feasible>" : ", infeasible>");
       });
 
-  m.def("evaluate", &evaluated, py::arg("scenario"), py::arg("solution"),
-        "The verdict on a solution file (path or dict) for a scenario, as `deconflict evaluate` gives it.");
+  m.def("evaluate", &evaluated, py::arg("scenario"), py::arg("solution"), doc::evaluate);
 }
 
 void bind_problem(py::module_& m) {
-  py::class_<PyEvaluation>(m, "Evaluation", "cost, feasible and breakdown (length, speed, eta, collision): "
-                                            "numbers for one vector, NumPy arrays for a batch")
-      .def_readonly("cost", &PyEvaluation::cost)
-      .def_readonly("feasible", &PyEvaluation::feasible)
-      .def_property_readonly("breakdown", &PyEvaluation::breakdown)
+  py::class_<PyEvaluation>(m, "Evaluation", doc::evaluation)
+      .def_readonly("cost", &PyEvaluation::cost, doc::evaluation_cost)
+      .def_readonly("feasible", &PyEvaluation::feasible, doc::evaluation_feasible)
+      .def_property_readonly("breakdown", &PyEvaluation::breakdown, doc::evaluation_breakdown)
       .def("__repr__", [](const PyEvaluation& e) {
         return "<deconflict.Evaluation cost=" + py::repr(e.cost).cast<std::string>() +
                " feasible=" + py::repr(e.feasible).cast<std::string>() + ">";
       });
 
-  py::class_<PyProblem>(m, "Problem", "What an optimizer minimises: the vectors of an encoding within box bounds.")
+  py::class_<PyProblem>(m, "Problem", doc::problem)
       .def(py::init([](const py::handle& scenario, const std::string& encoding, const std::string& seeder,
                        const std::string& detector, const py::handle& params, bool all_uavs) {
              return make_py_problem(scenario, {"none", seeder, encoding, detector}, params, all_uavs);
            }),
            py::arg("scenario"), py::kw_only(), py::arg("encoding") = "waypoint-speed", py::arg("seeder") = "auto",
            py::arg("detector") = "exact", py::arg("params") = py::none(), py::arg("all_uavs") = false)
-      .def_property_readonly("dimension", [](const PyProblem& p) { return p.problem().dimension(); })
+      .def_property_readonly("dimension", [](const PyProblem& p) { return p.problem().dimension(); },
+                             doc::problem_dimension)
       .def_property_readonly("bounds", [](const PyProblem& p) {
         return py::make_tuple(to_array(p.problem().bounds().lower), to_array(p.problem().bounds().upper));
-      }, "(lower, upper) as NumPy arrays")
+      }, doc::problem_bounds)
       .def_property_readonly("variables", [](const PyProblem& p) {
         std::vector<std::string> ids;
         for (const int i : p.problem().encoding().variables())
           ids.push_back(p.problem().scenario().uavs[static_cast<std::size_t>(i)].id);
         return ids;
-      }, "ids of the UAVs the vector encodes")
-      .def_property_readonly("seeds", &seeds_of, "the seeders' plans: origin, x (None when the encoding cannot hold it), cost")
+      }, doc::problem_variables)
+      .def_property_readonly("seeds", &seeds_of, doc::problem_seeds)
       .def_property_readonly("scenario", [](const PyProblem& p) {
         return PyScenario{std::make_shared<const Scenario>(p.problem().scenario())};
-      })
-      .def("evaluate", &evaluate, py::arg("x"), py::arg("parallel") = true,
-           "Evaluates one vector or a 2-D batch (one per row; in parallel on TBB, same results as serial).")
-      .def("to_solution", &to_solution, py::arg("x"));
+      }, doc::problem_scenario)
+      .def("evaluate", &evaluate, py::arg("x"), py::arg("parallel") = true, doc::problem_evaluate)
+      .def("to_solution", &to_solution, py::arg("x"), doc::problem_to_solution);
 }
 
 void bind_solve_and_study(py::module_& m) {
-  py::class_<PySolveResult>(m, "SolveResult")
-      .def_readonly("solution", &PySolveResult::solution)
-      .def_property_readonly("trace", [](const PySolveResult& r) { return trace_list(r.solution.record.trace); })
-      .def_property_readonly("summary", [](const PySolveResult& r) { return object_of(r.summary); })
-      .def_property_readonly("cost", [](const PySolveResult& r) { return r.solution.record.cost.total(); })
-      .def_property_readonly("feasible", [](const PySolveResult& r) { return r.solution.record.feasible; })
+  py::class_<PySolveResult>(m, "SolveResult", doc::solve_result)
+      .def_readonly("solution", &PySolveResult::solution, doc::solve_result_solution)
+      .def_property_readonly("trace", [](const PySolveResult& r) { return trace_list(r.solution.record.trace); },
+                             doc::solve_result_trace)
+      .def_property_readonly("summary", [](const PySolveResult& r) { return object_of(r.summary); },
+                             doc::solve_result_summary)
+      .def_property_readonly("cost", [](const PySolveResult& r) { return r.solution.record.cost.total(); },
+                             doc::solve_result_cost)
+      .def_property_readonly("feasible", [](const PySolveResult& r) { return r.solution.record.feasible; },
+                             doc::solve_result_feasible)
       .def("__str__", [](const PySolveResult& r) { return r.text; })
       .def("__repr__", [](const PySolveResult& r) {
         return "<deconflict.SolveResult cost " + py::str(py::float_(r.solution.record.cost.total())).cast<std::string>() +
@@ -639,7 +642,7 @@ void bind_solve_and_study(py::module_& m) {
         py::arg("scenario"), py::kw_only(), py::arg("optimizer") = SolveOptions{}.optimizer, py::arg("params") = py::none(),
         py::arg("budget") = py::none(), py::arg("seed") = 1, py::arg("callback") = py::none(),
         py::arg("seeder") = "auto", py::arg("encoding") = "waypoint-speed", py::arg("detector") = "exact",
-        py::arg("all_uavs") = false, py::arg("parallel") = false, py::arg("decompose") = "auto");
+        py::arg("all_uavs") = false, py::arg("parallel") = false, py::arg("decompose") = "auto", doc::solve);
 
   m.def("_run_study", &run_study_py, py::arg("study"), py::arg("out"), py::arg("jobs"), py::arg("shard"));
   m.def("_timing_column", &timing_column, py::arg("name"));
@@ -654,16 +657,16 @@ PYBIND11_MODULE(_deconflict, m) {
   using namespace deconflict;
   using namespace deconflict::python;
   m.doc() = "deconflict's library: scenarios, problems, solve, studies and the parameter catalogue";
-  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError).attr("__doc__") = doc::input_error;
   bind_scenarios(m);
   bind_problem(m);
   bind_solve_and_study(m);
   bind_python_optimizers(m);
-  m.def("optimizer_catalog", [] { return catalog_list(optimizer_catalog()); });
-  m.def("seeder_catalog", [] { return catalog_list(seeder_catalog()); });
-  m.def("encoding_catalog", [] { return catalog_list(encoding_catalog()); });
-  m.def("detector_catalog", [] { return catalog_list(detector_catalog()); });
-  m.def("family_catalog", [] { return catalog_list(family_catalog()); });
+  m.def("optimizer_catalog", [] { return catalog_list(optimizer_catalog()); }, doc::optimizer_catalog);
+  m.def("seeder_catalog", [] { return catalog_list(seeder_catalog()); }, doc::seeder_catalog);
+  m.def("encoding_catalog", [] { return catalog_list(encoding_catalog()); }, doc::encoding_catalog);
+  m.def("detector_catalog", [] { return catalog_list(detector_catalog()); }, doc::detector_catalog);
+  m.def("family_catalog", [] { return catalog_list(family_catalog()); }, doc::family_catalog);
   m.def(
       "catalog",
       [] {
@@ -671,5 +674,5 @@ PYBIND11_MODULE(_deconflict, m) {
         for (const CatalogSection& section : full_catalog()) out[py::str(section.kind)] = catalog_list(section.items);
         return out;
       },
-      "Every component with its parameters (name, default, min, max, integer, doc), by kind.");
+      doc::catalog);
 }

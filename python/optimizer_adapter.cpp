@@ -10,6 +10,7 @@
 // side by side; each run has its own objects and its own seed, so its result
 // does not depend on the others.
 #include "python/bindings.hpp"
+#include "python/docstrings.hpp"
 
 #include "core/error.hpp"
 #include "optimizers/registry.hpp"
@@ -179,31 +180,34 @@ void register_python_optimizer(const std::string& name, const py::object& factor
 }  // namespace
 
 void bind_python_optimizers(py::module_& m) {
-  py::class_<RunView>(m, "Run", "The run a Python optimizer is handed: bounds, parameters, seed and the budget's "
-                                "accounting. Valid only while the optimizer runs.")
-      .def_property_readonly("dimension", [](const RunView& v) { return v.run().problem().dimension(); })
-      .def_property_readonly("lower", [](const RunView& v) { return to_array(v.run().problem().bounds().lower); })
-      .def_property_readonly("upper", [](const RunView& v) { return to_array(v.run().problem().bounds().upper); })
-      .def_property_readonly("params", &RunView::params, "the parameters, checked against their specs")
-      .def_property_readonly("seed", &RunView::seed, "this run's seed: draw every random number from it")
-      .def("evaluate", &RunView::evaluate, py::arg("x"), "cost of one vector, or None once the evaluation budget is spent")
-      .def("evaluate_batch", &RunView::evaluate_batch, py::arg("X"),
-           "costs of a 2-D batch (one vector per row); rows past the evaluation budget stay inf")
-      .def("end_iteration", [](const RunView& v) { v.run().end_iteration(); })
-      .def("done", [](const RunView& v) { return v.run().done(); }, "whether the budget, the target or a stop ends the run")
-      .def_property_readonly("evaluations", [](const RunView& v) { return v.run().evaluations(); })
-      .def_property_readonly("iterations", [](const RunView& v) { return v.run().iterations(); })
-      .def_property_readonly("evaluations_left", [](const RunView& v) { return v.run().evaluations_left(); })
-      .def_property_readonly("best_cost", [](const RunView& v) { return v.run().best().evaluation.cost; })
+  py::class_<RunView>(m, "Run", doc::run)
+      .def_property_readonly("dimension", [](const RunView& v) { return v.run().problem().dimension(); },
+                             doc::run_dimension)
+      .def_property_readonly("lower", [](const RunView& v) { return to_array(v.run().problem().bounds().lower); },
+                             doc::run_lower)
+      .def_property_readonly("upper", [](const RunView& v) { return to_array(v.run().problem().bounds().upper); },
+                             doc::run_upper)
+      .def_property_readonly("params", &RunView::params, doc::run_params)
+      .def_property_readonly("seed", &RunView::seed, doc::run_seed)
+      .def("evaluate", &RunView::evaluate, py::arg("x"), doc::run_evaluate)
+      .def("evaluate_batch", &RunView::evaluate_batch, py::arg("X"), doc::run_evaluate_batch)
+      .def("end_iteration", [](const RunView& v) { v.run().end_iteration(); }, doc::run_end_iteration)
+      .def("done", [](const RunView& v) { return v.run().done(); }, doc::run_done)
+      .def_property_readonly("evaluations", [](const RunView& v) { return v.run().evaluations(); },
+                             doc::run_evaluations)
+      .def_property_readonly("iterations", [](const RunView& v) { return v.run().iterations(); }, doc::run_iterations)
+      .def_property_readonly("evaluations_left", [](const RunView& v) { return v.run().evaluations_left(); },
+                             doc::run_evaluations_left)
+      .def_property_readonly("best_cost", [](const RunView& v) { return v.run().best().evaluation.cost; },
+                             doc::run_best_cost)
       .def_property_readonly("best_x", [](const RunView& v) -> py::object {
         const auto& x = v.run().best().x;
         return x ? py::object(to_array(*x)) : py::none();
-      });
+      }, doc::run_best_x);
 
   m.def("_register_optimizer", &register_python_optimizer, py::arg("name"), py::arg("factory"), py::arg("ask_tell"),
         py::arg("params"), py::arg("doc"));
-  m.def("unregister_optimizer", &unregister_optimizer, py::arg("name"),
-        "Removes an optimizer registered at run time; False when there is none of that name.");
+  m.def("unregister_optimizer", &unregister_optimizer, py::arg("name"), doc::unregister_optimizer);
 }
 
 }  // namespace deconflict::python

@@ -7,7 +7,8 @@ studies, the parameter catalogue, and optimizers written in Python.
     result.solution.save("plan.json")
 
 Bad input raises ValueError (deconflict.InputError) with the CLI's one-line
-message. The compiled part is deconflict._deconflict.
+message. help() of every class and function says its arguments and shows an
+example. The compiled part is deconflict._deconflict.
 """
 
 import atexit
@@ -47,17 +48,36 @@ __all__ = [
     "Evaluation", "InputError", "Param", "Problem", "Run", "Scenario", "Solution", "SolveResult",
     "StudyResult", "catalog", "detector_catalog", "encoding_catalog", "evaluate", "family_catalog",
     "generate", "optimizer_catalog", "register_optimizer", "run_study", "seeder_catalog", "solve",
-    "unregister_optimizer",
+    "timing_column", "unregister_optimizer",
 ]
 
 
 def generate(family, count=1, **options):
-    """Scenarios 0 .. count-1 of a family, as `deconflict generate` writes them."""
+    """Scenarios 0 .. count-1 of a family, as `deconflict generate` writes them.
+
+    Args:
+        family: the family's name (family_catalog()).
+        count: how many scenarios.
+        **options: the family's options, as Scenario.generate() takes them
+            (uavs=5, seed=1, ...).
+
+    Example:
+        >>> [sc.name for sc in deconflict.generate("circle", count=2, uavs=4)]
+        ['circle-4u-s1-000', 'circle-4u-s1-001']
+    """
     return [Scenario.generate(family, index, **options) for index in range(count)]
 
 
 class Param(NamedTuple):
-    """A parameter of an optimizer registered from Python."""
+    """A parameter of an optimizer registered from Python (register_optimizer()).
+
+    Fields: name, default, min and max (its range), doc (what it does) and
+    integer (whether its values are whole numbers).
+
+    Example:
+        >>> deconflict.Param("steps", 10, 1, 1000, "moves per iteration", integer=True).default
+        10
+    """
     name: str
     default: float
     min: float
@@ -73,6 +93,13 @@ def register_optimizer(name, optimizer, params=(), doc=""):
     """Registers an optimizer written in Python under `name`, for solve(),
     chains ("NAME+ceres"), studies and optimizer_catalog().
 
+    Args:
+        name: the optimizer's name; it must not be taken.
+        optimizer: an ask/tell class or a callable run(run, seeds), below.
+        params: its parameters, Param(name, default, min, max, doc, integer)
+            or tuples of them, set as solve(params={name: {...}}) sets others'.
+        doc: what the optimizer does, for optimizer_catalog() and `list`.
+
     `optimizer` is either
       - an ask/tell class: constructed for each run as cls(run, seeds); its
         ask() returns a 2-D batch (one vector per row; an empty one ends the
@@ -85,7 +112,23 @@ def register_optimizer(name, optimizer, params=(), doc=""):
     the budget's counters; `seeds` are the seeders' vectors (NumPy arrays).
     Draw every random number from run.seed, so that the same seed gives the
     same result, serial or in a study with several jobs.
-    `params`: Param(name, default, min, max, doc, integer) or tuples of them.
+
+    Example (an ask/tell class):
+        >>> import numpy as np
+        >>> class Sample:
+        ...     def __init__(self, run, seeds):
+        ...         self.run, self.rng = run, np.random.default_rng(run.seed)
+        ...     def ask(self):
+        ...         rows = int(self.run.params["batch"])
+        ...         return self.rng.uniform(self.run.lower, self.run.upper, (rows, self.run.dimension))
+        ...     def tell(self, X, costs):
+        ...         pass
+        >>> deconflict.register_optimizer("sample", Sample, params=[deconflict.Param("batch", 8, 1, 100, integer=True)])
+        >>> sc = deconflict.Scenario.generate("random", uavs=4, seed=1)
+        >>> deconflict.solve(sc, optimizer="sample", budget={"evaluations": 300}).summary["evaluations"]
+        300
+        >>> deconflict.unregister_optimizer("sample")
+        True
     """
     specs = [tuple(Param(*p)) if not isinstance(p, Param) else tuple(p) for p in params]
     ask_tell = hasattr(optimizer, "ask") and hasattr(optimizer, "tell")
@@ -96,7 +139,15 @@ def register_optimizer(name, optimizer, params=(), doc=""):
 
 
 def unregister_optimizer(name):
-    """Removes an optimizer registered at run time; False when there is none."""
+    """Removes an optimizer registered at run time; False when there is none.
+
+    Args:
+        name: the optimizer's name.
+
+    Example:
+        >>> deconflict.unregister_optimizer("no-such-optimizer")
+        False
+    """
     if name in _registered:
         _registered.remove(name)
     return _deconflict.unregister_optimizer(name)
@@ -110,8 +161,21 @@ def _unregister_all():
 
 
 class StudyResult(NamedTuple):
-    """The rows of a study folder's runs.csv and traces.csv (pandas data
-    frames where pandas is installed, lists of dicts otherwise)."""
+    """What run_study() returns: the rows of a study folder's runs.csv and
+    traces.csv (pandas data frames where pandas is installed, lists of dicts
+    otherwise).
+
+    Fields: runs and traces (the rows), summary (the counts: name, total,
+    resumed, ran, complete, jobs, wall_s, runs_s) and folder (the study
+    folder, empty when it was a temporary one).
+
+    Example:
+        >>> study = {"name": "one", "problems": [{"family": "random", "uavs": 3, "count": 1}],
+        ...          "optimizers": ["none"], "budget": {"evaluations": 100}}
+        >>> result = deconflict.run_study(study, jobs=1)
+        >>> len(result.runs), result.summary["complete"], result.folder
+        (1, True, '')
+    """
     runs: object
     traces: object
     summary: dict
@@ -137,11 +201,26 @@ def _read_rows(path):
 
 
 def run_study(study, out=None, jobs=0, shard=""):
-    """Runs a study (a path to a study file, or a dict in its form) as
-    `deconflict study run` does and returns its rows. `out`: the study
-    folder (resumed when it holds runs of this study); without one, a
-    temporary folder removed afterwards. `jobs`: runs at once (0: one per
-    core). Ctrl-C stops it (KeyboardInterrupt); finished runs stay in `out`."""
+    """Runs a study as `deconflict study run` does and returns its rows.
+
+    Args:
+        study: a study file's path, or a dict in its form (README, "Studies").
+        out: the study folder (resumed when it holds runs of this study);
+            None: a temporary folder, removed afterwards.
+        jobs: runs at once (0: one per core).
+        shard: "K/N" runs only the runs of shard K of N, as --shard does.
+
+    Returns:
+        a StudyResult. Ctrl-C stops the study (KeyboardInterrupt); the
+        finished runs stay in `out`.
+
+    Example:
+        >>> study = {"name": "two", "problems": [{"family": "random", "uavs": 4, "count": 2}],
+        ...          "optimizers": ["pso", "none"], "budget": {"evaluations": 300}}
+        >>> rows = deconflict.run_study(study, out="two", jobs=1)
+        >>> len(rows.runs), rows.folder
+        (4, 'two')
+    """
     folder = out if out is not None else tempfile.mkdtemp(prefix="deconflict-study-")
     try:
         summary = _deconflict._run_study(study, os.fspath(folder), jobs, shard)
@@ -155,5 +234,13 @@ def run_study(study, out=None, jobs=0, shard=""):
 
 def timing_column(name):
     """Whether a runs.csv / traces.csv column depends on the machine's speed
-    (wall and CPU times): all others repeat for the same study and seeds."""
+    (wall and CPU times): all others repeat for the same study and seeds.
+
+    Args:
+        name: the column's name.
+
+    Example:
+        >>> deconflict.timing_column("cpu_s"), deconflict.timing_column("cost")
+        (True, False)
+    """
     return _deconflict._timing_column(name)
