@@ -489,8 +489,10 @@ TEST_F(StudyTest, AFolderWrittenBeforeTheStopColumnResumes) {
     for (std::size_t k = 0; k < runs.rows.size(); ++k) {
       const std::vector<std::string> f = *csv::split(runs.rows[k]), w = *csv::split(whole.rows[k]);
       EXPECT_EQ(f[stop], k < kept ? "" : w[stop]) << "run " << runs.ids[k];
-      for (std::size_t c = 0; c < f.size(); ++c)
-        if (c != stop && !timing_column(runs.header[c])) EXPECT_EQ(f[c], w[c]) << runs.header[c] << " of run " << k;
+      for (std::size_t c = 0; c < f.size(); ++c) {
+        if (c == stop || timing_column(runs.header[c])) continue;
+        EXPECT_EQ(f[c], w[c]) << runs.header[c] << " of run " << k;
+      }
     }
   }
 }
