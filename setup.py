@@ -51,12 +51,12 @@ class CMakeBuild(build_ext):
 
     def build_extension(self, ext):
         build = configured_build(self.build_temp)
-        jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL") or str(os.cpu_count() or 1)
-        subprocess.run(["cmake", "--build", str(build), "--target", "python_package", "-j", jobs], check=True)
-        listing = build / "python" / "pip_files.txt"
+        listing = build / "python" / "pip_files.txt"  # written when CMake configures the module
         if not listing.exists():
             sys.exit(f"{build}: the build has no Python module (CMake says why when it configures; "
                      "Debian needs python3-dev and pybind11-dev)")
+        jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL") or str(os.cpu_count() or 1)
+        subprocess.run(["cmake", "--build", str(build), "--target", "python_package", "-j", jobs], check=True)
         module, *modules = listing.read_text(encoding="utf-8").split()
         target = Path(self.get_ext_fullpath(ext.name))
         target.parent.mkdir(parents=True, exist_ok=True)
