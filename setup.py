@@ -23,6 +23,8 @@ from setuptools.command.build_ext import build_ext
 
 ROOT = Path(__file__).resolve().parent
 GIVEN_BUILD = os.environ.get("DECONFLICT_BUILD_DIR")
+if GIVEN_BUILD and not (Path(GIVEN_BUILD) / "CMakeCache.txt").exists():
+    sys.exit(f"DECONFLICT_BUILD_DIR={GIVEN_BUILD}: not a configured CMake build")
 BUILD_BASE = Path(GIVEN_BUILD).resolve() / "pip" if GIVEN_BUILD else ROOT / "build-pip"
 
 
@@ -35,10 +37,7 @@ def version():
 def configured_build(temp):
     """The CMake build to take the package from, configured."""
     if GIVEN_BUILD:
-        build = Path(GIVEN_BUILD).resolve()
-        if not (build / "CMakeCache.txt").exists():
-            sys.exit(f"DECONFLICT_BUILD_DIR={GIVEN_BUILD}: not a configured CMake build")
-        return build
+        return Path(GIVEN_BUILD).resolve()
     build = Path(temp).resolve() / "cmake"
     subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
                     "-DDECONFLICT_BUILD_TESTS=OFF", "-DDECONFLICT_BUILD_BENCH=OFF",
