@@ -56,7 +56,7 @@ class CMakeBuild(build_ext):
                      "Debian needs python3-dev and pybind11-dev)")
         jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL") or str(os.cpu_count() or 1)
         subprocess.run(["cmake", "--build", str(build), "--target", "python_package", "-j", jobs], check=True)
-        module, *modules = listing.read_text(encoding="utf-8").split()
+        module, *modules = listing.read_text(encoding="utf-8").splitlines()
         target = Path(self.get_ext_fullpath(ext.name))
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(module, target)
