@@ -2,7 +2,7 @@
 // `count` generated random scenarios for each UAV count, each solved by the
 // chosen optimizer under the given budget, recording the best cost after
 // every iteration. Writes runs.csv (one row per run) and iterations.csv (one
-// row per run and iteration) into --out; scripts/paper_report.py turns them
+// row per run and iteration) into --out; deconflict_tools.paper_report turns them
 // into the paper's Tables 1-4 and Fig. 7. Runs go in parallel over scenarios
 // (--jobs), each single-threaded so wall times stay comparable.
 #include "cli/solve_options.hpp"
@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
                << (s.seed_cost ? csv_number(*s.seed_cost) : "") << ","
                << (s.first_feasible_s ? csv_number(*s.first_feasible_s) : "") << "," << csv_number(s.seed_s) << ","
                << csv_number(rec.cost.total()) << "," << rec.feasible << "," << rec.on_time << "," << s.evaluations
-               << "," << s.iterations << "," << csv_number(s.total_s) << "," << first_improvement(rec.trace, s.seeds)
+               << "," << s.iterations << "," << csv_number(s.wall_s) << "," << first_improvement(rec.trace, s.seeds)
                << "\n";
       for (const IterationRow& it : r.iterations)
         iter_csv << r.uavs << "," << r.index << "," << rec.seed << "," << it.iteration << "," << csv_number(it.wall_s)

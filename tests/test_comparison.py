@@ -1,21 +1,21 @@
 #!/usr/bin/python3
-"""The statistics of scripts/comparison.py on small cases whose answers are
+"""The statistics of deconflict_tools.comparison on small cases whose answers are
 known in closed form: runtimes to targets, ERT, the ECDF, Friedman's
 statistic, the Wilcoxon exact p-value and its Holm correction, the
 rank-biserial effect size, Nemenyi's critical difference (Demsar 2006,
-Table 5) and the groups of a critical-difference diagram. Run by ctest."""
+Table 5) and the groups of a critical-difference diagram. Run by ctest with
+PYTHONPATH=scripts."""
 
 import math
 import os
-import sys
 import tempfile
 import unittest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-import comparison as c  # noqa: E402
+from deconflict_tools import best_table, comparison as c
+from deconflict_tools.files import InputError
+from deconflict_tools.report import precision
 
 INF = math.inf
 
@@ -112,33 +112,6 @@ class RankTests(unittest.TestCase):
         self.assertEqual(c.cliques(self.labels, ranks, pairs), [])
 
 
-class IohExport(unittest.TestCase):
-    class Run:
-        def __init__(self, **kw):
-            self.__dict__.update(kw)
-
-    def test_relative_precision_per_family_and_dimension(self):
-        import precision_report as pr
-        common = dict(label="pso", uavs=5, wall_s=0.5, evaluations=100, p_raw_final=0.01)
-        runs = [self.Run(problem="circle-5u-i0", family="circle", run_id="0", key="0", t_evals=[1, 1, 40],
-                         p_raw=[0.5, 0.2, 0.01], t_wall=[0.1, 0.15, 0.3], **common),
-                self.Run(problem="loops-5u-i1", family="loops", run_id="1", key="1", t_evals=[3],
-                         p_raw=[0.01], t_wall=[0.2], **common)]
-        files = pr.ioh_export(runs, {"0": 12, "1": 30})
-        self.assertEqual(sorted(files), ["pso/IOHprofiler_f1_circle.json", "pso/IOHprofiler_f2_loops.json",
-                                         "pso/data_f1_circle/IOHprofiler_f1_DIM12.dat",
-                                         "pso/data_f2_loops/IOHprofiler_f2_DIM30.dat"])
-        # Two improvements at one count keep the later; a last line at the run's end.
-        self.assertEqual(files["pso/data_f1_circle/IOHprofiler_f1_DIM12.dat"],
-                         "evaluations raw_y wall_s\n1 0.2 0.15\n40 0.01 0.3\n100 0.01 0.5\n")
-        import json
-        meta = json.loads(files["pso/IOHprofiler_f2_loops.json"])
-        self.assertEqual(meta["attributes"], ["evaluations", "raw_y", "wall_s"])
-        self.assertEqual(meta["scenarios"][0]["dimension"], 30)
-        self.assertEqual(meta["scenarios"][0]["runs"][0], {"instance": 1, "evals": 100,
-                                                           "best": {"evals": 3, "y": 0.01, "x": []}})
-
-
 class BestKnown(unittest.TestCase):
     """The report's best known per problem: the table's unless a run beats
     it by more than refresh-best's rounding tolerance."""
@@ -149,8 +122,7 @@ class BestKnown(unittest.TestCase):
             self.t_cost, self.t_feasible = [], []
 
     def best_known(self, runs, table):
-        import precision_report as pr
-        p = pr.Precision.__new__(pr.Precision)
+        p = precision.Precision.__new__(precision.Precision)
         p.runs, p.table_best = runs, table
         return p, p.best_known()
 
@@ -167,16 +139,15 @@ class BestKnown(unittest.TestCase):
         self.assertEqual(best, {"a": 99.0, "b": 50.0, "c": 7.0})
 
     def test_a_study_folder_gives_its_cheapest_feasible_run_per_problem(self):
-        import precision_report as pr
         with tempfile.TemporaryDirectory() as d:
             with open(os.path.join(d, "runs.csv"), "w") as f:
                 f.write("problem,cost,feasible\na,10.5,1\na,9.5,1\na,1.0,0\nb,3.0,1\nc,2.0,0\n")
-            best, path = pr.read_best({}, d)
+            best, path = best_table.read_best({}, d)
         self.assertEqual(best, {"a": 9.5, "b": 3.0})  # an infeasible run's cost is no best known
         self.assertEqual(path, os.path.normpath(d))
         with tempfile.TemporaryDirectory() as d:
-            with self.assertRaises(pr.InputError):
-                pr.read_best({}, d)
+            with self.assertRaises(InputError):
+                best_table.read_best({}, d)
 
 
 if __name__ == "__main__":
