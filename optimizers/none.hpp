@@ -14,7 +14,8 @@ class NoOptimizer final : public Optimizer {
 
 inline OptimizerEntry none_entry() {
   return {{"none", "no optimisation: the seeder's solution as it is", {}},
-          [](const ParamValues&, std::uint64_t) { return std::make_unique<NoOptimizer>(); }};
+          [](const ParamValues&, std::uint64_t) { return std::make_unique<NoOptimizer>(); },
+          false};
 }
 
 }  // namespace deconflict

@@ -22,6 +22,10 @@ namespace deconflict {
 struct OptimizerEntry {
   ComponentInfo info;
   std::function<std::unique_ptr<Optimizer>(const ParamValues& params, std::uint64_t seed)> make;
+  // False when `make` ignores its seed, so every seed gives the same run
+  // (none, ceres). The registry-wide tests hold every entry to it: a seeded
+  // optimizer's run must change with the seed, an unseeded one's must not.
+  bool seeded = true;
 };
 
 // Every registered optimizer, in the order `list` shows them: the built-in

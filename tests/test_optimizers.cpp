@@ -39,11 +39,12 @@ std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
   return n;
 }
 
-// Optimizers whose search draws nothing at random: the same run whatever
-// the seed. Every other one must depend on its seed.
-const std::set<std::string> kSeedFree = {"none", "ceres", "nlopt:LN_COBYLA", "nlopt:LN_BOBYQA",
-                                         "nlopt:LN_NELDERMEAD", "nlopt:LN_SBPLX", "nlopt:GN_DIRECT",
-                                         "nlopt:GN_DIRECT_L", "nlopt:GN_DIRECT_L_NOSCAL"};
+// Whether the registry says `optimizer` uses its seed (OptimizerEntry::seeded).
+bool seeded(const std::string& optimizer) {
+  for (const OptimizerEntry& e : optimizer_registry())
+    if (e.info.name == optimizer) return e.seeded;
+  return true;
+}
 
 bool same_run(const SolveResult& a, const SolveResult& b) {
   return a.record.cost.total() == b.record.cost.total() && a.summary.evaluations == b.summary.evaluations &&
@@ -59,8 +60,9 @@ bool same_run(const SolveResult& a, const SolveResult& b) {
 // evaluation budget: a feasible solution no worse than its seed, on time
 // when the optimizer improved it, within the budget; at least one
 // evaluation of its own (but `none`); the same run for the same seed, and
-// (unless seed-free) another for another seed somewhere the seed is late. Under an iteration budget:
-// no more iterations than it allows.
+// another for another seed somewhere the seed is late, unless registered as
+// unseeded (then never another). Under an iteration budget: no more
+// iterations than it allows.
 std::vector<std::string> contract_violations(const std::string& optimizer) {
   const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 3}, {"seed", 4}}), 1);
   std::vector<std::string> broken;
@@ -92,10 +94,18 @@ std::vector<std::string> contract_violations(const std::string& optimizer) {
   if (!repeats) broken.push_back("not repeatable for the same seed");
   SolveOptions other = on_turns;
   other.seed = 10;
-  bool seed_shows = kSeedFree.contains(optimizer) || !same_run(on_late, solve(late(35), other));
+  bool seed_shows = !same_run(on_late, solve(late(35), other));
   for (const int index : {108, 142})
     seed_shows = seed_shows || !same_run(solve(late(index), on_turns), solve(late(index), other));
-  if (!seed_shows) broken.push_back("ignores its seed");
+  if (!seed_shows) {  // DIRECT draws only when it restarts, which these budgets are too short for
+    SolveOptions longer = on_turns;
+    longer.budget.evaluations = 5000;
+    SolveOptions longer_other = longer;
+    longer_other.seed = other.seed;
+    seed_shows = !same_run(solve(late(35), longer), solve(late(35), longer_other));
+  }
+  if (seeded(optimizer) && !seed_shows) broken.push_back("ignores its seed");
+  if (!seeded(optimizer) && seed_shows) broken.push_back("changes with the seed it is registered as ignoring");
   SolveOptions iterations = o;
   iterations.budget = Budget{};
   iterations.budget.iterations = 20;
@@ -194,9 +204,11 @@ class Drawing final : public Optimizer {
 
 constexpr long long kUntilDone = std::numeric_limits<long long>::max();
 
-OptimizerEntry broken_entry(const std::string& name, std::function<std::unique_ptr<Optimizer>(std::uint64_t)> make) {
+OptimizerEntry broken_entry(const std::string& name, std::function<std::unique_ptr<Optimizer>(std::uint64_t)> make,
+                            bool seeded = true) {
   return {{name, "deliberately broken (test only)", {}},
-          [make](const ParamValues&, std::uint64_t seed) { return make(seed); }};
+          [make](const ParamValues&, std::uint64_t seed) { return make(seed); },
+          seeded};
 }
 
 TEST(ContractChecks, SeeEachWayABrokenOptimizerBreaksIt) {
@@ -205,6 +217,11 @@ TEST(ContractChecks, SeeEachWayABrokenOptimizerBreaksIt) {
       {broken_entry("broken:fixed-seed",
                     [](std::uint64_t) { return std::make_unique<Drawing>("broken:fixed-seed", 1, kUntilDone, false); }),
        "ignores its seed"},
+      {broken_entry(
+           "broken:unseeded",
+           [](std::uint64_t seed) { return std::make_unique<Drawing>("broken:unseeded", seed, kUntilDone, false); },
+           false),
+       "changes with the seed it is registered as ignoring"},
       {broken_entry("broken:unrepeatable",
                     // Its run length is drawn afresh each run, as a run cut by
                     // the wall clock would be: whether its draws ever beat the

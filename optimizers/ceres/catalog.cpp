@@ -63,7 +63,8 @@ OptimizerEntry ceres_entry() {
             auto stage = std::make_unique<CeresPolish>(CeresParams::from(v));
             load_module("ceres");  // a missing module is refused here, before the run starts
             return stage;
-          }};
+          },
+          false};
 }
 
 namespace detail {
