@@ -68,6 +68,12 @@ if(EXISTS /usr/bin/python3)
   set_tests_properties(comparison_statistics PROPERTIES ENVIRONMENT "${python_tools_env}")
 endif()
 
+# docs/ARCHITECTURE.md's "uses" column against the folders' #include lines.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME architecture_table
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_architecture.py ${PROJECT_SOURCE_DIR})
+endif()
+
 # The best-known table's solution files, checked with code apart from the
 # library (an all-pairs exact test and the cost recomputed in Python), one
 # test per family so that they share the cores.
