@@ -124,3 +124,13 @@ if(NOT DECONFLICT_SANITIZE)
                    "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}" -P ${CMAKE_CURRENT_SOURCE_DIR}/external_package.cmake)
   set_tests_properties(external_package PROPERTIES TIMEOUT 600)
 endif()
+
+# The in-tree path of docs/ADDING_AN_OPTIMIZER.md as written, on a copy of
+# the source tree (tests/in_tree_guide.py); not in the sanitizer build, for
+# the reason above.
+if(NOT DECONFLICT_SANITIZE AND EXISTS /usr/bin/python3)
+  add_test(NAME in_tree_guide
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/in_tree_guide.py ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/in-tree-guide "${CMAKE_CXX_COMPILER_LAUNCHER}")
+  set_tests_properties(in_tree_guide PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -140,7 +140,9 @@ bool holds(const std::vector<std::string>& file, const std::vector<std::string>&
 
 // Every code block of the guide, and each marked one of the README, follows
 // a line "<!-- snippet: PATH -->" and is found in PATH, a file the tests
-// build or run: the docs cannot drift from the code unnoticed.
+// build or run, or is a step of the guide's in-tree path, after a line
+// "<!-- in-tree step -->", which the test in_tree_guide carries out: the docs
+// cannot drift from the code unnoticed.
 TEST(AddingAnOptimizer, EverySnippetOfTheGuidesIsInAFileTheTestsBuild) {
   const std::string root = DECONFLICT_SOURCE_DIR;
   int checked = 0;
@@ -148,15 +150,24 @@ TEST(AddingAnOptimizer, EverySnippetOfTheGuidesIsInAFileTheTestsBuild) {
     const std::vector<std::string> lines = lines_of(root + "/" + doc);
     ASSERT_FALSE(lines.empty()) << doc;
     std::string source;  // the marker's file, for the next block
+    bool step = false;   // the next block is an in-tree step
     for (std::size_t k = 0; k < lines.size(); ++k) {
       const std::string& line = lines[k];
       if (line.starts_with("<!-- snippet: ")) {
         source = line.substr(14, line.size() - 14 - 4);
         continue;
       }
+      if (line == "<!-- in-tree step -->") {
+        step = true;
+        continue;
+      }
       if (!line.starts_with("```") || line == "```") continue;
       std::vector<std::string> block;
       for (++k; k < lines.size() && lines[k] != "```"; ++k) block.push_back(lines[k]);
+      if (step) {
+        step = false;
+        continue;
+      }
       if (source.empty()) {
         EXPECT_FALSE(every_block) << doc << ": the block ending at line " << k + 1 << " names no file";
         continue;
