@@ -4,7 +4,8 @@
     python3 -m deconflict_tools.regression_check compare OLD NEW
 
 `record` generates the paper's 200 random five-UAV scenarios (random family,
-seed 1) and a few 30-UAV ones (resolved by parts), solves each under an
+seed 1), a few 30-UAV ones (resolved by parts) and two spheres of 40 UAVs
+(one component: the planner's seed and lns's repairs), solves each under an
 evaluation budget with several optimizers, and writes every solution file
 under DIR. `compare` reports every solution of OLD that differs from its
 twin in NEW, ignoring what depends on the clock (wall_s, first_on_time_s,
@@ -26,6 +27,7 @@ from pathlib import Path
 SETS = {
     "random-5u": ["generate", "random", "--uavs", "5", "--count", "200", "--seed", "1"],
     "random-30u": ["generate", "random", "--uavs", "30", "--count", "6", "--seed", "1"],
+    "sphere-40u": ["generate", "sphere", "--uavs", "40", "--count", "2", "--seed", "1"],
 }
 CONFIGS = [
     ("random-5u", "pso", ["--evaluations", "2000"]),
@@ -40,6 +42,9 @@ CONFIGS = [
                             "--set", "waypoint-speed.waypoints=1", "--set", "waypoint-speed.legs=0"]),
     ("random-30u", "pso", ["--evaluations", "4000"]),
     ("random-30u", "ga", ["--optimizer", "ga", "--evaluations", "4000"]),
+    ("sphere-40u", "priority", ["--seeder", "priority", "--optimizer", "none", "--decompose", "off",
+                                "--evaluations", "1"]),
+    ("sphere-40u", "lns", ["--optimizer", "lns", "--evaluations", "100000", "--serial"]),
 ]
 # Fields whose value depends on the clock, or that a summary may add.
 CLOCK_FIELDS = {"wall_s", "first_on_time_s", "stop"}
