@@ -375,6 +375,37 @@ bool exact_pair_conflicts(const Flight& a, const Flight& b, TimeSpan span) {
   return walk_flights(a, b, span, pieces.begin(), sink);
 }
 
+namespace {
+
+// The pair's span when both can meet at all (non-empty trajectories and
+// envelopes, overlapping swept boxes), else an empty one.
+TimeSpan meeting_span(const SweptFlight& a, const SweptFlight& b, Presence presence) {
+  const Trajectory4D& ta = *a.flight.trajectory;
+  const Trajectory4D& tb = *b.flight.trajectory;
+  if (ta.empty() || tb.empty() || a.flight.envelope->empty() || b.flight.envelope->empty() ||
+      !a.swept.overlaps(b.swept))
+    return {};
+  return own_pair_span(ta, tb, presence);
+}
+
+}  // namespace
+
+bool own_pair_conflicts(const SweptFlight& a, const SweptFlight& b, Presence presence) {
+  const TimeSpan span = meeting_span(a, b, presence);
+  if (span.empty()) return false;
+  return a.flight.index < b.flight.index ? exact_pair_conflicts(a.flight, b.flight, span)
+                                         : exact_pair_conflicts(b.flight, a.flight, span);
+}
+
+void own_pair_report(const SweptFlight& a, const SweptFlight& b, Presence presence, std::vector<Conflict>& out) {
+  const TimeSpan span = meeting_span(a, b, presence);
+  if (span.empty()) return;
+  if (a.flight.index < b.flight.index)
+    exact_pair_report(a.flight, b.flight, span, out);
+  else
+    exact_pair_report(b.flight, a.flight, span, out);
+}
+
 }  // namespace detail
 
 ExactDetector::ExactDetector(int broad_phase_min_uavs) : broad_phase_min_uavs_(broad_phase_min_uavs) {}

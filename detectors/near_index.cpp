@@ -78,24 +78,22 @@ NearIndex::NearIndex(const Scenario& scenario, const Solution& plan, double reac
     slice_ = (h.end - h.begin) / slices_;
   }
   moved_.assign(n, 0);
-  keys_.resize(n);
-  hover_keys_.resize(n);
   build(plan);
 }
 
 void NearIndex::build(const Solution& plan) {
   std::vector<std::pair<std::uint64_t, int>> pieces;
-  std::vector<std::pair<std::uint64_t, Hover>> hovers;
   for (std::size_t i = 0; i < plan.trajectories.size(); ++i) {
     const int uav = static_cast<int>(i);
-    hovers.clear();
     for_each_cell(plan.trajectories[i], scenario_->uavs[i].envelope, 0.0, [&](int k0, int k1, int ix, int iy) {
-      if (k0 == k1)
+      if (k0 == k1) {
         pieces.emplace_back(key(k0, ix, iy), uav);
-      else
-        hovers.emplace_back(key(0, ix, iy), Hover{uav, k0, k1});
+        return;
+      }
+      std::vector<Hover>& cell = base_hovers_[key(0, ix, iy)];
+      const Hover h{uav, k0, k1};
+      if (cell.empty() || cell.back().uav != uav || cell.back().k0 != k0 || cell.back().k1 != k1) cell.push_back(h);
     });
-    insert_hovers(uav, hovers);
   }
   std::sort(pieces.begin(), pieces.end());
   pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
@@ -125,64 +123,87 @@ void NearIndex::append_base(std::uint64_t k, int slice, std::vector<int>& out) c
 }
 
 void NearIndex::replace(int uav, const Trajectory4D& trajectory) {
-  const auto u = static_cast<std::size_t>(uav);
-  for (const std::uint64_t key : keys_[u]) {
-    std::vector<int>& cell = cells_[key];
-    cell.erase(std::remove(cell.begin(), cell.end(), uav), cell.end());
-  }
-  for (const std::uint64_t key : hover_keys_[u]) {
-    std::vector<Hover>& cell = hovers_[key];
-    cell.erase(std::remove_if(cell.begin(), cell.end(), [uav](const Hover& h) { return h.uav == uav; }), cell.end());
-  }
-  moved_[u] = 1;
-  insert_moved(uav, trajectory);
+  moved_[static_cast<std::size_t>(uav)] = 1;
+  moved_layer_.put_on(*this, uav, trajectory);
 }
 
-void NearIndex::near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
-          std::vector<int>& out) const {
-  for_each_cell(trajectory, envelope, margin, [&](int k0, int k1, int ix, int iy) {
-    const int from = std::max(0, k0 - slop);
-    const int to = std::min(slices_ - 1, k1 + slop);
-    for (int s = from; s <= to; ++s) {
-      const std::uint64_t k = key(s, ix, iy);
-      append_base(k, s, out);
-      if (cells_.empty()) continue;
-      const auto it = cells_.find(k);
-      if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
-    }
-    const auto it = hovers_.find(key(0, ix, iy));
-    if (it == hovers_.end()) return;
-    for (const Hover& h : it->second)
-      if (h.k0 <= to && from <= h.k1) out.push_back(h.uav);
+template <class F>
+void NearIndex::for_each_query_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, int slop,
+                                    F&& f) const {
+  for_each_cell(traj, envelope, margin, [&](int k0, int k1, int ix, int iy) {
+    f(std::max(0, k0 - slop), std::min(slices_ - 1, k1 + slop), ix, iy);
   });
 }
 
-void NearIndex::insert_moved(int uav, const Trajectory4D& trajectory) {
-  std::vector<std::uint64_t>& keys = keys_[static_cast<std::size_t>(uav)];
-  keys.clear();
-  std::vector<std::pair<std::uint64_t, Hover>> hovers;
-  for_each_cell(trajectory, scenario_->uavs[static_cast<std::size_t>(uav)].envelope, 0.0,
-                [&](int k0, int k1, int ix, int iy) {
-                  if (k0 == k1)
-                    keys.push_back(key(k0, ix, iy));
-                  else
-                    hovers.emplace_back(key(0, ix, iy), Hover{uav, k0, k1});
-                });
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  for (const std::uint64_t k : keys) cells_[k].push_back(uav);
-  insert_hovers(uav, hovers);
+void NearIndex::near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
+                     std::vector<int>& out) const {
+  for_each_query_cell(trajectory, envelope, margin, slop, [&](int from, int to, int ix, int iy) {
+    for (int s = from; s <= to; ++s) append_base(key(s, ix, iy), s, out);
+    if (!moved_layer_.empty()) moved_layer_.append(*this, from, to, ix, iy, out);
+    const auto it = base_hovers_.find(key(0, ix, iy));
+    if (it == base_hovers_.end()) return;
+    for (const Hover& h : it->second)
+      if (h.k0 <= to && from <= h.k1 && !moved_[static_cast<std::size_t>(h.uav)]) out.push_back(h.uav);
+  });
 }
 
-void NearIndex::insert_hovers(int uav, const std::vector<std::pair<std::uint64_t, Hover>>& hovers) {
-  std::vector<std::uint64_t>& hover_keys = hover_keys_[static_cast<std::size_t>(uav)];
-  hover_keys.clear();
-  for (const auto& [k, h] : hovers) {
-    hovers_[k].push_back(h);
-    hover_keys.push_back(k);
+void NearIndex::Layer::put_on(const NearIndex& layout, int uav, const Trajectory4D& trajectory) {
+  erase(uav);
+  Keys& keys = keys_[uav];
+  const Envelope& envelope = layout.scenario_->uavs[static_cast<std::size_t>(uav)].envelope;
+  layout.for_each_cell(trajectory, envelope, 0.0, [&](int k0, int k1, int ix, int iy) {
+    if (k0 == k1) {
+      keys.cells.push_back(layout.key(k0, ix, iy));
+      return;
+    }
+    const std::uint64_t k = layout.key(0, ix, iy);
+    std::vector<Hover>& cell = hovers_[k];
+    const Hover h{uav, k0, k1};
+    if (cell.empty() || cell.back().uav != uav || cell.back().k0 != k0 || cell.back().k1 != k1) cell.push_back(h);
+    keys.hovers.push_back(k);
+  });
+  for (std::vector<std::uint64_t>* list : {&keys.cells, &keys.hovers}) {
+    std::sort(list->begin(), list->end());
+    list->erase(std::unique(list->begin(), list->end()), list->end());
   }
-  std::sort(hover_keys.begin(), hover_keys.end());
-  hover_keys.erase(std::unique(hover_keys.begin(), hover_keys.end()), hover_keys.end());
+  for (const std::uint64_t k : keys.cells) cells_[k].push_back(uav);
+}
+
+void NearIndex::Layer::erase(int uav) {
+  const auto found = keys_.find(uav);
+  if (found == keys_.end()) return;
+  for (const std::uint64_t k : found->second.cells) {
+    const auto it = cells_.find(k);
+    std::erase(it->second, uav);
+    if (it->second.empty()) cells_.erase(it);
+  }
+  for (const std::uint64_t k : found->second.hovers) {
+    const auto it = hovers_.find(k);
+    std::erase_if(it->second, [uav](const Hover& h) { return h.uav == uav; });
+    if (it->second.empty()) hovers_.erase(it);
+  }
+  keys_.erase(found);
+}
+
+void NearIndex::Layer::append(const NearIndex& layout, int from, int to, int ix, int iy,
+                              std::vector<int>& out) const {
+  if (!cells_.empty())
+    for (int s = from; s <= to; ++s) {
+      const auto it = cells_.find(layout.key(s, ix, iy));
+      if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
+    }
+  if (hovers_.empty()) return;
+  const auto it = hovers_.find(layout.key(0, ix, iy));
+  if (it == hovers_.end()) return;
+  for (const Hover& h : it->second)
+    if (h.k0 <= to && from <= h.k1) out.push_back(h.uav);
+}
+
+void NearIndex::Layer::near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
+                            std::vector<int>& out) const {
+  if (empty()) return;
+  layout_->for_each_query_cell(trajectory, envelope, margin, slop,
+                               [&](int from, int to, int ix, int iy) { append(*layout_, from, to, ix, iy, out); });
 }
 
 }  // namespace deconflict

@@ -44,6 +44,45 @@ class NearIndex {
     int k1;
   };
 
+ public:
+  // The pieces of a few UAVs on an index's cells and slices, kept apart from
+  // it: the UAVs an index's owner moved, or those a caller places on
+  // trajectories of its own while threads share the index unchanged (a
+  // planner placing a part's UAVs one by one, detectors/plan_overlay.hpp).
+  // It costs what those UAVs' pieces do, not the plan's size. The index must
+  // outlive it.
+  class Layer {
+   public:
+    explicit Layer(const NearIndex& layout) : layout_(&layout) {}
+
+    // `uav` (of the index's scenario) flies `trajectory`, whatever it flew here before.
+    void put(int uav, const Trajectory4D& trajectory) { put_on(*layout_, uav, trajectory); }
+    void erase(int uav);
+    bool empty() const { return keys_.empty(); }
+    // NearIndex::near over this layer's UAVs only.
+    void near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
+              std::vector<int>& out) const;
+
+   private:
+    friend class NearIndex;
+    // The index's own layer of moved UAVs holds no pointer to it (an index
+    // may be copied or moved): it passes itself.
+    Layer() = default;
+    void put_on(const NearIndex& layout, int uav, const Trajectory4D& trajectory);
+    struct Keys {
+      std::vector<std::uint64_t> cells;   // (slice, cell) keys of its pieces
+      std::vector<std::uint64_t> hovers;  // cells it is parked in
+    };
+    // Appends this layer's UAVs in cell (ix, iy) during slices from..to.
+    void append(const NearIndex& layout, int from, int to, int ix, int iy, std::vector<int>& out) const;
+
+    const NearIndex* layout_ = nullptr;
+    std::unordered_map<std::uint64_t, std::vector<int>> cells_;     // by (slice, cell)
+    std::unordered_map<std::uint64_t, std::vector<Hover>> hovers_;  // by cell (slice 0)
+    std::unordered_map<int, Keys> keys_;                            // per UAV in the layer
+  };
+
+ private:
   static int cells_along(double extent, double cell) {
     const double n = std::ceil(extent / cell);
     if (!(n >= 1.0)) return 1;
@@ -75,6 +114,12 @@ class NearIndex {
   template <class F>
   void for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f) const;
 
+  // Calls f(from, to, ix, iy) for every cell a query covers and the slices
+  // it looks at there.
+  template <class F>
+  void for_each_query_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, int slop,
+                           F&& f) const;
+
   // The plan's pieces, sorted once: per (slice, cell) key, the UAVs flying
   // there. A flat layout, since a dense plan has tens of millions of pieces
   // and a node and a vector each made building and freeing the index the
@@ -82,9 +127,6 @@ class NearIndex {
   void build(const Solution& plan);
   // Appends the UAVs of the base layout under `key` that have not moved since.
   void append_base(std::uint64_t key, int slice, std::vector<int>& out) const;
-  // Puts `uav`'s pieces into the overlay of moved UAVs.
-  void insert_moved(int uav, const Trajectory4D& trajectory);
-  void insert_hovers(int uav, const std::vector<std::pair<std::uint64_t, Hover>>& hovers);
 
   const Scenario* scenario_;
   double cell_ = 1.0;
@@ -99,11 +141,9 @@ class NearIndex {
   std::vector<std::size_t> base_begin_;    // base_keys_[j]'s UAVs are base_uavs_[base_begin_[j], base_begin_[j + 1])
   std::vector<int> base_uavs_;
   std::vector<std::size_t> slice_first_;   // slice k's keys are base_keys_[slice_first_[k], slice_first_[k + 1])
-  std::vector<char> moved_;                // per UAV: its base pieces are stale, its pieces are in cells_
-  std::unordered_map<std::uint64_t, std::vector<int>> cells_;   // by (slice, cell): moved UAVs flying there
-  std::unordered_map<std::uint64_t, std::vector<Hover>> hovers_;  // by cell (slice 0): UAVs parked there
-  std::vector<std::vector<std::uint64_t>> keys_;        // per moved UAV, the (slice, cell) keys it is in
-  std::vector<std::vector<std::uint64_t>> hover_keys_;  // per UAV, the cells it is parked in
+  std::unordered_map<std::uint64_t, std::vector<Hover>> base_hovers_;  // by cell (slice 0): UAVs parked there
+  std::vector<char> moved_;  // per UAV: its base pieces are stale, its pieces are in moved_layer_
+  Layer moved_layer_;
 };
 
 }  // namespace deconflict

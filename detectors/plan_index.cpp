@@ -22,6 +22,11 @@ std::vector<Vec3> velocities_of(const Trajectory4D& traj) {
   return out;
 }
 
+// A change of at least kWholeReportFrom UAVs and 1/kWholeReportShare of the
+// plan's is judged by a report of the whole plan (PlanIndex::apply).
+constexpr std::size_t kWholeReportFrom = 1000;
+constexpr std::size_t kWholeReportShare = 8;
+
 bool in(const std::vector<int>& sorted_uavs, int uav) {
   return std::binary_search(sorted_uavs.begin(), sorted_uavs.end(), uav);
 }
@@ -258,7 +263,10 @@ PlanIndex::Delta PlanIndex::delta(std::span<const TrajectoryChange> changes) con
 }
 
 std::vector<Conflict> PlanIndex::conflicts_with(std::span<const TrajectoryChange> changes) const {
-  Delta d = delta(changes);
+  return merged(delta(changes));
+}
+
+std::vector<Conflict> PlanIndex::merged(Delta d) const {
   std::vector<Conflict> out = std::move(d.tested);
   std::size_t next = 0;  // into d.dropped
   for (std::size_t c = 0; c < conflicts_.size(); ++c) {
@@ -294,11 +302,14 @@ double PlanIndex::severity_with(std::span<const TrajectoryChange> changes) const
 }
 
 std::vector<Conflict> PlanIndex::changed_conflicts(std::span<const TrajectoryChange> changes) const {
-  std::vector<Conflict> out = delta(changes).tested;
-  std::erase_if(out, [&](const Conflict& c) {
-    return std::none_of(changes.begin(), changes.end(),
-                        [&](const TrajectoryChange& ch) { return ch.uav == c.a || ch.uav == c.b; });
-  });
+  return changed_only(delta(changes).tested, changes);
+}
+
+std::vector<Conflict> PlanIndex::changed_only(std::vector<Conflict> out, std::span<const TrajectoryChange> changes) {
+  std::vector<int> changed;
+  for (const TrajectoryChange& ch : changes) changed.push_back(ch.uav);
+  std::sort(changed.begin(), changed.end());
+  std::erase_if(out, [&](const Conflict& c) { return !in(changed, c.a) && !in(changed, c.b); });
   std::sort(out.begin(), out.end(), report_order);
   return out;
 }
@@ -313,6 +324,25 @@ void PlanIndex::set_conflicts(std::vector<Conflict> conflicts) {
   }
 }
 
+std::vector<int> PlanIndex::partners(int uav) const {
+  std::vector<int> out;
+  for (const std::size_t c : conflicts_of_[static_cast<std::size_t>(uav)])
+    out.push_back(conflicts_[c].a == uav ? conflicts_[c].b : conflicts_[c].a);
+  sort_unique(out);
+  return out;
+}
+
+double PlanIndex::latest_end_without(const std::vector<int>& except) const {
+  for (auto it = ends_.rbegin(); it != ends_.rend(); ++it)
+    if (!in(except, it->second)) return it->first;
+  return -std::numeric_limits<double>::infinity();
+}
+
+detail::SweptFlight PlanIndex::swept_flight(int uav) const {
+  const auto u = static_cast<std::size_t>(uav);
+  return {{uav, &plan_.trajectories[u], velocity_[u].data(), &scenario_->uavs[u].envelope}, swept_[u]};
+}
+
 std::vector<int> PlanIndex::blockers(int uav, const Trajectory4D& trajectory, std::span<const int> ignored,
                                      std::size_t limit) const {
   const Scenario& sc = *scenario_;
@@ -320,23 +350,13 @@ std::vector<int> PlanIndex::blockers(int uav, const Trajectory4D& trajectory, st
   const Envelope& e = sc.uavs[static_cast<std::size_t>(uav)].envelope;
   if (trajectory.empty() || e.empty()) return out;
   const std::vector<Vec3> velocity = velocities_of(trajectory);
-  const Flying mine{&trajectory, velocity.data(), detail::swept_bounds(trajectory, e)};
+  const detail::SweptFlight mine{{uav, &trajectory, velocity.data(), &e}, detail::swept_bounds(trajectory, e)};
   std::vector<int> near;
   near_.near(trajectory, e, 0.0, 0, near);
   sort_unique(near);
   for (const int j : near) {
     if (j == uav || std::find(ignored.begin(), ignored.end(), j) != ignored.end()) continue;
-    const Flying other = flying(j);
-    const Envelope& ej = sc.uavs[static_cast<std::size_t>(j)].envelope;
-    if (other.trajectory->empty() || ej.empty() || !mine.swept.overlaps(other.swept)) continue;
-    // The pair's own horizon, as in a scenario of the two.
-    const Horizon h{std::min(trajectory.start_time(), other.trajectory->start_time()),
-                    std::max(trajectory.end_time(), other.trajectory->end_time())};
-    const detail::TimeSpan span = detail::pair_span(*other.trajectory, trajectory, sc.presence, h);
-    if (span.empty()) continue;
-    const detail::Flight a{j, other.trajectory, other.velocity, &ej};
-    const detail::Flight b{uav, &trajectory, velocity.data(), &e};
-    if (!(j < uav ? detail::exact_pair_conflicts(a, b, span) : detail::exact_pair_conflicts(b, a, span))) continue;
+    if (!detail::own_pair_conflicts(swept_flight(j), mine, sc.presence)) continue;
     out.push_back(j);
     if (out.size() > limit) break;
   }
@@ -353,8 +373,19 @@ std::vector<int> PlanIndex::near(int uav) const {
   return out;
 }
 
-void PlanIndex::apply(std::span<const TrajectoryChange> changes) {
-  std::vector<Conflict> next = conflicts_with(changes);
+std::vector<Conflict> PlanIndex::apply(std::span<const TrajectoryChange> changes) {
+  // A change of a large share of the plan is judged by one exact report of
+  // the new plan: its broad phase sweeps every UAV at once, where the delta
+  // looks each changed UAV up on its own and tests the changed ones pair by pair.
+  const bool whole =
+      changes.size() >= kWholeReportFrom && changes.size() * kWholeReportShare >= plan_.trajectories.size();
+  std::vector<Conflict> changed_now;
+  std::vector<Conflict> next;
+  if (!whole) {
+    Delta d = delta(changes);
+    changed_now = changed_only(d.tested, changes);
+    next = merged(std::move(d));
+  }
   std::vector<int> changed;
   for (const TrajectoryChange& c : changes) {
     changed.push_back(c.uav);
@@ -368,10 +399,16 @@ void PlanIndex::apply(std::span<const TrajectoryChange> changes) {
     near_.replace(c.uav, plan_.trajectories[u]);
     index_uav(c.uav);
   }
+  if (whole) {
+    if (std::adjacent_find(changed.begin(), changed.end()) != changed.end())
+      throw std::invalid_argument("PlanIndex: a UAV changed twice");
+    next = ExactDetector().report(*scenario_, plan_);
+    changed_now = changed_only(next, changes);
+  }
   set_conflicts(std::move(next));
   horizon_ = starts_.empty() ? Horizon{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}
                             : Horizon{starts_.front().first, ends_.back().first};
-  if (scenario_->presence != Presence::always) return;
+  if (scenario_->presence != Presence::always) return changed_now;
   for (const bool goal : {false, true}) {
     std::vector<std::pair<int, int>>& clashes = goal ? goal_clashes_ : start_clashes_;
     std::erase_if(clashes, [&](const std::pair<int, int>& p) { return in(changed, p.first) || in(changed, p.second); });
@@ -380,6 +417,7 @@ void PlanIndex::apply(std::span<const TrajectoryChange> changes) {
     std::sort(clashes.begin(), clashes.end());
     clashes.erase(std::unique(clashes.begin(), clashes.end()), clashes.end());
   }
+  return changed_now;
 }
 
 }  // namespace deconflict

@@ -20,6 +20,7 @@
 #include "core/conflict.hpp"
 #include "core/scenario.hpp"
 #include "core/solution.hpp"
+#include "detectors/exact_pair.hpp"
 #include "detectors/motion.hpp"
 #include "detectors/near_index.hpp"
 
@@ -46,9 +47,13 @@ class PlanIndex {
   // plan), element by element): no report is made.
   PlanIndex(const Scenario& scenario, Solution plan, std::vector<Conflict> conflicts);
 
+  const Scenario& scenario() const { return *scenario_; }
   const Solution& plan() const { return plan_; }
   // The plan's conflicts: ExactDetector().report(scenario, plan()).
   const std::vector<Conflict>& conflicts() const { return conflicts_; }
+
+  // The UAVs `uav` has a conflict with in the plan, ascending.
+  std::vector<int> partners(int uav) const;
 
   // ExactDetector().report(scenario, the plan with `changes`), element by
   // element. Each UAV at most once in `changes`.
@@ -70,6 +75,14 @@ class PlanIndex {
   std::vector<int> blockers(int uav, const Trajectory4D& trajectory, std::span<const int> ignored,
                             std::size_t limit) const;
 
+  // The latest arrival in the plan among the UAVs not in `except`
+  // (ascending), or -inf when there is none.
+  double latest_end_without(const std::vector<int>& except) const;
+
+  // UAV `uav` as a pairwise test sees it: its trajectory in the plan, its
+  // segment velocities and its swept box.
+  detail::SweptFlight swept_flight(int uav) const;
+
   // The other UAVs that fly through the grid cells `uav` flies through
   // (each cell about the area each UAV has, and some time), ascending.
   std::vector<int> near(int uav) const;
@@ -77,8 +90,9 @@ class PlanIndex {
   // want other margins (NearIndex::near); kept in step by apply().
   const NearIndex& near_index() const { return near_; }
 
-  // The plan becomes the plan with `changes`.
-  void apply(std::span<const TrajectoryChange> changes);
+  // The plan becomes the plan with `changes`; returns what
+  // changed_conflicts(changes) would have, judged once for both.
+  std::vector<Conflict> apply(std::span<const TrajectoryChange> changes);
 
  private:
   // A UAV as a pair test sees it.
@@ -113,6 +127,10 @@ class PlanIndex {
     std::vector<std::size_t> dropped;  // their conflicts before: indices into conflicts_, ascending
   };
   Delta delta(std::span<const TrajectoryChange> changes) const;
+  // The plan's conflicts after the change d was made of.
+  std::vector<Conflict> merged(Delta d) const;
+  // Those of `conflicts` a changed UAV takes part in, in report order.
+  static std::vector<Conflict> changed_only(std::vector<Conflict> conflicts, std::span<const TrajectoryChange> changes);
   // conflicts_ becomes `conflicts`, with what is derived from it.
   void set_conflicts(std::vector<Conflict> conflicts);
 

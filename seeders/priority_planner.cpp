@@ -1,6 +1,8 @@
 #include "seeders/priority_planner.hpp"
 
 #include "core/cost.hpp"
+#include "detectors/exact.hpp"
+#include "seeders/planner_board.hpp"
 #include "seeders/planner_candidates.hpp"
 #include "seeders/planner_orders.hpp"
 #include "seeders/seed_tools.hpp"
@@ -10,6 +12,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <unordered_map>
 
 namespace deconflict {
 
@@ -34,52 +37,61 @@ constexpr int kPairTries = 24;
 
 const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
 
-// The first and last instants at which UAV i, flying `nominal`, meets the
-// UAVs of `placed` (their trajectories in plan), folded into [first, last].
-void meeting_times(const Scenario& scenario, const Detector& detector, const Solution& plan,
-                   const std::vector<int>& placed, int i, const Trajectory4D& nominal, double& first, double& last) {
-  std::vector<int> members = placed;
-  members.push_back(i);
-  const Scenario sub = sub_scenario(scenario, members);
-  Solution flown;
-  for (const int j : placed) flown.trajectories.push_back(plan.trajectories[static_cast<std::size_t>(j)]);
-  flown.trajectories.push_back(nominal);
-  std::vector<char> active(members.size(), 0);
-  active.back() = 1;
-  for (const Conflict& c : detector.report_active(sub, flown, active)) {
-    first = std::min(first, c.t_begin);
-    last = std::max(last, c.t_end);
-  }
-}
-
 std::vector<int> sorted(std::vector<int> v) {
   std::sort(v.begin(), v.end());
   return v;
 }
 
 struct Pass {
-  std::optional<Solution> plan;
+  std::optional<Board> plan;
   int failed = -1;   // the UAV that found no clear candidate
   int blocker = -1;  // what blocked its last candidate
   bool out_of_time = false;
+  std::vector<int> left_out;  // a partial pass: the UAVs that found no place
 };
 
 class Planner {
  public:
   Planner(const Scenario& scenario, const Detector& detector, const PriorityOptions& options)
-      : sc_(scenario), detector_(detector), o_(options), nominal_(nominal_plan(scenario)), base_(nominal_) {}
+      : sc_(scenario), detector_(detector), o_(options) {}
 
   // The UAVs of `uavs` planned again in that order against every other UAV
-  // of `plan`, which keep their trajectories; those looked up in `index`
-  // (of `plan`) when there is one.
-  std::optional<Solution> replan(const Solution& plan, const std::vector<int>& uavs, const PlanIndex* index) {
-    base_ = plan;
-    freed_ = sorted(uavs);
-    index_ = index;
-    fixed_ = fixed_uavs(sc_, freed_);
+  // of `plan`, which keep their trajectories; with `index` (of `plan`) its
+  // overlay holds them and the others are looked up in it.
+  std::optional<Board> replan(const Solution& plan, const std::vector<int>& uavs, const PlanIndex* index) {
+    start_repair(uavs, index);
+    if (index == nullptr) {
+      base_ = plan;
+      fixed_ = fixed_uavs(sc_, freed_);
+    }
     const Pass result = run_pass(uavs, false);
     if (!result.plan) return std::nullopt;
     return improved(*result.plan, uavs);
+  }
+
+  // The same against an index, in one pass that leaves out the UAVs that
+  // find no place (they stay unseen) and ends at the deadline with those it
+  // placed. When it places them all, and the time left allows four more
+  // passes like it, the plan is improved as a repair's is (passes with the
+  // late UAVs first); otherwise the late ones are planned again one by one,
+  // which costs what they do, not what the part does.
+  Pass place_partially(const PlanIndex& index, const std::vector<int>& uavs) {
+    start_repair(uavs, &index);
+    partial_ = true;
+    const Clock::time_point start = Clock::now();
+    Pass result = run_pass(uavs, false);
+    if (!result.plan) return result;
+    const Clock::duration took = Clock::now() - start;
+    if (result.left_out.empty() && (!o_.deadline || Clock::now() + 4 * took < *o_.deadline)) {
+      partial_ = false;
+      result.plan = improved(std::move(*result.plan), uavs);
+      return result;
+    }
+    std::vector<int> placed;
+    for (const int i : uavs)
+      if (result.plan->is_seen(i)) placed.push_back(i);
+    improve_late(*result.plan, placed);
+    return result;
   }
 
   // The work done so far (PriorityOptions::max_work): a candidate built
@@ -87,9 +99,10 @@ class Planner {
   long long work() const { return built_ + 2 * checks_; }
 
   SeedResult run() {
-    const std::vector<Conflict> conflicts = detector_.report(sc_, nominal_);
-    if (conflicts.empty()) return finish_seed(kName, sc_, detector_, nominal_, "the nominal plan is conflict-free");
-    if (o_.hubs.empty()) o_.hubs = conflict_hubs(sc_, nominal_, conflicts);
+    base_ = nominal_plan(sc_);
+    const std::vector<Conflict> conflicts = detector_.report(sc_, base_);
+    if (conflicts.empty()) return finish_seed(kName, sc_, detector_, base_, "the nominal plan is conflict-free");
+    if (o_.hubs.empty()) o_.hubs = conflict_hubs(sc_, base_, conflicts);
     const std::vector<int> variables = conflicting_uavs(conflicts);
     fixed_ = fixed_uavs(sc_, variables);
     far_ = 1.0;
@@ -123,6 +136,27 @@ class Planner {
   }
 
  private:
+  void start_repair(const std::vector<int>& uavs, const PlanIndex* index) {
+    freed_ = sorted(uavs);
+    index_ = index;
+  }
+
+  // UAV i's trajectory as the scenario gives it (built once).
+  const Trajectory4D& nominal(int i) const {
+    auto it = nominal_.find(i);
+    if (it == nominal_.end()) it = nominal_.emplace(i, nominal_trajectory(uav_at(sc_, i))).first;
+    return it->second;
+  }
+
+  // A pass's board before it places anybody.
+  Board fresh_board() const { return index_ != nullptr ? Board(*index_, freed_) : Board(sc_, base_, fixed_); }
+
+  // Whether UAV j may be displaced (it is being placed, not fixed).
+  bool movable(int j) const {
+    if (index_ != nullptr) return is_freed(j);
+    return std::find(fixed_.begin(), fixed_.end(), j) == fixed_.end();
+  }
+
   // The order of the next pass after `failed`: a UAV not in conflict that
   // blocked it becomes a variable, placed first (it was boxing the other
   // in); in a sequential pass, a later UAV whose parked start blocked it
@@ -158,51 +192,61 @@ class Planner {
 
   Pass run_pass(const std::vector<int>& order, bool sequential) const {
     Pass pass;
-    Solution plan = base_;
-    std::vector<int> placed = fixed_;
+    Board plan = fresh_board();
     std::vector<int> queue = order;
-    std::vector<int> bumped(static_cast<std::size_t>(sc_.size()), 0);
+    std::unordered_map<int, int> bumped;
     int bumps_left = 4 * static_cast<int>(order.size());
-    double all_arrived = -kInfinity;
-    for (const int f : fixed_) all_arrived = std::max(all_arrived, plan.trajectories[static_cast<std::size_t>(f)].end_time());
+    double all_arrived = plan.fixed_arrival();
     for (std::size_t k = 0; k < queue.size(); ++k) {
       if (past_deadline()) {
         pass.out_of_time = true;
+        if (partial_) {
+          leave_out_rest(plan, queue, k, pass);
+          pass.plan = std::move(plan);
+        }
         return pass;
       }
       const int i = queue[k];
-      if (sequential && std::find(placed.begin(), placed.end(), i) != placed.end()) continue;  // placed with its partner
-      PairwiseChecker checker = checker_for(plan, i, placed);
+      if (sequential && plan.is_seen(i)) continue;  // placed with its partner
+      PairwiseChecker checker = plan.checker(detector_, i, &checks_);
       if (sequential) park_later(checker, queue, k, i);
       const std::optional<std::size_t> partner = sequential ? partner_after(queue, k) : std::nullopt;
       if (partner) {
-        if (place_with_partner(plan, placed, queue, k, *partner, checker, all_arrived, pass)) continue;
+        if (place_with_partner(plan, queue, k, *partner, checker, all_arrived, pass)) continue;
         if (pass.out_of_time) return pass;
         pass.failed = queue[*partner];
         pass.blocker = i;
         return pass;
       }
-      const Trajectory4D& nominal = nominal_.trajectories[static_cast<std::size_t>(i)];
-      if (checker.clear(nominal)) {
-        all_arrived = std::max(all_arrived, nominal.end_time());
-        plan.trajectories[static_cast<std::size_t>(i)] = nominal;
-        placed.push_back(i);
+      const Trajectory4D& nominal_i = nominal(i);
+      if (checker.clear(nominal_i)) {
+        all_arrived = std::max(all_arrived, nominal_i.end_time());
+        plan.place(i, nominal_i);
         continue;
       }
-      const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, placed, i, nominal);
+      const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, i, nominal_i);
       std::optional<Trajectory4D> chosen = place(i, checker, conflict, all_arrived, pass);
-      if (pass.out_of_time) return pass;
-      if (!chosen && !sequential && bumps_left > 0) {
+      if (pass.out_of_time && !partial_) return pass;
+      if (!chosen && !sequential && bumps_left > 0 && !pass.out_of_time) {
         // Placed anyway where it displaces the fewest UAVs placed before it
         // (each at most kMaxBumps times); they are planned again later.
         std::vector<int> victims;
         chosen = bumping(i, checker, conflict, all_arrived, bumped, victims);
         for (const int v : victims) {
-          placed.erase(std::find(placed.begin(), placed.end(), v));
-          ++bumped[static_cast<std::size_t>(v)];
+          plan.lift(v);
+          ++bumped[v];
           --bumps_left;
           queue.push_back(v);
         }
+      }
+      if (!chosen && partial_) {
+        if (pass.out_of_time) {
+          leave_out_rest(plan, queue, k, pass);
+          pass.plan = std::move(plan);
+          return pass;
+        }
+        pass.left_out.push_back(i);
+        continue;
       }
       if (!chosen) {
         pass.failed = i;
@@ -210,11 +254,19 @@ class Planner {
         return pass;
       }
       all_arrived = std::max(all_arrived, chosen->end_time());
-      plan.trajectories[static_cast<std::size_t>(i)] = std::move(*chosen);
-      placed.push_back(i);
+      plan.place(i, *chosen);
     }
     pass.plan = std::move(plan);
     return pass;
+  }
+
+  // A partial pass out of time: queue[k] and every later UAV not placed
+  // (a displaced UAV may come again later in the queue) are left out.
+  void leave_out_rest(const Board& plan, const std::vector<int>& queue, std::size_t k, Pass& pass) const {
+    for (std::size_t j = k; j < queue.size(); ++j)
+      if (!plan.is_seen(queue[j]) &&
+          std::find(pass.left_out.begin(), pass.left_out.end(), queue[j]) == pass.left_out.end())
+        pass.left_out.push_back(queue[j]);
   }
 
   // The later UAVs of `queue` (after position k) parked at their starts in
@@ -239,39 +291,33 @@ class Planner {
   // in order of cost, the first for which the partner, planned against it,
   // finds a clear one. Both are then in plan and placed; false when no pair
   // is found among kPairTries candidates.
-  bool place_with_partner(Solution& plan, std::vector<int>& placed, const std::vector<int>& queue, std::size_t k,
-                          std::size_t p, PairwiseChecker& checker, double& all_arrived, Pass& pass) const {
+  bool place_with_partner(Board& plan, const std::vector<int>& queue, std::size_t k, std::size_t p,
+                          PairwiseChecker& checker, double& all_arrived, Pass& pass) const {
     const int i = queue[k];
     const int j = queue[p];
-    const auto ui = static_cast<std::size_t>(i);
-    const Trajectory4D& nominal = nominal_.trajectories[ui];
-    const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, placed, i, nominal);
-    std::vector<Trajectory4D> firsts{nominal};
+    const Trajectory4D& nominal_i = nominal(i);
+    const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, i, nominal_i);
+    std::vector<Trajectory4D> firsts{nominal_i};
     for (Candidate& c : on_time_list(i, conflict)) firsts.push_back(std::move(c.trajectory));
     for (Candidate& c : late_list(i, conflict, all_arrived)) firsts.push_back(std::move(c.trajectory));
-    const Trajectory4D before = plan.trajectories[ui];
     int tries = 0;
     for (const Trajectory4D& first : firsts) {
       if (tries >= kPairTries || past_deadline()) break;
       if (!checker.clear(first)) continue;
       ++tries;
-      plan.trajectories[ui] = first;
-      placed.push_back(i);
-      PairwiseChecker second = checker_for(plan, j, placed);
+      plan.place(i, first);
+      PairwiseChecker second = plan.checker(detector_, j, &checks_);
       park_later(second, queue, p, j);
-      const std::optional<std::pair<double, double>> arc =
-          conflict_arc(plan, placed, j, nominal_.trajectories[static_cast<std::size_t>(j)]);
+      const std::optional<std::pair<double, double>> arc = conflict_arc(plan, j, nominal(j));
       std::optional<Trajectory4D> found = place(j, second, arc, std::max(all_arrived, first.end_time()), pass);
       if (found) {
         all_arrived = std::max({all_arrived, first.end_time(), found->end_time()});
-        plan.trajectories[static_cast<std::size_t>(j)] = std::move(*found);
-        placed.push_back(j);
+        plan.place(j, *found);
         return true;
       }
-      placed.pop_back();
+      plan.lift(i);
       if (pass.out_of_time) break;
     }
-    plan.trajectories[ui] = before;
     return false;
   }
 
@@ -294,8 +340,8 @@ class Planner {
   std::optional<Trajectory4D> place(int i, PairwiseChecker& checker,
                                     const std::optional<std::pair<double, double>>& conflict, double all_arrived,
                                     Pass& pass) const {
-    const Trajectory4D& nominal = nominal_.trajectories[static_cast<std::size_t>(i)];
-    if (checker.clear(nominal)) return nominal;
+    const Trajectory4D& nominal_i = nominal(i);
+    if (checker.clear(nominal_i)) return nominal_i;
     if (std::optional<Trajectory4D> t = first_clear(on_time_list(i, conflict), checker, pass)) return t;
     if (pass.out_of_time) return std::nullopt;
     return first_clear(late_list(i, conflict, all_arrived), checker, pass);
@@ -303,10 +349,11 @@ class Planner {
 
   // Among the cheapest on-time candidates, then the cheapest late ones, the
   // one that conflicts with the fewest others, all of them variables that
-  // may still be displaced (fewest first, then cheapest); those in `victims`.
+  // may still be displaced (fewest first, then cheapest); those in
+  // `victims`, ascending.
   std::optional<Trajectory4D> bumping(int i, PairwiseChecker& checker,
                                       const std::optional<std::pair<double, double>>& conflict, double all_arrived,
-                                      const std::vector<int>& bumped, std::vector<int>& victims,
+                                      const std::unordered_map<int, int>& bumped, std::vector<int>& victims,
                                       bool on_time_only = false) const {
     std::optional<Trajectory4D> best;
     std::size_t fewest = kMaxVictims + 1;
@@ -317,11 +364,11 @@ class Planner {
       for (std::size_t k = 0; k < tried && fewest > 1 && !out_of_work(); ++k) {
         std::vector<int> met = checker.blockers(list[k].trajectory, fewest - 1);
         if (met.size() >= fewest) continue;
-        const bool movable = std::all_of(met.begin(), met.end(), [&](int j) {
-          return std::find(fixed_.begin(), fixed_.end(), j) == fixed_.end() &&
-                 bumped[static_cast<std::size_t>(j)] < kMaxBumps;
+        const bool displaceable = std::all_of(met.begin(), met.end(), [&](int j) {
+          const auto b = bumped.find(j);
+          return movable(j) && (b == bumped.end() || b->second < kMaxBumps);
         });
-        if (!movable) continue;
+        if (!displaceable) continue;
         fewest = met.size();
         victims = std::move(met);
         best = std::move(list[k].trajectory);
@@ -329,6 +376,7 @@ class Planner {
       if (best) break;
     }
     if (!best) victims.clear();
+    std::sort(victims.begin(), victims.end());
     return best;
   }
 
@@ -345,26 +393,23 @@ class Planner {
   }
 
   // The variables' share of J.
-  double plan_cost(const Solution& plan, const std::vector<int>& variables) const {
+  double plan_cost(const Board& plan, const std::vector<int>& variables) const {
     double total = 0.0;
-    for (const int i : variables) total += own_cost(sc_, i, plan.trajectories[static_cast<std::size_t>(i)]);
+    for (const int i : variables) total += own_cost(sc_, i, plan.at(i));
     return total;
   }
 
-  std::vector<int> late_in(const Solution& plan, const std::vector<int>& order) const {
+  std::vector<int> late_in(const Board& plan, const std::vector<int>& order) const {
     std::vector<int> late;
     for (const int i : order)
-      if (plan.trajectories[static_cast<std::size_t>(i)].end_time() - uav_at(sc_, i).eta > kOnTimeTolerance)
-        late.push_back(i);
+      if (plan.at(i).end_time() - uav_at(sc_, i).eta > kOnTimeTolerance) late.push_back(i);
     return late;
   }
 
   // A complete plan with late UAVs made better, as far as the deadline
   // allows: free passes with the late UAVs first (kept when cheaper), then
-  // each late UAV planned again against all the others as they are (kept
-  // when cheaper: the trajectory it has is clear of them, so a plan is
-  // never lost), then on time where it displaces a few others.
-  Solution improved(Solution best, std::vector<int> order) const {
+  // the late UAVs one by one (improve_late()).
+  Board improved(Board best, std::vector<int> order) const {
     double best_cost = plan_cost(best, order);
     for (int round = 0; round < o_.max_orders && !past_deadline(); ++round) {
       const std::vector<int> late = late_in(best, order);
@@ -378,6 +423,14 @@ class Planner {
       best = *result.plan;
       best_cost = cost;
     }
+    improve_late(best, order);
+    return best;
+  }
+
+  // Each late UAV of `order` planned again against all the others as they
+  // are (kept when cheaper: the trajectory it has is clear of them, so a
+  // plan is never lost), then on time where it displaces a few others.
+  void improve_late(Board& best, const std::vector<int>& order) const {
     for (const int i : late_in(best, order)) {
       if (past_deadline()) break;
       replan_alone(best, i);
@@ -386,14 +439,6 @@ class Planner {
       if (past_deadline()) break;
       repair_late(best, i);
     }
-    return best;
-  }
-
-  // A checker for UAV i against every other UAV of plan (their indices in `others`).
-  PairwiseChecker checker_against_all(const Solution& plan, int i, std::vector<int>& others) const {
-    for (int j = 0; j < sc_.size(); ++j)
-      if (j != i) others.push_back(j);
-    return checker_for(plan, i, others);
   }
 
   bool is_freed(int j) const { return std::binary_search(freed_.begin(), freed_.end(), j); }
@@ -405,97 +450,68 @@ class Planner {
     return g >= 0 && g == group_[static_cast<std::size_t>(b)];
   }
 
-  // A checker for UAV i against the UAVs of `placed` (their trajectories in
-  // plan): with an index, the UAVs not freed are its plan's, looked up
-  // there, and only the freed ones are held one by one.
-  PairwiseChecker checker_for(const Solution& plan, int i, const std::vector<int>& placed) const {
-    PairwiseChecker checker = index_ != nullptr ? PairwiseChecker(sc_, detector_, i, index_, &freed_)
-                                                : PairwiseChecker(sc_, detector_, i);
-    checker.tally_into(&checks_);
-    for (const int j : placed)
-      if (j != i && (index_ == nullptr || is_freed(j))) checker.add_other(j, plan.trajectories[static_cast<std::size_t>(j)]);
-    return checker;
-  }
-
   // The arc-length interval of UAV i's route, flown nominally, in which it
-  // meets the UAVs of `placed` (their trajectories in plan), if it does.
-  std::optional<std::pair<double, double>> conflict_arc(const Solution& plan, const std::vector<int>& placed, int i,
-                                                        const Trajectory4D& nominal) const {
+  // meets the UAVs the board sees, if it does.
+  std::optional<std::pair<double, double>> conflict_arc(const Board& plan, int i, const Trajectory4D& nominal_i) const {
     double first = kInfinity;
     double last = -kInfinity;
     ++checks_;  // the nominal trajectory tested against the placed UAVs
-    if (index_ == nullptr) {
-      meeting_times(sc_, detector_, plan, placed, i, nominal, first, last);
-      return arc_between(uav_at(sc_, i), first, last);
-    }
-    std::vector<int> freed_placed;
-    for (const int j : placed)
-      if (j != i && is_freed(j)) freed_placed.push_back(j);
-    if (!freed_placed.empty()) meeting_times(sc_, detector_, plan, freed_placed, i, nominal, first, last);
-    const TrajectoryChange change{i, &nominal};
-    for (const Conflict& c : index_->changed_conflicts({&change, 1})) {
-      if ((c.a != i && c.b != i) || is_freed(c.a == i ? c.b : c.a)) continue;
-      first = std::min(first, c.t_begin);
-      last = std::max(last, c.t_end);
-    }
+    plan.meeting_times(detector_, i, nominal_i, first, last);
     return arc_between(uav_at(sc_, i), first, last);
   }
 
   // Late UAV i on time where it displaces a few others, which are planned
   // again around it; kept when the UAVs involved cost less in all.
-  void repair_late(Solution& plan, int i) const {
-    const auto ui = static_cast<std::size_t>(i);
-    std::vector<int> others;
-    PairwiseChecker checker = checker_against_all(plan, i, others);
-    const std::optional<std::pair<double, double>> conflict =
-        conflict_arc(plan, others, i, nominal_.trajectories[ui]);
+  void repair_late(Board& plan, int i) const {
+    PairwiseChecker checker = plan.checker(detector_, i, &checks_);
+    const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, i, nominal(i));
     std::vector<int> victims;
-    const std::vector<int> none(static_cast<std::size_t>(sc_.size()), 0);
+    const std::unordered_map<int, int> none;
     std::optional<Trajectory4D> on_time = bumping(i, checker, conflict, -kInfinity, none, victims, true);
     if (!on_time || victims.empty()) return;
-    Solution trial = plan;
-    trial.trajectories[ui] = std::move(*on_time);
-    double before = own_cost(sc_, i, plan.trajectories[ui]);
-    double after = own_cost(sc_, i, trial.trajectories[ui]);
+    // Tried on the plan itself and undone unless cheaper: a copy of an
+    // indexed board costs what the part's size does.
+    std::vector<std::pair<int, Trajectory4D>> was{{i, plan.at(i)}};
+    for (const int v : victims) was.emplace_back(v, plan.at(v));
+    const auto undo = [&] {
+      for (const auto& [uav, trajectory] : was) plan.place(uav, trajectory);
+    };
+    double before = own_cost(sc_, i, plan.at(i));
+    plan.place(i, *on_time);
+    double after = own_cost(sc_, i, plan.at(i));
     for (const int v : victims) {
-      const auto uv = static_cast<std::size_t>(v);
-      before += own_cost(sc_, v, plan.trajectories[uv]);
-      std::optional<Trajectory4D> t = place_among_all(trial, v);
-      if (!t) return;
+      before += own_cost(sc_, v, plan.at(v));
+      std::optional<Trajectory4D> t = place_among_all(plan, v);
+      if (!t) return undo();
       after += own_cost(sc_, v, *t);
-      trial.trajectories[uv] = std::move(*t);
+      plan.place(v, *t);
     }
-    if (after < before) plan = std::move(trial);
+    if (after >= before) undo();
   }
 
   // UAV i placed anew against every other UAV's trajectory in plan.
-  std::optional<Trajectory4D> place_among_all(const Solution& plan, int i) const {
-    std::vector<int> others;
-    PairwiseChecker checker = checker_against_all(plan, i, others);
-    double all_arrived = -kInfinity;
-    for (const int j : others) all_arrived = std::max(all_arrived, plan.trajectories[static_cast<std::size_t>(j)].end_time());
+  std::optional<Trajectory4D> place_among_all(const Board& plan, int i) const {
+    PairwiseChecker checker = plan.checker(detector_, i, &checks_);
     Pass pass;
-    const std::optional<std::pair<double, double>> conflict =
-        conflict_arc(plan, others, i, nominal_.trajectories[static_cast<std::size_t>(i)]);
-    return place(i, checker, conflict, all_arrived, pass);
+    const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, i, nominal(i));
+    return place(i, checker, conflict, plan.latest_arrival_but(i), pass);
   }
 
   // UAV i planned again against every other UAV's trajectory in plan, kept
   // when it costs less.
-  void replan_alone(Solution& plan, int i) const {
-    const auto ui = static_cast<std::size_t>(i);
+  void replan_alone(Board& plan, int i) const {
     std::optional<Trajectory4D> t = place_among_all(plan, i);
-    if (t && own_cost(sc_, i, *t) < own_cost(sc_, i, plan.trajectories[ui])) plan.trajectories[ui] = std::move(*t);
+    if (t && own_cost(sc_, i, *t) < own_cost(sc_, i, plan.at(i))) plan.place(i, *t);
   }
 
-  SeedResult finish(Solution plan, int pass, bool sequential) const {
+  SeedResult finish(const Board& board, int pass, bool sequential) const {
+    Solution plan = board.whole();
     int changed = 0;
     int late = 0;
     double latest = 0.0;
     for (int i = 0; i < sc_.size(); ++i) {
       const Trajectory4D& t = plan.trajectories[static_cast<std::size_t>(i)];
-      const Trajectory4D& n = nominal_.trajectories[static_cast<std::size_t>(i)];
-      if (!same_points(t, n)) ++changed;
+      if (!same_points(t, nominal(i))) ++changed;
       const double lateness = t.end_time() - uav_at(sc_, i).eta;
       if (lateness > kOnTimeTolerance) {
         ++late;
@@ -512,12 +528,13 @@ class Planner {
   const Scenario& sc_;
   const Detector& detector_;
   PriorityOptions o_;  // a copy: the seed finds its hubs
-  const Solution nominal_;
-  Solution base_;  // what the UAVs not being placed fly
-  std::vector<int> fixed_;
+  mutable std::unordered_map<int, Trajectory4D> nominal_;  // by UAV, as asked for
+  Solution base_;  // without an index, what the UAVs not being placed fly
+  std::vector<int> fixed_;  // without an index, the UAVs not being placed
   std::vector<int> freed_;             // a repair's UAVs, ascending
   std::vector<int> group_;             // flight group by UAV index (sequential passes), -1 for none
-  const PlanIndex* index_ = nullptr;  // a repair's index of base_
+  const PlanIndex* index_ = nullptr;  // a repair's index of its plan
+  bool partial_ = false;              // a UAV without a place is left out, not the end of the pass
   double far_ = 1.0;  // after every plan this seeder can make: the end of a parked start
   mutable long long built_ = 0;   // candidates built and priced
   mutable long long checks_ = 0;  // candidates tested against the UAVs they must avoid
@@ -531,8 +548,30 @@ std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& de
                                     const std::vector<int>& uavs, const PriorityOptions& options,
                                     const PlanIndex* index, long long* work) {
   Planner planner(scenario, detector, options);
-  std::optional<Solution> out = planner.replan(plan, uavs, index);
+  std::optional<Board> out = planner.replan(plan, uavs, index);
   if (work != nullptr) *work += planner.work();
+  if (!out) return std::nullopt;
+  return out->whole();
+}
+
+Placement place_uavs(const PlanIndex& index, const std::vector<int>& uavs, const PriorityOptions& options,
+                     long long* work) {
+  const ExactDetector exact;
+  Planner planner(index.scenario(), exact, options);
+  Pass pass = planner.place_partially(index, uavs);
+  if (work != nullptr) *work += planner.work();
+  Placement out;
+  out.out_of_time = pass.out_of_time;
+  if (!pass.plan) {
+    out.left_out = uavs;
+    return out;
+  }
+  for (const int i : uavs) {
+    if (!pass.plan->is_seen(i)) continue;
+    out.placed.push_back(i);
+    out.trajectories.push_back(pass.plan->at(i));
+  }
+  out.left_out = std::move(pass.left_out);
   return out;
 }
 

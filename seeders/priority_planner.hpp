@@ -108,4 +108,27 @@ std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& de
                                     const std::vector<int>& uavs, const PriorityOptions& options = {},
                                     const PlanIndex* index = nullptr, long long* work = nullptr);
 
+// What place_uavs() gives: the UAVs it placed with their trajectories, and
+// those it left out.
+struct Placement {
+  std::vector<int> placed;                 // in the order given
+  std::vector<Trajectory4D> trajectories;  // of `placed`
+  std::vector<int> left_out;               // in the order they were left out
+  bool out_of_time = false;                // the deadline or the work allowed ended the pass
+};
+
+// The UAVs `uavs` of the index's plan placed again, in that order, against
+// every other UAV of it (held fixed) and each other as placed, by the
+// exact detector: replan_uavs() for a large part of a large plan, in one
+// free pass that never gives up on the whole. A UAV that finds no clear
+// candidate, even displacing others, is left out (it keeps its trajectory
+// in the plan, and the UAVs placed after it do not avoid it), and so is
+// every UAV not placed yet when the deadline passes; then each late UAV
+// placed is planned again alone (kept when cheaper), and on time where it
+// displaces a few others. It costs what the placed UAVs' surroundings
+// cost, whatever the plan's size: the index is only read (threads may share
+// it), and only the placed trajectories are kept.
+Placement place_uavs(const PlanIndex& index, const std::vector<int>& uavs, const PriorityOptions& options = {},
+                     long long* work = nullptr);
+
 }  // namespace deconflict

@@ -97,8 +97,8 @@ PairwiseChecker::PairwiseChecker(const Scenario& scenario, const Detector& detec
     : scenario_(&scenario), detector_(&detector), subject_(subject) {}
 
 PairwiseChecker::PairwiseChecker(const Scenario& scenario, const Detector& detector, int subject,
-                                 const PlanIndex* index, const std::vector<int>* ignored)
-    : scenario_(&scenario), detector_(&detector), subject_(subject), index_(index), ignored_(ignored) {}
+                                 const PlanOverlay* overlay)
+    : scenario_(&scenario), detector_(&detector), subject_(subject), overlay_(overlay) {}
 
 void PairwiseChecker::add_other(int index, const Trajectory4D& trajectory) {
   Pair pair;
@@ -121,8 +121,8 @@ bool PairwiseChecker::clear(const Trajectory4D& candidate) {
       return false;
     }
   }
-  if (index_ != nullptr) {
-    const std::vector<int> met = index_->blockers(subject_, candidate, looked_past(), 0);
+  if (overlay_ != nullptr) {
+    const std::vector<int> met = overlay_->blockers(subject_, candidate, held_, 0);
     if (!met.empty()) {
       // Held from now on, first: the next candidate is most likely blocked by it too.
       hold(met.front());
@@ -134,14 +134,8 @@ bool PairwiseChecker::clear(const Trajectory4D& candidate) {
   return true;
 }
 
-std::vector<int> PairwiseChecker::looked_past() const {
-  std::vector<int> out = *ignored_;
-  out.insert(out.end(), held_.begin(), held_.end());
-  return out;
-}
-
 void PairwiseChecker::hold(int other) {
-  add_other(other, index_->plan().trajectories[static_cast<std::size_t>(other)]);
+  add_other(other, overlay_->trajectory(other));
   std::rotate(pairs_.begin(), pairs_.end() - 1, pairs_.end());
   held_.push_back(other);
 }
@@ -155,8 +149,8 @@ std::vector<int> PairwiseChecker::blockers(const Trajectory4D& candidate, std::s
     found.push_back(pair.other);
     if (found.size() > limit) return found;
   }
-  if (index_ != nullptr) {
-    const std::vector<int> met = index_->blockers(subject_, candidate, looked_past(), limit - found.size());
+  if (overlay_ != nullptr) {
+    const std::vector<int> met = overlay_->blockers(subject_, candidate, held_, limit - found.size());
     found.insert(found.end(), met.begin(), met.end());
   }
   return found;

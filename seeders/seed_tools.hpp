@@ -8,7 +8,7 @@
 #include "core/scenario.hpp"
 #include "core/solution.hpp"
 #include "detectors/detector.hpp"
-#include "detectors/plan_index.hpp"
+#include "detectors/plan_overlay.hpp"
 #include "seeders/seeder.hpp"
 
 #include <algorithm>
@@ -86,12 +86,11 @@ Scenario sub_scenario(const Scenario& scenario, const std::vector<int>& indices)
 class PairwiseChecker {
  public:
   PairwiseChecker(const Scenario& scenario, const Detector& detector, int subject);
-  // Also against every UAV of `index`'s plan but the subject and those in
-  // `ignored` (sorted), found near the candidate by the index, not one by
-  // one (a repair among many fixed UAVs; the detector must be the exact one).
-  // `index` and `ignored` must outlive the checker.
-  PairwiseChecker(const Scenario& scenario, const Detector& detector, int subject, const PlanIndex* index,
-                  const std::vector<int>* ignored);
+  // Also against every UAV `overlay` sees but the subject, found near the
+  // candidate by its index, not one by one (a repair among many fixed UAVs;
+  // the detector must be the exact one). `overlay` must outlive the checker
+  // and not change while it is used.
+  PairwiseChecker(const Scenario& scenario, const Detector& detector, int subject, const PlanOverlay* overlay);
 
   void add_other(int index, const Trajectory4D& trajectory);
   // True when the candidate conflicts with none of the others.
@@ -116,14 +115,11 @@ class PairwiseChecker {
   const Detector* detector_;
   int subject_;
   std::vector<Pair> pairs_;
-  // The UAVs the index is not asked about: the ignored ones and those an
-  // index answer made held pairs (hold()).
-  std::vector<int> looked_past() const;
+  // An overlay's answer held as a pair from now on, tried first.
   void hold(int other);
 
-  const PlanIndex* index_ = nullptr;
-  const std::vector<int>* ignored_ = nullptr;
-  std::vector<int> held_;
+  const PlanOverlay* overlay_ = nullptr;
+  std::vector<int> held_;  // the UAVs the overlay is not asked about again: held pairs
   int last_blocker_ = -1;
   long long* tally_ = nullptr;
 };

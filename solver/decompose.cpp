@@ -24,6 +24,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 namespace deconflict {
@@ -99,6 +100,9 @@ struct PartRun {
   long long iterations = 0;
   std::vector<std::pair<std::string, OwnPlan>> seeds;  // every feasible seed, for the optimizer later
   std::vector<int> blockers;  // no plan: the obstacles its plan alone meets
+  std::vector<int> left_out;  // placed on the whole plan: members the planner found no place for, ascending
+  bool out_of_time = false;   // the deadline ended that placement
+  bool on_whole_plan = false;  // placed by the planner against the whole plan
   std::vector<int> obstacles;
   std::string note;
   double start_s = 0.0;
@@ -148,6 +152,8 @@ class Decomposition {
  private:
   struct Part {
     std::vector<int> members;  // ascending
+    std::vector<int> lead;     // members placed first (UAVs left out before), in that order
+    int attempts = 0;          // times its lead was left out again
     std::vector<int> extra;    // obstacles found by plans that did not fit
     std::vector<int> clashed;  // UAVs of other parts its plans met as they changed
     bool grouped = false;      // formed around late UAVs and what blocks them
@@ -353,26 +359,43 @@ class Decomposition {
   // the plan index finds near them, and no sub-problem is built.
   bool plans_on_whole_plan() const { return o_.seeder == "auto" || o_.seeder == "priority"; }
 
+  // The order the planner places a part's UAVs in: its lead, then the
+  // others by index (in the generated families, by departure).
+  static std::vector<int> placing_order(const Part& part) {
+    std::vector<int> order = part.lead;
+    for (const int i : part.members)
+      if (std::find(part.lead.begin(), part.lead.end(), i) == part.lead.end()) order.push_back(i);
+    return order;
+  }
+
   // The part placed by the planner against the whole plan as it is (parts
-  // still waiting on their nominal trajectories); false when the planner
-  // finds no place for it before the deadline.
+  // still waiting on their trajectories of now), in one pass: members it
+  // finds no place for keep their trajectories and are left out (a part of
+  // their own next), and so are those not placed when the deadline comes.
+  // False when it places none.
   bool place_on_whole_plan(const Part& part, PartRun& out) const {
     PriorityOptions options;
     options.deadline = deadline_;
-    const PlanIndex& index = *plan_index_;
-    const std::optional<Solution> placed = replan_uavs(sc_, exact_, index.plan(), part.members, options, &index);
+    const Placement placed = place_uavs(*plan_index_, placing_order(part), options);
     ++out.evaluations;
-    if (!placed) {
+    out.on_whole_plan = true;
+    if (placed.placed.empty()) {
       out.note = "priority (whole plan): no place found";
       return false;
     }
+    std::unordered_map<int, std::size_t> where;
+    for (std::size_t k = 0; k < placed.placed.size(); ++k) where.emplace(placed.placed[k], k);
     OwnPlan own;
     double cost = 0.0;
     for (const int i : part.members) {
-      own.push_back(placed->trajectories[static_cast<std::size_t>(i)]);
+      const auto at = where.find(i);
+      own.push_back(at != where.end() ? placed.trajectories[at->second]
+                                      : plan_.trajectories[static_cast<std::size_t>(i)]);
       cost += own_cost(i, own.back());
     }
-    out.seeds.emplace_back("priority (whole plan)", own);
+    out.left_out = sorted_unique(placed.left_out);
+    out.out_of_time = placed.out_of_time;
+    if (out.left_out.empty()) out.seeds.emplace_back("priority (whole plan)", own);
     out.plan = std::move(own);
     out.cost = cost;
     out.origin = "priority (whole plan)";
@@ -466,11 +489,14 @@ class Decomposition {
 
   // ---- the whole plan ----
 
-  void accept(Part& part, const OwnPlan& plan, double cost) {
+  // Part's plan into the whole plan; with a plan index, returns the
+  // conflicts its UAVs now have there (misfits()).
+  std::vector<Conflict> accept(Part& part, const OwnPlan& plan, double cost) {
+    std::vector<Conflict> met;
     if (plan_index_) {
       std::vector<TrajectoryChange> changes;
       for (std::size_t k = 0; k < plan.size(); ++k) changes.push_back(TrajectoryChange{part.members[k], &plan[k]});
-      plan_index_->apply(changes);
+      met = plan_index_->apply(changes);
     }
     for (std::size_t k = 0; k < plan.size(); ++k) {
       const int i = part.members[k];
@@ -485,6 +511,7 @@ class Decomposition {
     part.accepted = true;
     part.accepted_wave = waves_;
     part.cost = cost;
+    return met;
   }
 
   // Merges parts a and b into the one with the smaller first UAV; returns it.
@@ -649,13 +676,29 @@ class Decomposition {
     if (!part.alive || part.accepted || part.members != r.members) return;
     const std::vector<int>& members = r.members;
     if (r.plan) {
+      // Parts still waiting for their plan fit around this one in their
+      // turn, and so do the members the planner left out.
+      const auto fits_later = [&](const Conflict& c) {
+        return contains(r.left_out, c.a) || contains(r.left_out, c.b) || waiting(contains(members, c.a) ? c.b : c.a);
+      };
+      if (r.on_whole_plan) {
+        // Made against the whole plan, it can only meet parts placed
+        // beside it in this wave: it is taken, and the UAVs that met them
+        // are placed again like those left out (refitting the whole part
+        // would cost what placing it did).
+        std::vector<int> again = r.left_out;
+        for (const Conflict& c : accept(part, *r.plan, r.cost))
+          if (!fits_later(c)) again.push_back(contains(members, c.a) ? c.a : c.b);
+        again = sorted_unique(std::move(again));
+        part.seeds = r.seeds;
+        part.seed_s = r.end_s - r.start_s;
+        trace_part(members, "seed", r, true,
+                   again.empty() ? "" : std::to_string(again.size()) + " UAVs to place again, a part of their own");
+        if (!again.empty()) split_left_out(p, again, r.out_of_time);
+        return;
+      }
       std::vector<Conflict> misfit = misfits(members, *r.plan);
-      // Parts still waiting for their plan fit around this one in their turn.
-      misfit.erase(std::remove_if(misfit.begin(), misfit.end(),
-                                  [&](const Conflict& c) {
-                                    return waiting(contains(members, c.a) ? c.b : c.a);
-                                  }),
-                   misfit.end());
+      misfit.erase(std::remove_if(misfit.begin(), misfit.end(), fits_later), misfit.end());
       if (misfit.empty()) {
         accept(part, *r.plan, r.cost);
         part.seeds = r.seeds;
@@ -676,6 +719,79 @@ class Decomposition {
     int into = p;
     for (const int b : r.blockers) into = join(into, b);
     trace_part(members, "seed", r, false, "blocked: merged with " + ids(r.blockers));
+  }
+
+  // Part p's plan is in the whole plan but for the UAVs the planner left
+  // out, which are in conflict there. Each goes first in a part of its own
+  // with the UAVs in its way, to be placed again (the pass that failed
+  // starts again with it first, locally): those it conflicts with and,
+  // when it was left out before, those near it too. Parts that share a UAV
+  // are one. Left out because the deadline came, they wait together.
+  void split_left_out(int p, const std::vector<int>& left_out, bool out_of_time) {
+    const int attempts = parts_[static_cast<std::size_t>(p)].attempts;
+    std::vector<std::vector<int>> groups;
+    std::unordered_map<int, std::size_t> group_of;
+    for (const int u : left_out) {
+      std::vector<int> members{u};
+      if (!out_of_time) {
+        const std::vector<int> partners = plan_index_->partners(u);
+        members.insert(members.end(), partners.begin(), partners.end());
+        if (attempts > 0) {
+          const std::vector<int> near = plan_index_->near(u);
+          members.insert(members.end(), near.begin(), near.end());
+        }
+      }
+      std::size_t g = groups.size();
+      if (out_of_time && !groups.empty()) g = 0;
+      for (const int j : members)
+        if (const auto it = group_of.find(j); it != group_of.end()) g = std::min(g, it->second);
+      if (g == groups.size()) groups.emplace_back();
+      for (const int j : members) {
+        const auto it = group_of.find(j);
+        if (it != group_of.end() && it->second != g) {  // two groups meet: one
+          std::vector<int>& from = groups[it->second];
+          for (const int m : from) group_of[m] = g;
+          groups[g].insert(groups[g].end(), from.begin(), from.end());
+          from.clear();
+        }
+        if (group_of.emplace(j, g).second) groups[g].push_back(j);
+      }
+    }
+    for (std::vector<int>& members : groups) {
+      if (members.empty()) continue;
+      std::vector<int> lead;
+      for (const int u : left_out)
+        if (std::find(members.begin(), members.end(), u) != members.end()) lead.push_back(u);
+      take_into_new_part(sorted_unique(std::move(members)), std::move(lead), attempts + 1);
+    }
+  }
+
+  // A new part waiting for its plan, of `members` (ascending) taken from
+  // their parts, which keep the rest, their plans still in the whole plan.
+  void take_into_new_part(std::vector<int> members, std::vector<int> lead, int attempts) {
+    const int g = static_cast<int>(parts_.size());
+    std::vector<int> sources;
+    for (const int j : members) {
+      int& q = owner_[static_cast<std::size_t>(j)];
+      if (q >= 0) {
+        sources.push_back(q);
+        if (parts_[static_cast<std::size_t>(q)].accepted)
+          parts_[static_cast<std::size_t>(q)].cost -= terms_[static_cast<std::size_t>(j)];
+      }
+      q = g;
+    }
+    for (const int q : sorted_unique(std::move(sources))) {
+      Part& from = parts_[static_cast<std::size_t>(q)];
+      std::erase_if(from.members, [&](int j) { return contains(members, j); });
+      from.seeds.clear();
+      if (from.members.empty()) from.alive = false;
+    }
+    Part part;
+    part.members = std::move(members);
+    part.lead = std::move(lead);
+    part.attempts = attempts;
+    parts_.push_back(std::move(part));
+    ++splits_;
   }
 
   // UAV i belongs to a part that has no plan yet (it adapts to others).

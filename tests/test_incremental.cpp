@@ -166,6 +166,35 @@ TEST(PlanIndex, LargePlansWithTheBroadPhaseAgreeToo) {
   EXPECT_GT(t.with_conflicts, 10);
 }
 
+// A change of most of a large plan (as when a large part's placement is
+// taken) is judged by a report of the whole new plan: the same conflicts,
+// and then the same answers to small changes, under both presence rules.
+TEST(PlanIndex, AChangeOfMostOfALargePlanGivesTheSameConflicts) {
+  for (const Presence presence : {Presence::always, Presence::in_flight}) {
+    const Scenario sc = dense_scenario(2400, 1200.0, presence);
+    Engine rng(11);
+    const ExactDetector exact;
+    PlanIndex index(sc, nominal_plan(sc));
+    const std::vector<int> uavs = draw_uavs(sc.size(), 1500, rng);
+    std::vector<Trajectory4D> trajectories;
+    for (const int i : uavs) trajectories.push_back(perturbed(sc, index.plan(), i, rng));
+    std::vector<TrajectoryChange> changes;
+    for (std::size_t k = 0; k < uavs.size(); ++k) changes.push_back({uavs[k], &trajectories[k]});
+    const std::vector<Conflict> theirs = index.changed_conflicts(changes);
+    const Solution changed = with(index.plan(), uavs, trajectories);
+    const std::vector<Conflict> want = exact.report(sc, changed);
+    ASSERT_GT(want.size(), 100u);
+    expect_same_conflicts(index.apply(changes), theirs);
+    expect_same_conflicts(index.conflicts(), want);
+    const std::vector<int> few = draw_uavs(sc.size(), 4, rng);
+    std::vector<Trajectory4D> moved;
+    for (const int i : few) moved.push_back(perturbed(sc, index.plan(), i, rng));
+    std::vector<TrajectoryChange> small;
+    for (std::size_t k = 0; k < few.size(); ++k) small.push_back({few[k], &moved[k]});
+    expect_same_conflicts(index.conflicts_with(small), exact.report(sc, with(changed, few, moved)));
+  }
+}
+
 TEST(PlanIndex, ConflictFreeNeighbourhoodsOfAConflictFreePlanAreFound) {
   // A plan without conflicts (the planner's seed of dense traffic), changed
   // back and forth: the verdict must come out clear and conflicting both.

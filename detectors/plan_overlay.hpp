@@ -1,0 +1,83 @@
+// A plan index's plan with some of its UAVs (the free ones) taken out and
+// placed again, one by one, on trajectories of the caller's own: what a
+// planner placing a part's UAVs against every other UAV of a large plan
+// sees (seeders/priority_planner.hpp). A free UAV not placed yet is seen by
+// no query; once placed, queries see it where it was placed, and every
+// other UAV where the index's plan has it.
+//
+// The index is not changed, so threads may share it, each placing with an
+// overlay of its own; the overlay holds only what its free UAVs fly and a
+// sparse grid of them on the index's cells (NearIndex::Layer), so it costs
+// what the free UAVs do, not what the plan's size does. Its answers are
+// pairwise: a pair is judged as the scenario of the two alone would judge
+// it (over the pair's own horizon), as the planner's pairwise checks are.
+// Only for an index whose detector is the exact one.
+#pragma once
+
+#include "core/conflict.hpp"
+#include "core/scenario.hpp"
+#include "core/trajectory.hpp"
+#include "detectors/exact_pair.hpp"
+#include "detectors/near_index.hpp"
+#include "detectors/plan_index.hpp"
+
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace deconflict {
+
+class PlanOverlay {
+ public:
+  // `free`: UAVs of the index's scenario, none placed yet. The index must
+  // outlive the overlay.
+  PlanOverlay(const PlanIndex& index, std::vector<int> free);
+
+  const PlanIndex& index() const { return *index_; }
+  // The free UAVs, ascending.
+  const std::vector<int>& free() const { return free_; }
+  bool is_free(int uav) const { return slot(uav).has_value(); }
+  bool is_placed(int uav) const;
+  // What the UAV flies here: where it was placed, or (not free, or free
+  // and not placed) its trajectory in the index's plan.
+  const Trajectory4D& trajectory(int uav) const;
+
+  // Free UAV `uav` flies `trajectory` from now on (placed again if it was).
+  void place(int uav, const Trajectory4D& trajectory);
+  // Free UAV `uav` is not placed any more.
+  void lift(int uav);
+  // Every free UAV not placed.
+  void lift_all();
+
+  // The UAVs seen, but `uav` and those in `skip`, that `trajectory` flown by
+  // `uav` conflicts with, in increasing index order; stops after more than
+  // `limit` are found.
+  std::vector<int> blockers(int uav, const Trajectory4D& trajectory, std::span<const int> skip,
+                            std::size_t limit) const;
+  // The conflicts of `trajectory` flown by `uav` with every UAV seen but
+  // itself, pair by pair, in increasing order of the other UAV.
+  std::vector<Conflict> conflicts(int uav, const Trajectory4D& trajectory) const;
+  // Whether UAV `other` (seen) and `trajectory` flown by `uav` conflict.
+  bool conflicts_with(int other, int uav, const Trajectory4D& trajectory) const;
+
+ private:
+  struct Own {
+    Trajectory4D trajectory;
+    std::vector<Vec3> velocity;
+    detail::Aabb swept;
+  };
+  // The position of a free UAV among free_.
+  std::optional<std::size_t> slot(int uav) const;
+  detail::SweptFlight seen_flight(int uav) const;
+  detail::SweptFlight flight_of(int uav, const Trajectory4D& trajectory, const std::vector<Vec3>& velocity) const;
+  // The UAVs seen near `trajectory` flown by `uav`, ascending, without it.
+  std::vector<int> seen_near(int uav, const Trajectory4D& trajectory) const;
+
+  const PlanIndex* index_;
+  std::vector<int> free_;
+  std::vector<std::optional<Own>> own_;  // by slot
+  NearIndex::Layer placed_;
+};
+
+}  // namespace deconflict
