@@ -94,6 +94,15 @@ class Planner {
     return result;
   }
 
+  // The same, all or nothing: one pass that places every UAV or gives up,
+  // then improved as a repair is (replan() without a copy of the plan).
+  Pass place_wholly(const PlanIndex& index, const std::vector<int>& uavs) {
+    start_repair(uavs, &index);
+    Pass result = run_pass(uavs, false);
+    if (result.plan) result.plan = improved(std::move(*result.plan), uavs);
+    return result;
+  }
+
   // The work done so far (PriorityOptions::max_work): a candidate built
   // one unit, a candidate tested two.
   long long work() const { return built_ + 2 * checks_; }
@@ -554,11 +563,11 @@ std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& de
   return out->whole();
 }
 
-Placement place_uavs(const PlanIndex& index, const std::vector<int>& uavs, const PriorityOptions& options,
-                     long long* work) {
+Placement place_uavs(const PlanIndex& index, const std::vector<int>& uavs, bool leave_out,
+                     const PriorityOptions& options, long long* work) {
   const ExactDetector exact;
   Planner planner(index.scenario(), exact, options);
-  Pass pass = planner.place_partially(index, uavs);
+  Pass pass = leave_out ? planner.place_partially(index, uavs) : planner.place_wholly(index, uavs);
   if (work != nullptr) *work += planner.work();
   Placement out;
   out.out_of_time = pass.out_of_time;

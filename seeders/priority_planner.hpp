@@ -128,7 +128,9 @@ struct Placement {
 // displaces a few others. It costs what the placed UAVs' surroundings
 // cost, whatever the plan's size: the index is only read (threads may share
 // it), and only the placed trajectories are kept.
-Placement place_uavs(const PlanIndex& index, const std::vector<int>& uavs, const PriorityOptions& options = {},
-                     long long* work = nullptr);
+// Without `leave_out` the pass places every UAV or none (every UAV then
+// left out), as replan_uavs() does, and the plan is improved as there.
+Placement place_uavs(const PlanIndex& index, const std::vector<int>& uavs, bool leave_out,
+                     const PriorityOptions& options = {}, long long* work = nullptr);
 
 }  // namespace deconflict

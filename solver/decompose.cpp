@@ -40,6 +40,10 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Anything beyond is caught when the plan is checked against the whole.
 constexpr double kObstacleMargin = 3.0;
 constexpr int kObstacleSlop = 1;
+// A part of this many UAVs or more is placed by the planner in one pass
+// that leaves out the UAVs without a place (place_on_whole_plan()): there
+// a pass that must place every UAV, and the seeders after it, cost minutes.
+constexpr std::size_t kOnePassFrom = 1000;
 // Seeding rounds before parts that keep failing to fit are given up on.
 constexpr int kMaxSeedRounds = 64;
 // Union checks that found a conflict the parts did not see (a safety net:
@@ -102,7 +106,7 @@ struct PartRun {
   std::vector<int> blockers;  // no plan: the obstacles its plan alone meets
   std::vector<int> left_out;  // placed on the whole plan: members the planner found no place for, ascending
   bool out_of_time = false;   // the deadline ended that placement
-  bool on_whole_plan = false;  // placed by the planner against the whole plan
+  bool one_pass = false;      // placed against the whole plan in one pass that leaves out
   std::vector<int> obstacles;
   std::string note;
   double start_s = 0.0;
@@ -369,16 +373,19 @@ class Decomposition {
   }
 
   // The part placed by the planner against the whole plan as it is (parts
-  // still waiting on their trajectories of now), in one pass: members it
-  // finds no place for keep their trajectories and are left out (a part of
-  // their own next), and so are those not placed when the deadline comes.
-  // False when it places none.
+  // still waiting on their trajectories of now). A part of kOnePassFrom
+  // UAVs or more is placed in one pass: members it finds no place for keep
+  // their trajectories and are left out (a part of their own next), and so
+  // are those not placed when the deadline comes. A smaller one is placed
+  // whole or not at all, and then goes to the seeders (whose orders and
+  // sequential passes find more): for it they cost little. False when it
+  // places none.
   bool place_on_whole_plan(const Part& part, PartRun& out) const {
     PriorityOptions options;
     options.deadline = deadline_;
-    const Placement placed = place_uavs(*plan_index_, placing_order(part), options);
+    out.one_pass = part.members.size() >= kOnePassFrom;
+    const Placement placed = place_uavs(*plan_index_, placing_order(part), out.one_pass, options);
     ++out.evaluations;
-    out.on_whole_plan = true;
     if (placed.placed.empty()) {
       out.note = "priority (whole plan): no place found";
       return false;
@@ -681,7 +688,7 @@ class Decomposition {
       const auto fits_later = [&](const Conflict& c) {
         return contains(r.left_out, c.a) || contains(r.left_out, c.b) || waiting(contains(members, c.a) ? c.b : c.a);
       };
-      if (r.on_whole_plan) {
+      if (r.one_pass) {
         // Made against the whole plan, it can only meet parts placed
         // beside it in this wave: it is taken, and the UAVs that met them
         // are placed again like those left out (refitting the whole part
