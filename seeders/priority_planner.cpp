@@ -359,7 +359,7 @@ class Planner {
   // Among the cheapest on-time candidates, then the cheapest late ones, the
   // one that conflicts with the fewest others, all of them variables that
   // may still be displaced (fewest first, then cheapest); those in
-  // `victims`, ascending.
+  // `victims`, in the order the checker met them.
   std::optional<Trajectory4D> bumping(int i, PairwiseChecker& checker,
                                       const std::optional<std::pair<double, double>>& conflict, double all_arrived,
                                       const std::unordered_map<int, int>& bumped, std::vector<int>& victims,
@@ -385,7 +385,6 @@ class Planner {
       if (best) break;
     }
     if (!best) victims.clear();
-    std::sort(victims.begin(), victims.end());
     return best;
   }
 
