@@ -62,6 +62,15 @@ PairwiseChecker Board::checker(const Detector& detector, int i, long long* tally
   return checker;
 }
 
+PairwiseChecker Board::checker_by_index(const Detector& detector, int i, long long* tally) const {
+  if (overlay_) return checker(detector, i, tally);
+  PairwiseChecker checker(*scenario_, detector, i);
+  checker.tally_into(tally);
+  for (int j = 0; j < scenario_->size(); ++j)
+    if (j != i && seen_flag_[static_cast<std::size_t>(j)]) checker.add_other(j, plan_.trajectories[static_cast<std::size_t>(j)]);
+  return checker;
+}
+
 void Board::meeting_times(const Detector& detector, int i, const Trajectory4D& trajectory, double& first,
                           double& last) const {
   if (overlay_) {

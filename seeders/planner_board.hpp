@@ -41,6 +41,10 @@ class Board {
   // A checker of candidates of UAV i against every UAV seen but i; each
   // candidate tested adds one to *tally.
   PairwiseChecker checker(const Detector& detector, int i, long long* tally) const;
+  // The same with the UAVs seen in index order rather than the order they
+  // were placed in (what a UAV re-planned among all the others is checked
+  // against; the order decides which blocker is met first).
+  PairwiseChecker checker_by_index(const Detector& detector, int i, long long* tally) const;
   // The first and last instants at which UAV i, flying `trajectory`, meets
   // the UAVs seen but i, folded into [first, last].
   void meeting_times(const Detector& detector, int i, const Trajectory4D& trajectory, double& first,

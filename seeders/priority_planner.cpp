@@ -471,7 +471,7 @@ class Planner {
   // Late UAV i on time where it displaces a few others, which are planned
   // again around it; kept when the UAVs involved cost less in all.
   void repair_late(Board& plan, int i) const {
-    PairwiseChecker checker = plan.checker(detector_, i, &checks_);
+    PairwiseChecker checker = plan.checker_by_index(detector_, i, &checks_);
     const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, i, nominal(i));
     std::vector<int> victims;
     const std::unordered_map<int, int> none;
@@ -499,7 +499,7 @@ class Planner {
 
   // UAV i placed anew against every other UAV's trajectory in plan.
   std::optional<Trajectory4D> place_among_all(const Board& plan, int i) const {
-    PairwiseChecker checker = plan.checker(detector_, i, &checks_);
+    PairwiseChecker checker = plan.checker_by_index(detector_, i, &checks_);
     Pass pass;
     const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, i, nominal(i));
     return place(i, checker, conflict, plan.latest_arrival_but(i), pass);
