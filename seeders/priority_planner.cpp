@@ -94,6 +94,15 @@ class Planner {
     return result;
   }
 
+  // The same, all or nothing: one pass that places every UAV or gives up,
+  // then improved as a repair is (replan() without a copy of the plan).
+  Pass place_wholly(const PlanIndex& index, const std::vector<int>& uavs) {
+    start_repair(uavs, &index);
+    Pass result = run_pass(uavs, false);
+    if (result.plan) result.plan = improved(std::move(*result.plan), uavs);
+    return result;
+  }
+
   // The work done so far (PriorityOptions::max_work): a candidate built
   // one unit, a candidate tested two.
   long long work() const { return built_ + 2 * checks_; }
@@ -350,7 +359,7 @@ class Planner {
   // Among the cheapest on-time candidates, then the cheapest late ones, the
   // one that conflicts with the fewest others, all of them variables that
   // may still be displaced (fewest first, then cheapest); those in
-  // `victims`, ascending.
+  // `victims`, in the order the checker met them.
   std::optional<Trajectory4D> bumping(int i, PairwiseChecker& checker,
                                       const std::optional<std::pair<double, double>>& conflict, double all_arrived,
                                       const std::unordered_map<int, int>& bumped, std::vector<int>& victims,
@@ -376,7 +385,6 @@ class Planner {
       if (best) break;
     }
     if (!best) victims.clear();
-    std::sort(victims.begin(), victims.end());
     return best;
   }
 
@@ -463,7 +471,7 @@ class Planner {
   // Late UAV i on time where it displaces a few others, which are planned
   // again around it; kept when the UAVs involved cost less in all.
   void repair_late(Board& plan, int i) const {
-    PairwiseChecker checker = plan.checker(detector_, i, &checks_);
+    PairwiseChecker checker = plan.checker_by_index(detector_, i, &checks_);
     const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, i, nominal(i));
     std::vector<int> victims;
     const std::unordered_map<int, int> none;
@@ -491,7 +499,7 @@ class Planner {
 
   // UAV i placed anew against every other UAV's trajectory in plan.
   std::optional<Trajectory4D> place_among_all(const Board& plan, int i) const {
-    PairwiseChecker checker = plan.checker(detector_, i, &checks_);
+    PairwiseChecker checker = plan.checker_by_index(detector_, i, &checks_);
     Pass pass;
     const std::optional<std::pair<double, double>> conflict = conflict_arc(plan, i, nominal(i));
     return place(i, checker, conflict, plan.latest_arrival_but(i), pass);
@@ -554,11 +562,11 @@ std::optional<Solution> replan_uavs(const Scenario& scenario, const Detector& de
   return out->whole();
 }
 
-Placement place_uavs(const PlanIndex& index, const std::vector<int>& uavs, const PriorityOptions& options,
-                     long long* work) {
+Placement place_uavs(const PlanIndex& index, const std::vector<int>& uavs, bool leave_out,
+                     const PriorityOptions& options, long long* work) {
   const ExactDetector exact;
   Planner planner(index.scenario(), exact, options);
-  Pass pass = planner.place_partially(index, uavs);
+  Pass pass = leave_out ? planner.place_partially(index, uavs) : planner.place_wholly(index, uavs);
   if (work != nullptr) *work += planner.work();
   Placement out;
   out.out_of_time = pass.out_of_time;
