@@ -1,8 +1,15 @@
 #include "detectors/near_index.hpp"
 
+#include <stdexcept>
+
 namespace deconflict {
 
 namespace {
+
+// A window of the layout's build holds about a sixteenth of the pieces, and
+// at most 2^22 (one word each) unless one slice has more.
+constexpr std::size_t kBuildWindows = 16;
+constexpr std::size_t kBuildWindowMost = std::size_t{1} << 22;
 
 Vec3 between(const Point4D& a, const Point4D& b, double t) {
   if (!(b.t > a.t)) return a.p;
@@ -13,18 +20,22 @@ Vec3 between(const Point4D& a, const Point4D& b, double t) {
 }  // namespace
 
 template <class F>
-void NearIndex::for_each_piece(const Trajectory4D& traj, F&& f) const {
+void NearIndex::for_each_piece(const Trajectory4D& traj, F&& f, int first, int last) const {
   const std::vector<Point4D>& pts = traj.points();
   if (pts.empty()) return;
+  const auto piece = [&](int k0, int k1, const Vec3& lo, const Vec3& hi) {
+    if (k0 <= last && first <= k1) f(k0, k1, lo, hi);
+  };
   if (scenario_->presence == Presence::always) {
-    f(0, slice_of(pts.front().t), pts.front().p, pts.front().p);
-    f(slice_of(pts.back().t), slices_ - 1, pts.back().p, pts.back().p);
+    piece(0, slice_of(pts.front().t), pts.front().p, pts.front().p);
+    piece(slice_of(pts.back().t), slices_ - 1, pts.back().p, pts.back().p);
   }
-  if (pts.size() == 1) f(slice_of(pts.front().t), slice_of(pts.front().t), pts.front().p, pts.front().p);
+  if (pts.size() == 1) piece(slice_of(pts.front().t), slice_of(pts.front().t), pts.front().p, pts.front().p);
   for (std::size_t j = 0; j + 1 < pts.size(); ++j) {
     const Point4D& a = pts[j];
     const Point4D& b = pts[j + 1];
-    for (int k = slice_of(a.t); k <= slice_of(b.t); ++k) {
+    const int k1 = std::min(slice_of(b.t), last);
+    for (int k = std::max(slice_of(a.t), first); k <= k1; ++k) {
       const Vec3 p = between(a, b, std::max(a.t, slice_begin(k)));
       const Vec3 q = between(a, b, std::min(b.t, slice_end(k)));
       f(k, k, p.cwiseMin(q), p.cwiseMax(q));
@@ -33,22 +44,27 @@ void NearIndex::for_each_piece(const Trajectory4D& traj, F&& f) const {
 }
 
 template <class F>
-void NearIndex::for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f) const {
+void NearIndex::for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f, int first,
+                              int last) const {
   const Box& box = envelope.bounds();
   const double slack = 1e-6 + margin;
-  for_each_piece(traj, [&](int k0, int k1, const Vec3& lo, const Vec3& hi) {
-    const int ix0 = clamp_index((lo.x() + box.lo().x() - slack - x0_) / cell_, nx_);
-    const int ix1 = clamp_index((hi.x() + box.hi().x() + slack - x0_) / cell_, nx_);
-    const int iy0 = clamp_index((lo.y() + box.lo().y() - slack - y0_) / cell_, ny_);
-    const int iy1 = clamp_index((hi.y() + box.hi().y() + slack - y0_) / cell_, ny_);
-    for (int iy = iy0; iy <= iy1; ++iy)
-      for (int ix = ix0; ix <= ix1; ++ix) f(k0, k1, ix, iy);
-  });
+  for_each_piece(
+      traj,
+      [&](int k0, int k1, const Vec3& lo, const Vec3& hi) {
+        const int ix0 = clamp_index((lo.x() + box.lo().x() - slack - x0_) / cell_, nx_);
+        const int ix1 = clamp_index((hi.x() + box.hi().x() + slack - x0_) / cell_, nx_);
+        const int iy0 = clamp_index((lo.y() + box.lo().y() - slack - y0_) / cell_, ny_);
+        const int iy1 = clamp_index((hi.y() + box.hi().y() + slack - y0_) / cell_, ny_);
+        for (int iy = iy0; iy <= iy1; ++iy)
+          for (int ix = ix0; ix <= ix1; ++ix) f(k0, k1, ix, iy);
+      },
+      first, last);
 }
 
 NearIndex::NearIndex(const Scenario& scenario, const Solution& plan, double reach) : scenario_(&scenario) {
   const Workspace& ws = scenario.workspace;
   const auto n = static_cast<std::size_t>(scenario.size());
+  if (n >= std::size_t{1} << CellTable::kUavBits) throw std::invalid_argument("NearIndex: too many UAVs");
   double footprint = 0.0;
   double speed = 0.0;
   int moving = 0;
@@ -82,12 +98,14 @@ NearIndex::NearIndex(const Scenario& scenario, const Solution& plan, double reac
 }
 
 void NearIndex::build(const Solution& plan) {
-  std::vector<std::pair<std::uint64_t, int>> pieces;
+  // First the hovers, and how many pieces each slice has (at most: a UAV's
+  // piece may come twice where two segments meet).
+  std::vector<std::size_t> count(static_cast<std::size_t>(slices_), 0);
   for (std::size_t i = 0; i < plan.trajectories.size(); ++i) {
     const int uav = static_cast<int>(i);
     for_each_cell(plan.trajectories[i], scenario_->uavs[i].envelope, 0.0, [&](int k0, int k1, int ix, int iy) {
       if (k0 == k1) {
-        pieces.emplace_back(key(k0, ix, iy), uav);
+        ++count[static_cast<std::size_t>(k0)];
         return;
       }
       std::vector<Hover>& cell = base_hovers_[key(0, ix, iy)];
@@ -95,36 +113,60 @@ void NearIndex::build(const Solution& plan) {
       if (cell.empty() || cell.back().uav != uav || cell.back().k0 != k0 || cell.back().k1 != k1) cell.push_back(h);
     });
   }
-  std::sort(pieces.begin(), pieces.end());
-  pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
-  base_uavs_.reserve(pieces.size());
+  std::size_t total = 0;
+  for (const std::size_t c : count) total += c;
+  base_.reserve(total);
+  const std::size_t most = std::clamp<std::size_t>(total / kBuildWindows, 1, kBuildWindowMost);
+  // Then the pieces, a window of slices at a time.
   const std::uint64_t per_slice = static_cast<std::uint64_t>(nx_) * static_cast<std::uint64_t>(ny_);
   slice_first_.assign(static_cast<std::size_t>(slices_) + 1, 0);
-  for (const auto& [k, uav] : pieces) {
-    if (base_keys_.empty() || base_keys_.back() != k) {
-      base_keys_.push_back(k);
-      base_begin_.push_back(base_uavs_.size());
-      ++slice_first_[static_cast<std::size_t>(k / per_slice) + 1];
-    }
-    base_uavs_.push_back(uav);
+  std::vector<std::uint64_t> window;
+  for (int first = 0; first < slices_;) {
+    int last = first;
+    std::size_t pieces = count[static_cast<std::size_t>(first)];
+    while (last + 1 < slices_ && pieces + count[static_cast<std::size_t>(last) + 1] <= most)
+      pieces += count[static_cast<std::size_t>(++last)];
+    window.clear();
+    window.reserve(pieces);
+    for (std::size_t i = 0; i < plan.trajectories.size(); ++i)
+      for_each_cell(
+          plan.trajectories[i], scenario_->uavs[i].envelope, 0.0,
+          [&](int k0, int k1, int ix, int iy) {
+            if (k0 == k1) window.push_back(CellTable::pack(key(k0, ix, iy), static_cast<int>(i)));
+          },
+          first, last);
+    std::sort(window.begin(), window.end());
+    window.erase(std::unique(window.begin(), window.end()), window.end());
+    for (const std::uint64_t piece : window)
+      ++slice_first_[static_cast<std::size_t>(CellTable::key_of(piece) / per_slice) + 1];
+    base_.insert(base_.end(), window.begin(), window.end());
+    first = last + 1;
   }
-  base_begin_.push_back(base_uavs_.size());
   for (std::size_t k = 1; k < slice_first_.size(); ++k) slice_first_[k] += slice_first_[k - 1];
 }
 
 void NearIndex::append_base(std::uint64_t k, int slice, std::vector<int>& out) const {
-  const auto first = base_keys_.begin() + static_cast<std::ptrdiff_t>(slice_first_[static_cast<std::size_t>(slice)]);
-  const auto last = base_keys_.begin() + static_cast<std::ptrdiff_t>(slice_first_[static_cast<std::size_t>(slice) + 1]);
-  const auto it = std::lower_bound(first, last, k);
-  if (it == last || *it != k) return;
-  const auto j = static_cast<std::size_t>(it - base_keys_.begin());
-  for (std::size_t e = base_begin_[j]; e < base_begin_[j + 1]; ++e)
-    if (!moved_[static_cast<std::size_t>(base_uavs_[e])]) out.push_back(base_uavs_[e]);
+  const auto last = base_.begin() + static_cast<std::ptrdiff_t>(slice_first_[static_cast<std::size_t>(slice) + 1]);
+  auto it = std::lower_bound(base_.begin() + static_cast<std::ptrdiff_t>(slice_first_[static_cast<std::size_t>(slice)]),
+                             last, CellTable::pack(k, 0));
+  for (; it != last && CellTable::key_of(*it) == k; ++it) {
+    const int uav = CellTable::uav_of(*it);
+    if (!moved_[static_cast<std::size_t>(uav)]) out.push_back(uav);
+  }
 }
 
 void NearIndex::replace(int uav, const Trajectory4D& trajectory) {
   moved_[static_cast<std::size_t>(uav)] = 1;
   moved_layer_.put_on(*this, uav, trajectory);
+}
+
+void NearIndex::rebuild(const Solution& plan) {
+  // The old layout goes first: the new one is built in its place.
+  std::vector<std::uint64_t>().swap(base_);
+  base_hovers_.clear();
+  moved_layer_ = Layer();
+  moved_.assign(moved_.size(), 0);
+  build(plan);
 }
 
 template <class F>
@@ -148,50 +190,41 @@ void NearIndex::near(const Trajectory4D& trajectory, const Envelope& envelope, d
 }
 
 void NearIndex::Layer::put_on(const NearIndex& layout, int uav, const Trajectory4D& trajectory) {
-  erase(uav);
-  Keys& keys = keys_[uav];
+  erase_on(layout, uav);
   const Envelope& envelope = layout.scenario_->uavs[static_cast<std::size_t>(uav)].envelope;
   layout.for_each_cell(trajectory, envelope, 0.0, [&](int k0, int k1, int ix, int iy) {
     if (k0 == k1) {
-      keys.cells.push_back(layout.key(k0, ix, iy));
+      cells_.insert(layout.key(k0, ix, iy), uav);
       return;
     }
-    const std::uint64_t k = layout.key(0, ix, iy);
-    std::vector<Hover>& cell = hovers_[k];
+    std::vector<Hover>& cell = hovers_[layout.key(0, ix, iy)];
     const Hover h{uav, k0, k1};
     if (cell.empty() || cell.back().uav != uav || cell.back().k0 != k0 || cell.back().k1 != k1) cell.push_back(h);
-    keys.hovers.push_back(k);
   });
-  for (std::vector<std::uint64_t>* list : {&keys.cells, &keys.hovers}) {
-    std::sort(list->begin(), list->end());
-    list->erase(std::unique(list->begin(), list->end()), list->end());
-  }
-  for (const std::uint64_t k : keys.cells) cells_[k].push_back(uav);
+  flown_.emplace(uav, trajectory);
 }
 
-void NearIndex::Layer::erase(int uav) {
-  const auto found = keys_.find(uav);
-  if (found == keys_.end()) return;
-  for (const std::uint64_t k : found->second.cells) {
-    const auto it = cells_.find(k);
-    std::erase(it->second, uav);
-    if (it->second.empty()) cells_.erase(it);
-  }
-  for (const std::uint64_t k : found->second.hovers) {
-    const auto it = hovers_.find(k);
+void NearIndex::Layer::erase_on(const NearIndex& layout, int uav) {
+  const auto found = flown_.find(uav);
+  if (found == flown_.end()) return;
+  const Envelope& envelope = layout.scenario_->uavs[static_cast<std::size_t>(uav)].envelope;
+  layout.for_each_cell(found->second, envelope, 0.0, [&](int k0, int k1, int ix, int iy) {
+    if (k0 == k1) {
+      cells_.erase(layout.key(k0, ix, iy), uav);
+      return;
+    }
+    const auto it = hovers_.find(layout.key(0, ix, iy));
+    if (it == hovers_.end()) return;
     std::erase_if(it->second, [uav](const Hover& h) { return h.uav == uav; });
     if (it->second.empty()) hovers_.erase(it);
-  }
-  keys_.erase(found);
+  });
+  flown_.erase(found);
 }
 
 void NearIndex::Layer::append(const NearIndex& layout, int from, int to, int ix, int iy,
                               std::vector<int>& out) const {
   if (!cells_.empty())
-    for (int s = from; s <= to; ++s) {
-      const auto it = cells_.find(layout.key(s, ix, iy));
-      if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
-    }
+    for (int s = from; s <= to; ++s) cells_.append(layout.key(s, ix, iy), out);
   if (hovers_.empty()) return;
   const auto it = hovers_.find(layout.key(0, ix, iy));
   if (it == hovers_.end()) return;

@@ -10,6 +10,7 @@
 
 #include "core/scenario.hpp"
 #include "core/solution.hpp"
+#include "detectors/cell_table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,6 +28,11 @@ class NearIndex {
 
   // UAV `uav` now flies `trajectory`.
   void replace(int uav, const Trajectory4D& trajectory);
+  // Every UAV now flies its trajectory of `plan`, on the same cells and
+  // slices: what replace() of each UAV that moved gives, in one build (for
+  // a change of a large share of the plan, which the index's own layer of
+  // moved UAVs would hold beside the stale pieces).
+  void rebuild(const Solution& plan);
 
   // Appends every UAV with a piece in a cell that some piece of `trajectory`
   // (flown with `envelope`, grown by `margin` horizontally) covers, in the
@@ -49,16 +55,16 @@ class NearIndex {
   // it: the UAVs an index's owner moved, or those a caller places on
   // trajectories of its own while threads share the index unchanged (a
   // planner placing a part's UAVs one by one, detectors/plan_overlay.hpp).
-  // It costs what those UAVs' pieces do, not the plan's size. The index must
-  // outlive it.
+  // It costs what those UAVs' pieces do (about two words a piece, in a
+  // CellTable), not the plan's size. The index must outlive it.
   class Layer {
    public:
     explicit Layer(const NearIndex& layout) : layout_(&layout) {}
 
     // `uav` (of the index's scenario) flies `trajectory`, whatever it flew here before.
     void put(int uav, const Trajectory4D& trajectory) { put_on(*layout_, uav, trajectory); }
-    void erase(int uav);
-    bool empty() const { return keys_.empty(); }
+    void erase(int uav) { erase_on(*layout_, uav); }
+    bool empty() const { return flown_.empty(); }
     // NearIndex::near over this layer's UAVs only.
     void near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
               std::vector<int>& out) const;
@@ -69,20 +75,21 @@ class NearIndex {
     // may be copied or moved): it passes itself.
     Layer() = default;
     void put_on(const NearIndex& layout, int uav, const Trajectory4D& trajectory);
-    struct Keys {
-      std::vector<std::uint64_t> cells;   // (slice, cell) keys of its pieces
-      std::vector<std::uint64_t> hovers;  // cells it is parked in
-    };
+    void erase_on(const NearIndex& layout, int uav);
     // Appends this layer's UAVs in cell (ix, iy) during slices from..to.
     void append(const NearIndex& layout, int from, int to, int ix, int iy, std::vector<int>& out) const;
 
     const NearIndex* layout_ = nullptr;
-    std::unordered_map<std::uint64_t, std::vector<int>> cells_;     // by (slice, cell)
+    CellTable cells_;                                               // by (slice, cell)
     std::unordered_map<std::uint64_t, std::vector<Hover>> hovers_;  // by cell (slice 0)
-    std::unordered_map<int, Keys> keys_;                            // per UAV in the layer
+    // What each UAV in the layer flies: its pieces are found again from it
+    // when it goes (a trajectory is a few points, its pieces hundreds).
+    std::unordered_map<int, Trajectory4D> flown_;
   };
 
  private:
+  // At most 4096 cells along each axis and 4096 slices: a (slice, cell) key
+  // stays below 2^36 (CellTable::kKeyBits).
   static int cells_along(double extent, double cell) {
     const double n = std::ceil(extent / cell);
     if (!(n >= 1.0)) return 1;
@@ -107,12 +114,15 @@ class NearIndex {
 
   // Calls f(k0, k1, lo, hi) with the box of the reference point's positions
   // during slices k0..k1: one call per slice of flight, one per hover of
-  // Presence::always over all the slices it spans.
+  // Presence::always over all the slices it spans; only for those that
+  // reach into slices first..last.
   template <class F>
-  void for_each_piece(const Trajectory4D& traj, F&& f) const;
+  void for_each_piece(const Trajectory4D& traj, F&& f, int first = 0,
+                      int last = std::numeric_limits<int>::max()) const;
 
   template <class F>
-  void for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f) const;
+  void for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f, int first = 0,
+                     int last = std::numeric_limits<int>::max()) const;
 
   // Calls f(from, to, ix, iy) for every cell a query covers and the slices
   // it looks at there.
@@ -123,7 +133,8 @@ class NearIndex {
   // The plan's pieces, sorted once: per (slice, cell) key, the UAVs flying
   // there. A flat layout, since a dense plan has tens of millions of pieces
   // and a node and a vector each made building and freeing the index the
-  // larger part of a run.
+  // larger part of a run; built a window of slices at a time, so that it
+  // never holds more than a window's pieces beside the layout.
   void build(const Solution& plan);
   // Appends the UAVs of the base layout under `key` that have not moved since.
   void append_base(std::uint64_t key, int slice, std::vector<int>& out) const;
@@ -137,10 +148,10 @@ class NearIndex {
   double h0_ = 0.0;
   double slice_ = 1.0;
   int slices_ = 1;
-  std::vector<std::uint64_t> base_keys_;   // sorted, unique: the (slice, cell) keys of the plan given
-  std::vector<std::size_t> base_begin_;    // base_keys_[j]'s UAVs are base_uavs_[base_begin_[j], base_begin_[j + 1])
-  std::vector<int> base_uavs_;
-  std::vector<std::size_t> slice_first_;   // slice k's keys are base_keys_[slice_first_[k], slice_first_[k + 1])
+  // The plan's pieces, CellTable::pack((slice, cell) key, UAV), sorted and
+  // unique: one word each.
+  std::vector<std::uint64_t> base_;
+  std::vector<std::size_t> slice_first_;  // slice k's pieces are base_[slice_first_[k], slice_first_[k + 1])
   std::unordered_map<std::uint64_t, std::vector<Hover>> base_hovers_;  // by cell (slice 0): UAVs parked there
   std::vector<char> moved_;  // per UAV: its base pieces are stale, its pieces are in moved_layer_
   Layer moved_layer_;

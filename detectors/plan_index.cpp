@@ -396,10 +396,11 @@ std::vector<Conflict> PlanIndex::apply(std::span<const TrajectoryChange> changes
     const auto u = static_cast<std::size_t>(c.uav);
     plan_.trajectories[u] = *c.trajectory;
     velocity_[u] = velocities_of(plan_.trajectories[u]);
-    near_.replace(c.uav, plan_.trajectories[u]);
+    if (!whole) near_.replace(c.uav, plan_.trajectories[u]);
     index_uav(c.uav);
   }
   if (whole) {
+    near_.rebuild(plan_);
     if (std::adjacent_find(changed.begin(), changed.end()) != changed.end())
       throw std::invalid_argument("PlanIndex: a UAV changed twice");
     next = ExactDetector().report(*scenario_, plan_);

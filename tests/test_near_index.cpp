@@ -1,7 +1,8 @@
 // The near-index of resolution by parts (detectors/near_index.hpp): a query
 // with no margin and no slop finds every UAV in conflict with the one asked
 // about, before and after UAVs are moved, and after a move it answers as an
-// index built afresh on the new plan does (nothing stale of the old places).
+// index built afresh on the new plan does (nothing stale of the old places),
+// and so does one rebuilt on the new plan.
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
 #include "detectors/near_index.hpp"
@@ -70,7 +71,12 @@ TEST(NearIndex, AfterMovesAnswersAsAFreshIndexOfTheNewPlan) {
       now = next;
       expect_every_conflict_found(index, sc, now);
       const NearIndex fresh(sc, now, 0.0);
-      for (int i = 0; i < sc.size(); ++i) EXPECT_EQ(near_set(index, sc, now, i), near_set(fresh, sc, now, i)) << i;
+      NearIndex rebuilt = index;
+      rebuilt.rebuild(now);
+      for (int i = 0; i < sc.size(); ++i) {
+        EXPECT_EQ(near_set(index, sc, now, i), near_set(fresh, sc, now, i)) << i;
+        EXPECT_EQ(near_set(rebuilt, sc, now, i), near_set(fresh, sc, now, i)) << i;
+      }
     }
   }
 }
