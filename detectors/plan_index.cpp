@@ -22,8 +22,7 @@ std::vector<Vec3> velocities_of(const Trajectory4D& traj) {
   return out;
 }
 
-// A change of at least kWholeReportFrom UAVs and 1/kWholeReportShare of the
-// plan's is judged by a report of the whole plan (PlanIndex::apply).
+// PlanIndex::judged_whole().
 constexpr std::size_t kWholeReportFrom = 1000;
 constexpr std::size_t kWholeReportShare = 8;
 
@@ -373,18 +372,36 @@ std::vector<int> PlanIndex::near(int uav) const {
   return out;
 }
 
+PlanIndex::Judged PlanIndex::judge(std::span<const TrajectoryChange> changes) const {
+  Judged out;
+  out.delta_ = delta(changes);
+  out.changed_ = changed_only(out.delta_.tested, changes);
+  out.version_ = version_;
+  return out;
+}
+
+bool PlanIndex::judged_whole(std::span<const TrajectoryChange> changes) const {
+  // Its broad phase sweeps every UAV at once, where the delta looks each
+  // changed UAV up on its own and tests the changed ones pair by pair.
+  return changes.size() >= kWholeReportFrom && changes.size() * kWholeReportShare >= plan_.trajectories.size();
+}
+
 std::vector<Conflict> PlanIndex::apply(std::span<const TrajectoryChange> changes) {
-  // A change of a large share of the plan is judged by one exact report of
-  // the new plan: its broad phase sweeps every UAV at once, where the delta
-  // looks each changed UAV up on its own and tests the changed ones pair by pair.
-  const bool whole =
-      changes.size() >= kWholeReportFrom && changes.size() * kWholeReportShare >= plan_.trajectories.size();
+  if (!judged_whole(changes)) return apply(changes, judge(changes));
+  Judged by_report;  // nothing to judge beforehand
+  by_report.version_ = version_;
+  return apply(changes, std::move(by_report));
+}
+
+std::vector<Conflict> PlanIndex::apply(std::span<const TrajectoryChange> changes, Judged judged) {
+  if (judged.version_ != version_) throw std::logic_error("PlanIndex: a change judged before the plan changed");
+  ++version_;
+  const bool whole = judged_whole(changes);
   std::vector<Conflict> changed_now;
   std::vector<Conflict> next;
   if (!whole) {
-    Delta d = delta(changes);
-    changed_now = changed_only(d.tested, changes);
-    next = merged(std::move(d));
+    changed_now = std::move(judged.changed_);
+    next = merged(std::move(judged.delta_));
   }
   std::vector<int> changed;
   for (const TrajectoryChange& c : changes) {

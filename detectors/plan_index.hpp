@@ -95,6 +95,34 @@ class PlanIndex {
   std::vector<Conflict> apply(std::span<const TrajectoryChange> changes);
 
  private:
+  // How a change alters the plan's conflicts: the pairs it touches (the
+  // changed UAVs' and, under Presence::always, fixed pairs whose standing
+  // time follows the horizon) tested afresh.
+  struct Delta {
+    std::vector<Conflict> tested;      // their conflicts now, unsorted
+    std::vector<std::size_t> dropped;  // their conflicts before: indices into conflicts_, ascending
+  };
+
+ public:
+  // A change judged once: changed_conflicts() of it, and what apply()
+  // needs to make it the plan without judging it again, as long as the
+  // plan has not changed since.
+  class Judged {
+   public:
+    const std::vector<Conflict>& changed_conflicts() const { return changed_; }
+
+   private:
+    friend class PlanIndex;
+    Delta delta_;
+    std::vector<Conflict> changed_;
+    std::size_t version_ = 0;
+  };
+  Judged judge(std::span<const TrajectoryChange> changes) const;
+  // apply(changes) of a change judge() judged (throws std::logic_error when
+  // the plan changed since).
+  std::vector<Conflict> apply(std::span<const TrajectoryChange> changes, Judged judged);
+
+ private:
   // A UAV as a pair test sees it.
   struct Flying {
     const Trajectory4D* trajectory;
@@ -119,13 +147,6 @@ class PlanIndex {
     std::unordered_map<std::uint64_t, std::vector<int>> cells_;
   };
 
-  // How a change alters the plan's conflicts: the pairs it touches (the
-  // changed UAVs' and, under Presence::always, fixed pairs whose standing
-  // time follows the horizon) tested afresh.
-  struct Delta {
-    std::vector<Conflict> tested;     // their conflicts now, unsorted
-    std::vector<std::size_t> dropped;  // their conflicts before: indices into conflicts_, ascending
-  };
   Delta delta(std::span<const TrajectoryChange> changes) const;
   // The plan's conflicts after the change d was made of.
   std::vector<Conflict> merged(Delta d) const;
@@ -133,6 +154,9 @@ class PlanIndex {
   static std::vector<Conflict> changed_only(std::vector<Conflict> conflicts, std::span<const TrajectoryChange> changes);
   // conflicts_ becomes `conflicts`, with what is derived from it.
   void set_conflicts(std::vector<Conflict> conflicts);
+  // A change of at least kWholeReportFrom UAVs and 1/kWholeReportShare of
+  // the plan's, judged by one exact report of the new plan.
+  bool judged_whole(std::span<const TrajectoryChange> changes) const;
 
   Flying flying(int uav) const;
   // The plan's horizon without the UAVs in `changed` (sorted), and with
@@ -161,6 +185,7 @@ class PlanIndex {
   StandGrid goal_grid_;
   std::vector<std::pair<int, int>> start_clashes_;
   std::vector<std::pair<int, int>> goal_clashes_;
+  std::size_t version_ = 0;  // changes applied
 };
 
 }  // namespace deconflict

@@ -240,8 +240,11 @@ class Decomposition {
   // other UAV of the whole plan: the exact verdict, over the UAVs the index
   // puts near the plan (no conflict is missed). Conflicts among the part's
   // own UAVs are its sub-problem's business (judged by the chosen detector).
-  std::vector<Conflict> misfits(const std::vector<int>& members, const OwnPlan& plan) const {
-    if (plan_index_) return misfits_by_plan_index(members, plan);
+  // With a plan index, *judged (when given) keeps its judgement of the
+  // change, for accept() to apply without judging it again.
+  std::vector<Conflict> misfits(const std::vector<int>& members, const OwnPlan& plan,
+                                std::optional<PlanIndex::Judged>* judged = nullptr) const {
+    if (plan_index_) return misfits_by_plan_index(members, plan, judged);
     std::vector<int> others;
     for (std::size_t k = 0; k < plan.size(); ++k)
       index().near(plan[k], sc_.uavs[static_cast<std::size_t>(members[k])].envelope, 0.0, 0, others);
@@ -278,12 +281,20 @@ class Decomposition {
     return found;
   }
 
+  // The members flying `plan`, as a change of the plan index's plan.
+  static std::vector<TrajectoryChange> changes_of(const std::vector<int>& members, const OwnPlan& plan) {
+    std::vector<TrajectoryChange> changes;
+    for (std::size_t k = 0; k < plan.size(); ++k) changes.push_back(TrajectoryChange{members[k], &plan[k]});
+    return changes;
+  }
+
   // misfits() as the plan index gives them: its conflicts of the changed
   // plan that a member takes part in, without those among members.
-  std::vector<Conflict> misfits_by_plan_index(const std::vector<int>& members, const OwnPlan& plan) const {
-    std::vector<TrajectoryChange> changes;
-    for (std::size_t k = 0; k < members.size(); ++k) changes.push_back(TrajectoryChange{members[k], &plan[k]});
-    std::vector<Conflict> found = plan_index_->changed_conflicts(changes);
+  std::vector<Conflict> misfits_by_plan_index(const std::vector<int>& members, const OwnPlan& plan,
+                                              std::optional<PlanIndex::Judged>* judged) const {
+    PlanIndex::Judged judgement = plan_index_->judge(changes_of(members, plan));
+    std::vector<Conflict> found = judgement.changed_conflicts();
+    if (judged != nullptr) *judged = std::move(judgement);
     found.erase(std::remove_if(found.begin(), found.end(),
                                [&](const Conflict& c) { return contains(members, c.a) && contains(members, c.b); }),
                 found.end());
@@ -497,13 +508,14 @@ class Decomposition {
   // ---- the whole plan ----
 
   // Part's plan into the whole plan; with a plan index, returns the
-  // conflicts its UAVs now have there (misfits()).
-  std::vector<Conflict> accept(Part& part, const OwnPlan& plan, double cost) {
+  // conflicts its UAVs now have there (misfits(), whose judgement of the
+  // change `judged` is when there is one).
+  std::vector<Conflict> accept(Part& part, const OwnPlan& plan, double cost,
+                               std::optional<PlanIndex::Judged> judged = std::nullopt) {
     std::vector<Conflict> met;
     if (plan_index_) {
-      std::vector<TrajectoryChange> changes;
-      for (std::size_t k = 0; k < plan.size(); ++k) changes.push_back(TrajectoryChange{part.members[k], &plan[k]});
-      met = plan_index_->apply(changes);
+      const std::vector<TrajectoryChange> changes = changes_of(part.members, plan);
+      met = judged ? plan_index_->apply(changes, std::move(*judged)) : plan_index_->apply(changes);
     }
     for (std::size_t k = 0; k < plan.size(); ++k) {
       const int i = part.members[k];
@@ -704,10 +716,11 @@ class Decomposition {
         if (!again.empty()) split_left_out(p, again, r.out_of_time);
         return;
       }
-      std::vector<Conflict> misfit = misfits(members, *r.plan);
+      std::optional<PlanIndex::Judged> judged;
+      std::vector<Conflict> misfit = misfits(members, *r.plan, &judged);
       misfit.erase(std::remove_if(misfit.begin(), misfit.end(), fits_later), misfit.end());
       if (misfit.empty()) {
-        accept(part, *r.plan, r.cost);
+        accept(part, *r.plan, r.cost, std::move(judged));
         part.seeds = r.seeds;
         part.seed_s = r.end_s - r.start_s;
         trace_part(members, "seed", r, true, "");
@@ -1040,9 +1053,10 @@ class Decomposition {
       trace_part(members, "optimize", r, false, r.plan ? "no improvement" : "");
       return -1;
     }
-    const std::vector<Conflict> misfit = misfits(members, *r.plan);
+    std::optional<PlanIndex::Judged> judged;
+    const std::vector<Conflict> misfit = misfits(members, *r.plan, &judged);
     if (misfit.empty()) {
-      accept(part, *r.plan, r.cost);
+      accept(part, *r.plan, r.cost, std::move(judged));
       trace_part(members, "optimize", r, true, "");
       record_global(false);
       return -1;

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <memory>
 #include <random>
 
@@ -193,6 +194,44 @@ TEST(PlanIndex, AChangeOfMostOfALargePlanGivesTheSameConflicts) {
     for (std::size_t k = 0; k < few.size(); ++k) small.push_back({few[k], &moved[k]});
     expect_same_conflicts(index.conflicts_with(small), exact.report(sc, with(changed, few, moved)));
   }
+}
+
+// A change judged once (what the resolution by parts does: its misfits,
+// then the same change taken) is applied as the exact detector sees the
+// changed plan; a judgement made before the plan changed is refused.
+TEST(PlanIndex, AJudgedChangeIsAppliedAsTheExactDetectorSeesIt) {
+  const Scenario sc = dense_scenario(60, 30.0, Presence::always);
+  const ExactDetector exact;
+  Engine rng(23);
+  PlanIndex index(sc, nominal_plan(sc));
+  int met = 0;
+  for (int round = 0; round < 40; ++round) {
+    const std::vector<int> uavs = draw_uavs(sc.size(), 1 + rng() % 5, rng);
+    std::vector<Trajectory4D> trajectories;
+    for (const int i : uavs) trajectories.push_back(perturbed(sc, index.plan(), i, rng));
+    std::vector<TrajectoryChange> changes;
+    for (std::size_t k = 0; k < uavs.size(); ++k) changes.push_back({uavs[k], &trajectories[k]});
+    const Solution changed = with(index.plan(), uavs, trajectories);
+    const std::vector<Conflict> want = exact.report(sc, changed);
+    std::vector<Conflict> theirs = want;
+    std::erase_if(theirs, [&](const Conflict& c) {
+      return std::find(uavs.begin(), uavs.end(), c.a) == uavs.end() &&
+             std::find(uavs.begin(), uavs.end(), c.b) == uavs.end();
+    });
+    PlanIndex::Judged judgement = index.judge(changes);
+    expect_same_conflicts(judgement.changed_conflicts(), theirs);
+    expect_same_conflicts(index.apply(changes, std::move(judgement)), theirs);
+    expect_same_conflicts(index.conflicts(), want);
+    if (testing::Test::HasFailure()) return;
+    met += theirs.empty() ? 0 : 1;
+  }
+  EXPECT_GT(met, 10);
+  const std::vector<int> one = draw_uavs(sc.size(), 1, rng);
+  const Trajectory4D moved = perturbed(sc, index.plan(), one.front(), rng);
+  const TrajectoryChange change{one.front(), &moved};
+  PlanIndex::Judged stale = index.judge({&change, 1});
+  index.apply({&change, 1});
+  EXPECT_THROW(index.apply({&change, 1}, std::move(stale)), std::logic_error);
 }
 
 TEST(PlanIndex, ConflictFreeNeighbourhoodsOfAConflictFreePlanAreFound) {
