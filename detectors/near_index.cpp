@@ -118,8 +118,7 @@ void NearIndex::build(const Solution& plan) {
   base_.reserve(total);
   const std::size_t most = std::clamp<std::size_t>(total / kBuildWindows, 1, kBuildWindowMost);
   // Then the pieces, a window of slices at a time.
-  const std::uint64_t per_slice = static_cast<std::uint64_t>(nx_) * static_cast<std::uint64_t>(ny_);
-  slice_first_.assign(static_cast<std::size_t>(slices_) + 1, 0);
+  row_first_.assign(static_cast<std::size_t>(slices_) * static_cast<std::size_t>(ny_) + 1, 0);
   std::vector<std::uint64_t> window;
   for (int first = 0; first < slices_;) {
     int last = first;
@@ -138,17 +137,18 @@ void NearIndex::build(const Solution& plan) {
     std::sort(window.begin(), window.end());
     window.erase(std::unique(window.begin(), window.end()), window.end());
     for (const std::uint64_t piece : window)
-      ++slice_first_[static_cast<std::size_t>(CellTable::key_of(piece) / per_slice) + 1];
+      ++row_first_[static_cast<std::size_t>(CellTable::key_of(piece) / static_cast<std::uint64_t>(nx_)) + 1];
     base_.insert(base_.end(), window.begin(), window.end());
     first = last + 1;
   }
-  for (std::size_t k = 1; k < slice_first_.size(); ++k) slice_first_[k] += slice_first_[k - 1];
+  for (std::size_t r = 1; r < row_first_.size(); ++r) row_first_[r] += row_first_[r - 1];
 }
 
-void NearIndex::append_base(std::uint64_t k, int slice, std::vector<int>& out) const {
-  const auto last = base_.begin() + static_cast<std::ptrdiff_t>(slice_first_[static_cast<std::size_t>(slice) + 1]);
-  auto it = std::lower_bound(base_.begin() + static_cast<std::ptrdiff_t>(slice_first_[static_cast<std::size_t>(slice)]),
-                             last, CellTable::pack(k, 0));
+void NearIndex::append_base(int slice, int ix, int iy, std::vector<int>& out) const {
+  const std::size_t row = static_cast<std::size_t>(slice) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(iy);
+  const std::uint64_t k = key(slice, ix, iy);
+  const auto last = base_.begin() + static_cast<std::ptrdiff_t>(row_first_[row + 1]);
+  auto it = std::lower_bound(base_.begin() + static_cast<std::ptrdiff_t>(row_first_[row]), last, CellTable::pack(k, 0));
   for (; it != last && CellTable::key_of(*it) == k; ++it) {
     const int uav = CellTable::uav_of(*it);
     if (!moved_[static_cast<std::size_t>(uav)]) out.push_back(uav);
@@ -173,20 +173,28 @@ template <class F>
 void NearIndex::for_each_query_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, int slop,
                                     F&& f) const {
   for_each_cell(traj, envelope, margin, [&](int k0, int k1, int ix, int iy) {
-    f(std::max(0, k0 - slop), std::min(slices_ - 1, k1 + slop), ix, iy);
+    const int from = std::max(0, k0 - slop);
+    f(QueryCell{from, std::min(slices_ - 1, k1 + slop), ix, iy, key(from, ix, iy)});
   });
+}
+
+void NearIndex::query_cells(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
+                            std::vector<QueryCell>& out) const {
+  for_each_query_cell(trajectory, envelope, margin, slop, [&](const QueryCell& c) { out.push_back(c); });
+}
+
+void NearIndex::append_cell(const QueryCell& c, std::vector<int>& out) const {
+  for (int s = c.from; s <= c.to; ++s) append_base(s, c.ix, c.iy, out);
+  if (!moved_layer_.empty()) moved_layer_.append(*this, c, out);
+  const auto it = base_hovers_.find(key(0, c.ix, c.iy));
+  if (it == base_hovers_.end()) return;
+  for (const Hover& h : it->second)
+    if (h.k0 <= c.to && c.from <= h.k1 && !moved_[static_cast<std::size_t>(h.uav)]) out.push_back(h.uav);
 }
 
 void NearIndex::near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
                      std::vector<int>& out) const {
-  for_each_query_cell(trajectory, envelope, margin, slop, [&](int from, int to, int ix, int iy) {
-    for (int s = from; s <= to; ++s) append_base(key(s, ix, iy), s, out);
-    if (!moved_layer_.empty()) moved_layer_.append(*this, from, to, ix, iy, out);
-    const auto it = base_hovers_.find(key(0, ix, iy));
-    if (it == base_hovers_.end()) return;
-    for (const Hover& h : it->second)
-      if (h.k0 <= to && from <= h.k1 && !moved_[static_cast<std::size_t>(h.uav)]) out.push_back(h.uav);
-  });
+  for_each_query_cell(trajectory, envelope, margin, slop, [&](const QueryCell& c) { append_cell(c, out); });
 }
 
 void NearIndex::Layer::put_on(const NearIndex& layout, int uav, const Trajectory4D& trajectory) {
@@ -221,22 +229,21 @@ void NearIndex::Layer::erase_on(const NearIndex& layout, int uav) {
   flown_.erase(found);
 }
 
-void NearIndex::Layer::append(const NearIndex& layout, int from, int to, int ix, int iy,
-                              std::vector<int>& out) const {
+void NearIndex::Layer::append(const NearIndex& layout, const QueryCell& c, std::vector<int>& out) const {
   if (!cells_.empty())
-    for (int s = from; s <= to; ++s) cells_.append(layout.key(s, ix, iy), out);
+    for (int s = c.from; s <= c.to; ++s) cells_.append(layout.key(s, c.ix, c.iy), out);
   if (hovers_.empty()) return;
-  const auto it = hovers_.find(layout.key(0, ix, iy));
+  const auto it = hovers_.find(layout.key(0, c.ix, c.iy));
   if (it == hovers_.end()) return;
   for (const Hover& h : it->second)
-    if (h.k0 <= to && from <= h.k1) out.push_back(h.uav);
+    if (h.k0 <= c.to && c.from <= h.k1) out.push_back(h.uav);
 }
 
 void NearIndex::Layer::near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
                             std::vector<int>& out) const {
   if (empty()) return;
   layout_->for_each_query_cell(trajectory, envelope, margin, slop,
-                               [&](int from, int to, int ix, int iy) { append(*layout_, from, to, ix, iy, out); });
+                               [&](const QueryCell& c) { append(*layout_, c, out); });
 }
 
 }  // namespace deconflict

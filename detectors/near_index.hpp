@@ -40,6 +40,22 @@ class NearIndex {
   void near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
             std::vector<int>& out) const;
 
+  // near() a cell at a time, for callers that remember cells: cell (ix, iy)
+  // during slices from..to, and its number (unique among the cells of one
+  // slice, from == to).
+  struct QueryCell {
+    int from;
+    int to;
+    int ix;
+    int iy;
+    std::uint64_t key;
+  };
+  // Appends the cells near() looks at for the same arguments.
+  void query_cells(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
+                   std::vector<QueryCell>& out) const;
+  // Appends the UAVs near() finds in one of them.
+  void append_cell(const QueryCell& cell, std::vector<int>& out) const;
+
  private:
   // A UAV parked at a point over slices k0..k1 (the hovers of
   // Presence::always): one entry per cell instead of one per slice, since a
@@ -68,6 +84,8 @@ class NearIndex {
     // NearIndex::near over this layer's UAVs only.
     void near(const Trajectory4D& trajectory, const Envelope& envelope, double margin, int slop,
               std::vector<int>& out) const;
+    // NearIndex::append_cell over them.
+    void append_cell(const QueryCell& cell, std::vector<int>& out) const { append(*layout_, cell, out); }
 
    private:
     friend class NearIndex;
@@ -76,8 +94,8 @@ class NearIndex {
     Layer() = default;
     void put_on(const NearIndex& layout, int uav, const Trajectory4D& trajectory);
     void erase_on(const NearIndex& layout, int uav);
-    // Appends this layer's UAVs in cell (ix, iy) during slices from..to.
-    void append(const NearIndex& layout, int from, int to, int ix, int iy, std::vector<int>& out) const;
+    // Appends this layer's UAVs in the cell.
+    void append(const NearIndex& layout, const QueryCell& cell, std::vector<int>& out) const;
 
     const NearIndex* layout_ = nullptr;
     CellTable cells_;                                               // by (slice, cell)
@@ -124,8 +142,8 @@ class NearIndex {
   void for_each_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, F&& f, int first = 0,
                      int last = std::numeric_limits<int>::max()) const;
 
-  // Calls f(from, to, ix, iy) for every cell a query covers and the slices
-  // it looks at there.
+  // Calls f(cell) for every cell a query covers, with the slices it looks
+  // at there.
   template <class F>
   void for_each_query_cell(const Trajectory4D& traj, const Envelope& envelope, double margin, int slop,
                            F&& f) const;
@@ -136,8 +154,9 @@ class NearIndex {
   // larger part of a run; built a window of slices at a time, so that it
   // never holds more than a window's pieces beside the layout.
   void build(const Solution& plan);
-  // Appends the UAVs of the base layout under `key` that have not moved since.
-  void append_base(std::uint64_t key, int slice, std::vector<int>& out) const;
+  // Appends the UAVs of the base layout in cell (ix, iy) of the slice that
+  // have not moved since.
+  void append_base(int slice, int ix, int iy, std::vector<int>& out) const;
 
   const Scenario* scenario_;
   double cell_ = 1.0;
@@ -151,7 +170,9 @@ class NearIndex {
   // The plan's pieces, CellTable::pack((slice, cell) key, UAV), sorted and
   // unique: one word each.
   std::vector<std::uint64_t> base_;
-  std::vector<std::size_t> slice_first_;  // slice k's pieces are base_[slice_first_[k], slice_first_[k + 1])
+  // The pieces of row iy of slice k are base_[row_first_[r], row_first_[r + 1]),
+  // r = k * ny_ + iy: a lookup searches a row, not a slice.
+  std::vector<std::size_t> row_first_;
   std::unordered_map<std::uint64_t, std::vector<Hover>> base_hovers_;  // by cell (slice 0): UAVs parked there
   std::vector<char> moved_;  // per UAV: its base pieces are stale, its pieces are in moved_layer_
   Layer moved_layer_;

@@ -48,6 +48,7 @@ void PlanOverlay::place(int uav, const Trajectory4D& trajectory) {
           trajectory.empty() || e.empty() ? detail::Aabb{} : detail::swept_bounds(trajectory, e)};
   own_[*s] = std::move(own);
   placed_.put(uav, trajectory);
+  seen_cells_.clear();
 }
 
 void PlanOverlay::lift(int uav) {
@@ -55,6 +56,7 @@ void PlanOverlay::lift(int uav) {
   if (!s || !own_[*s]) return;
   own_[*s].reset();
   placed_.erase(uav);
+  seen_cells_.clear();
 }
 
 void PlanOverlay::lift_all() {
@@ -82,14 +84,68 @@ detail::SweptFlight PlanOverlay::flight_of(int uav, const Trajectory4D& trajecto
   return f;
 }
 
+void PlanOverlay::SeenCells::clear() {
+  cells_ = 0;
+  uavs_.clear();
+  if (++stamp_ != 0) return;
+  // Stamps wrapped round: no slot may keep an old one that matches.
+  std::fill(slots_.begin(), slots_.end(), Slot{});
+  stamp_ = 1;
+}
+
+void PlanOverlay::SeenCells::grow() {
+  std::vector<Slot> old = std::move(slots_);
+  slots_.assign(std::max<std::size_t>(64, 2 * old.size()), Slot{});
+  const std::size_t mask = slots_.size() - 1;
+  for (const Slot& slot : old) {
+    if (slot.stamp != stamp_) continue;
+    std::size_t i = static_cast<std::size_t>(slot.key * 0x9E3779B97F4A7C15ULL >> 32) & mask;
+    while (slots_[i].stamp == stamp_) i = (i + 1) & mask;
+    slots_[i] = slot;
+  }
+}
+
+template <class Fill>
+void PlanOverlay::SeenCells::append(std::uint64_t key, std::vector<int>& out, Fill&& fill) {
+  if (4 * (cells_ + 1) > 3 * slots_.size()) grow();
+  const std::size_t mask = slots_.size() - 1;
+  std::size_t i = static_cast<std::size_t>(key * 0x9E3779B97F4A7C15ULL >> 32) & mask;
+  for (; slots_[i].stamp == stamp_; i = (i + 1) & mask)
+    if (slots_[i].key == key) {
+      const auto first = uavs_.begin() + static_cast<std::ptrdiff_t>(slots_[i].begin);
+      out.insert(out.end(), first, first + slots_[i].count);
+      return;
+    }
+  const std::size_t begin = out.size();
+  fill(out);
+  slots_[i] = Slot{key, stamp_, static_cast<std::uint32_t>(out.size() - begin), uavs_.size()};
+  uavs_.insert(uavs_.end(), out.begin() + static_cast<std::ptrdiff_t>(begin), out.end());
+  ++cells_;
+}
+
+void PlanOverlay::seen_in(const NearIndex::QueryCell& cell, std::vector<int>& out) const {
+  const std::size_t begin = out.size();
+  index_->near_index().append_cell(cell, out);
+  // The index has the free UAVs where its plan has them: not seen.
+  out.erase(std::remove_if(out.begin() + static_cast<std::ptrdiff_t>(begin), out.end(),
+                           [&](int j) { return is_free(j); }),
+            out.end());
+  placed_.append_cell(cell, out);
+}
+
 std::vector<int> PlanOverlay::seen_near(int uav, const Trajectory4D& trajectory) const {
   const Envelope& e = *index_->swept_flight(uav).flight.envelope;
   std::vector<int> near;
   if (trajectory.empty() || e.empty()) return near;
-  index_->near_index().near(trajectory, e, 0.0, 0, near);
-  // The index has the free UAVs where its plan has them: not seen.
-  std::erase_if(near, [&](int j) { return is_free(j); });
-  placed_.near(trajectory, e, 0.0, 0, near);
+  query_.clear();
+  index_->near_index().query_cells(trajectory, e, 0.0, 0, query_);
+  for (const NearIndex::QueryCell& cell : query_) {
+    if (cell.from != cell.to) {
+      seen_in(cell, near);  // a hover over many slices: looked up alone
+      continue;
+    }
+    seen_cells_.append(cell.key, near, [&](std::vector<int>& out) { seen_in(cell, out); });
+  }
   std::sort(near.begin(), near.end());
   near.erase(std::unique(near.begin(), near.end()), near.end());
   std::erase(near, uav);

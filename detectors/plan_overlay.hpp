@@ -6,9 +6,10 @@
 // other UAV where the index's plan has it.
 //
 // The index is not changed, so threads may share it, each placing with an
-// overlay of its own; the overlay holds only what its free UAVs fly and a
-// sparse grid of them on the index's cells (NearIndex::Layer), so it costs
-// what the free UAVs do, not what the plan's size does. Its answers are
+// overlay of its own (an overlay is for one thread at a time: its queries
+// remember what they found); the overlay holds only what its free UAVs fly
+// and a sparse grid of them on the index's cells (NearIndex::Layer), so it
+// costs what the free UAVs do, not what the plan's size does. Its answers are
 // pairwise: a pair is judged as the scenario of the two alone would judge
 // it (over the pair's own horizon), as the planner's pairwise checks are.
 // Only for an index whose detector is the exact one.
@@ -22,6 +23,7 @@
 #include "detectors/plan_index.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -73,11 +75,41 @@ class PlanOverlay {
   detail::SweptFlight flight_of(int uav, const Trajectory4D& trajectory, const std::vector<Vec3>& velocity) const;
   // The UAVs seen near `trajectory` flown by `uav`, ascending, without it.
   std::vector<int> seen_near(int uav, const Trajectory4D& trajectory) const;
+  // Appends the UAVs seen in one cell of the index's grid.
+  void seen_in(const NearIndex::QueryCell& cell, std::vector<int>& out) const;
+
+  // The UAVs seen in each cell of one slice that queries looked at since
+  // the overlay last changed: the candidates of one UAV look at mostly the
+  // same cells (at other heights, a little earlier or later), so each is
+  // looked up in the index and the layer once.
+  class SeenCells {
+   public:
+    // Appends what cell `key` holds, which fill(out) appends the first time.
+    template <class Fill>
+    void append(std::uint64_t key, std::vector<int>& out, Fill&& fill);
+    // Every cell forgotten.
+    void clear();
+
+   private:
+    struct Slot {
+      std::uint64_t key = 0;
+      std::uint32_t stamp = 0;  // the slot holds a cell when it is stamp_
+      std::uint32_t count = 0;
+      std::size_t begin = 0;  // the cell's UAVs are uavs_[begin, begin + count)
+    };
+    void grow();
+    std::vector<Slot> slots_;  // a power of two of them, or none
+    std::vector<int> uavs_;
+    std::uint32_t stamp_ = 1;
+    std::size_t cells_ = 0;
+  };
 
   const PlanIndex* index_;
   std::vector<int> free_;
   std::vector<std::optional<Own>> own_;  // by slot
   NearIndex::Layer placed_;
+  mutable SeenCells seen_cells_;
+  mutable std::vector<NearIndex::QueryCell> query_;  // a query's cells, kept for its allocation
 };
 
 }  // namespace deconflict
