@@ -98,7 +98,7 @@ PlanIndex::PlanIndex(const Scenario& scenario, Solution plan, std::vector<Confli
   goal_grid_ = StandGrid(widest);
   for (std::size_t i = 0; i < n; ++i) {
     velocity_[i] = velocities_of(plan_.trajectories[i]);
-    index_uav(static_cast<int>(i));
+    index_uav(static_cast<int>(i), false);
   }
   std::sort(starts_.begin(), starts_.end());
   std::sort(ends_.begin(), ends_.end());
@@ -139,13 +139,18 @@ std::vector<int> PlanIndex::standing_partners(int uav, bool goal) const {
   return out;
 }
 
-void PlanIndex::index_uav(int uav) {
+void PlanIndex::index_uav(int uav, bool in_order) {
   const auto u = static_cast<std::size_t>(uav);
   const Trajectory4D& t = plan_.trajectories[u];
   const Envelope& e = scenario_->uavs[u].envelope;
   if (t.empty()) return;
-  insert_entry(starts_, t.start_time(), uav);
-  insert_entry(ends_, t.end_time(), uav);
+  if (in_order) {
+    insert_entry(starts_, t.start_time(), uav);
+    insert_entry(ends_, t.end_time(), uav);
+  } else {
+    starts_.emplace_back(t.start_time(), uav);
+    ends_.emplace_back(t.end_time(), uav);
+  }
   if (e.empty()) return;
   swept_[u] = detail::swept_bounds(t, e);
   start_grid_.insert(uav, stand_box(uav, t.start()));
@@ -414,7 +419,7 @@ std::vector<Conflict> PlanIndex::apply(std::span<const TrajectoryChange> changes
     plan_.trajectories[u] = *c.trajectory;
     velocity_[u] = velocities_of(plan_.trajectories[u]);
     if (!whole) near_.replace(c.uav, plan_.trajectories[u]);
-    index_uav(c.uav);
+    index_uav(c.uav, true);
   }
   if (whole) {
     near_.rebuild(plan_);

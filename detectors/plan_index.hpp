@@ -165,7 +165,10 @@ class PlanIndex {
   detail::Aabb stand_box(int uav, const Vec3& at) const;
   // The other UAVs that stand overlapping uav at its start (goal).
   std::vector<int> standing_partners(int uav, bool goal) const;
-  void index_uav(int uav);
+  // `in_order`: its start and end go into starts_ and ends_ in order;
+  // otherwise at their ends, for the caller to sort once (an index of a
+  // whole plan: one sorted insert per UAV moves most of the list each time).
+  void index_uav(int uav, bool in_order);
   void unindex_uav(int uav);
 
   const Scenario* scenario_;
