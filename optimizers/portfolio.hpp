@@ -9,8 +9,10 @@
 // the dimension: on the suite at 10 s, CMA-ES after lns gains on 20 UAVs on
 // two-waypoint routes (80 variables), and loses to lns alone on circuits of
 // 20 UAVs (196-216 variables, docs/SUITE.md "The default pipeline").
-// lns has `lns_share` of the budget and hands over early when it has
-// nothing more to try (every UAV freed at once, every order tried); when
+// lns has `lns_share` of the budget (three quarters: on the suite's
+// swaps of 20 UAVs lns's third quarter gains more than CMA-ES does, and
+// CMA-ES still closes the last per cent on the small crossings in the
+// fourth) and hands over early when it has nothing more to try (every UAV freed at once, every order tried); when
 // CMA-ES converges with budget left, lns runs again from its plan (a
 // chain, optimizers/chain.hpp). Each stage runs with its default
 // parameters, lns with this one's seed and CMA-ES with a stream of it.
@@ -27,7 +29,7 @@
 namespace deconflict {
 
 struct PortfolioParams {
-  double lns_share = 0.5;  // of the budget, for lns before CMA-ES
+  double lns_share = 0.75;  // of the budget, for lns before CMA-ES
   int whole_variables = 100;  // the most variables CMA-ES is run on
 
   static std::vector<ParamSpec> specs();
