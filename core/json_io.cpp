@@ -425,27 +425,39 @@ std::string read_whole_file(const std::string& path) {
 }
 
 // nlohmann keeps the last of two equal keys silently; a scenario with two
-// "eta" fields is ambiguous, so it is refused instead.
+// "eta" fields is ambiguous, so it is refused instead. The check rides on
+// nlohmann's own DOM builder through its SAX interface: its callback
+// parser would do the same, but it scans the enclosing array at the end of
+// every object, which makes reading N UAVs quadratic (seconds at 100,000).
+class DomRejectingDuplicateKeys : public nlohmann::detail::json_sax_dom_parser<json> {
+ public:
+  DomRejectingDuplicateKeys(json& result, const std::string& source)
+      : json_sax_dom_parser<json>(result), source_(source) {}
+
+  bool start_object(std::size_t length) {
+    open_objects_.emplace_back();
+    return json_sax_dom_parser<json>::start_object(length);
+  }
+  bool end_object() {
+    open_objects_.pop_back();
+    return json_sax_dom_parser<json>::end_object();
+  }
+  bool key(std::string& name) {
+    if (!open_objects_.back().insert(name).second)
+      throw InputError(one_line(source_ + ": malformed JSON: duplicate key " + json_quoted(name)));
+    return json_sax_dom_parser<json>::key(name);
+  }
+
+ private:
+  const std::string& source_;
+  std::vector<std::set<std::string>> open_objects_;
+};
+
 json parse_rejecting_duplicate_keys(const std::string& text, const std::string& source) {
-  std::vector<std::set<std::string>> open_objects;
-  const json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        open_objects.emplace_back();
-        break;
-      case json::parse_event_t::object_end:
-        open_objects.pop_back();
-        break;
-      case json::parse_event_t::key:
-        if (!open_objects.back().insert(parsed.get<std::string>()).second)
-          throw InputError(one_line(source + ": malformed JSON: duplicate key " + json_quoted(parsed.get<std::string>())));
-        break;
-      default:
-        break;
-    }
-    return true;
-  };
-  return json::parse(text, check);
+  json result;
+  DomRejectingDuplicateKeys builder(result, source);
+  json::sax_parse(text, &builder);
+  return result;
 }
 
 }  // namespace
