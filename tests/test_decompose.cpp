@@ -10,16 +10,21 @@
 #include "generators/families.hpp"
 #include "seeders/seed_tools.hpp"
 #include "solver/decompose.hpp"
+#include "solver/parts.hpp"
 #include "solver/pass_budget.hpp"
 #include "solver/solve.hpp"
+#include "solver/uav_sets.hpp"
+#include "solver/whole_plan.hpp"
 #include "tests/support.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <memory>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace deconflict {
@@ -571,6 +576,114 @@ TEST(Decompose, AnEvaluationBudgetHoldsAcrossParts) {
     EXPECT_LE(r.summary.evaluations, budget);
     EXPECT_GE(r.summary.evaluations, budget * 6 / 10);
   }
+}
+
+
+// The pieces the resolution by parts is made of (solver/whole_plan.hpp,
+// solver/parts.hpp), on a swarm whose nominal plan has several components.
+using decompose_detail::contains;
+using decompose_detail::OwnPlan;
+using decompose_detail::Parts;
+using decompose_detail::WholePlan;
+
+// UAV i's current trajectory in `whole`, `delay` seconds later throughout.
+Trajectory4D delayed(const WholePlan& whole, int i, double delay) {
+  Trajectory4D t = whole.trajectory(i);
+  for (Point4D& p : t.points()) p.t += delay;
+  return t;
+}
+
+double terms_of(const WholePlan& whole, const std::vector<int>& uavs) {
+  double sum = 0.0;
+  for (const int i : uavs) sum += whole.term(i);
+  return sum;
+}
+
+std::vector<std::tuple<int, int, double, double>> pairs_and_times(const std::vector<Conflict>& conflicts) {
+  std::vector<std::tuple<int, int, double, double>> out;
+  for (const Conflict& c : conflicts) out.emplace_back(c.a, c.b, c.t_begin, c.t_end);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(DecomposeParts, APlansMisfitsAreTheSameByTheNearIndexAndByThePlanIndex) {
+  const Scenario sc = swarm(60);
+  const WholePlan near(sc);
+  WholePlan indexed(sc);
+  indexed.index_plan();
+  std::size_t found = 0;
+  for (const std::vector<int>& members : conflict_components(sc.size(), near.nominal_conflicts())) {
+    OwnPlan plan;
+    for (const int i : members) plan.push_back(delayed(near, i, 2.0));
+    const std::vector<Conflict> by_near = near.misfits(members, plan);
+    EXPECT_EQ(pairs_and_times(by_near), pairs_and_times(indexed.misfits(members, plan)));
+    for (const Conflict& c : by_near) EXPECT_FALSE(contains(members, c.a) && contains(members, c.b));
+    found += by_near.size();
+  }
+  EXPECT_GT(found, 0u);  // the delayed plans meet somebody
+}
+
+TEST(DecomposeParts, AnAcceptedPlanChangesTheWholePlansCostsAndLateness) {
+  const Scenario sc = swarm(60);
+  WholePlan whole(sc);
+  EXPECT_TRUE(whole.nominal());
+  EXPECT_EQ(whole.late_count(), 0);
+  const Trajectory4D nominal = whole.trajectory(0);
+  const Trajectory4D late = delayed(whole, 0, 2.0);
+  whole.accept({0}, {late});
+  EXPECT_FALSE(whole.nominal());
+  EXPECT_TRUE(same_trajectory(whole.trajectory(0), late));
+  EXPECT_TRUE(whole.late(0));
+  EXPECT_EQ(whole.late_count(), 1);
+  EXPECT_DOUBLE_EQ(whole.term(0), whole.own_cost(0, late));
+  double sum = 0.0;
+  for (int i = 0; i < sc.size(); ++i) sum += whole.own_cost(i, whole.trajectory(i));
+  EXPECT_DOUBLE_EQ(whole.own_costs(), sum);
+  EXPECT_EQ(pairs_and_times(whole.conflicts()), pairs_and_times(ExactDetector().report(sc, whole.plan())));
+  whole.accept({0}, {nominal});
+  EXPECT_FALSE(whole.late(0));
+  EXPECT_EQ(whole.late_count(), 0);
+}
+
+TEST(DecomposeParts, JoinsAndSplitsMoveUavsAndTheirCostsBetweenParts) {
+  const Scenario sc = swarm(60);
+  WholePlan whole(sc);
+  Parts parts(whole);
+  ASSERT_GE(parts.size(), 2);
+  for (int p = 0; p < 2; ++p) {
+    parts[p].accepted = true;
+    parts[p].cost = terms_of(whole, parts[p].members);
+  }
+  const std::vector<int> first = parts[0].members;
+  const std::vector<int> second = parts[1].members;
+  // A UAV of part 0 joins part 1: the two are one, kept as the part with
+  // the smaller first UAV (part 0: components come by their first UAV).
+  EXPECT_EQ(parts.join(1, first.front()), 0);
+  EXPECT_FALSE(parts[1].alive);
+  std::vector<int> both = first;
+  both.insert(both.end(), second.begin(), second.end());
+  std::sort(both.begin(), both.end());
+  EXPECT_EQ(parts[0].members, both);
+  // A UAV in no part (not in those two, nor waiting like every other) is
+  // taken in, with its cost.
+  int loose = 0;
+  while (contains(both, loose) || parts.waiting(loose)) ++loose;
+  const double before = parts[0].cost;
+  EXPECT_EQ(parts.join(0, loose), 0);
+  EXPECT_DOUBLE_EQ(parts[0].cost, before + whole.term(loose));
+  // A member made late leaves in a part of its own, and takes its cost along.
+  const int member = second.front();
+  whole.accept({member}, {delayed(whole, member, 2.0)});
+  parts[0].cost = terms_of(whole, parts[0].members);
+  EXPECT_TRUE(parts.has_late(0));
+  const double whole_part = parts[0].cost;
+  const std::vector<int> singles = parts.split_late(0);
+  ASSERT_EQ(singles.size(), 1u);
+  EXPECT_EQ(parts[singles[0]].members, std::vector<int>{member});
+  EXPECT_DOUBLE_EQ(parts[singles[0]].cost, whole.term(member));
+  EXPECT_DOUBLE_EQ(parts[0].cost, whole_part - whole.term(member));
+  EXPECT_FALSE(contains(parts[0].members, member));
+  EXPECT_FALSE(parts.has_late(0));
 }
 
 }  // namespace
