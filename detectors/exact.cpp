@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "detectors/conflict_sinks.hpp"
 #include "detectors/exact_pair.hpp"
 #include "detectors/pairs.hpp"
 
@@ -13,8 +14,11 @@ namespace deconflict {
 
 namespace {
 
+using detail::AnySink;
 using detail::Cursor;
 using detail::PairContext;
+using detail::ReportSink;
+using detail::SeveritySink;
 using detail::TimeSpan;
 
 // Relative position of two boxes over a sub-interval, u in [0, 1]: the box
@@ -168,26 +172,6 @@ class IntervalUnion {
  private:
   Piece current_{};
   bool open_ = false;
-};
-
-// Where the conflicts of a pair go. kStopAtFirst: only whether there is one.
-struct ReportSink {
-  static constexpr bool kStopAtFirst = false;
-  std::vector<Conflict>* out;
-  void conflict(int a, int b, const Piece& m) { out->push_back(Conflict{a, b, m.begin, m.end, m.penetration}); }
-};
-
-struct SeveritySink {
-  static constexpr bool kStopAtFirst = false;
-  double total = 0.0;
-  // The term of conflict_severity() for one conflict, summed in report order,
-  // so both agree to the last bit (a test checks it).
-  void conflict(int, int, const Piece& m) { total += m.penetration * (1.0 + (m.end - m.begin)); }
-};
-
-struct AnySink {
-  static constexpr bool kStopAtFirst = true;
-  void conflict(int, int, const Piece&) {}
 };
 
 // Records in pieces[count] the overlap of one box pair over [s, e] (sorted

@@ -5,14 +5,18 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "detectors/conflict_sinks.hpp"
 #include "detectors/pairs.hpp"
 
 namespace deconflict {
 
 namespace {
 
+using detail::AnySink;
 using detail::Cursor;
 using detail::PairContext;
+using detail::ReportSink;
+using detail::SeveritySink;
 using detail::TimeSpan;
 
 // A run of consecutive conflicting samples.
@@ -20,24 +24,6 @@ struct Run {
   double begin;
   double end;
   double penetration;
-};
-
-struct ReportSink {
-  static constexpr bool kStopAtFirst = false;
-  std::vector<Conflict>* out;
-  void conflict(int a, int b, const Run& r) { out->push_back(Conflict{a, b, r.begin, r.end, r.penetration}); }
-};
-
-struct SeveritySink {
-  static constexpr bool kStopAtFirst = false;
-  double total = 0.0;
-  // conflict_severity()'s term, in report order.
-  void conflict(int, int, const Run& r) { total += r.penetration * (1.0 + (r.end - r.begin)); }
-};
-
-struct AnySink {
-  static constexpr bool kStopAtFirst = true;
-  void conflict(int, int, const Run&) {}
 };
 
 // min over axes of (h − |d|): positive exactly when the boxes overlap strictly.
@@ -126,6 +112,17 @@ bool sample_pair(const PairContext& context, int a, int b, TimeSpan span, double
   return false;
 }
 
+// sample_pair() over every candidate pair, until the sink stops at a first
+// conflict; returns whether it did.
+template <class Sink>
+bool sample_all(const Scenario& scenario, const Solution& solution, int broad_phase_min_uavs, double step,
+                Sink& sink) {
+  return detail::for_each_candidate_pair(scenario, solution, broad_phase_min_uavs,
+                                         [&](const PairContext& context, int a, int b, TimeSpan span) {
+                                           return sample_pair(context, a, b, span, step, sink);
+                                         });
+}
+
 }  // namespace
 
 SampledDetector::SampledDetector(double step, int broad_phase_min_uavs)
@@ -137,27 +134,18 @@ SampledDetector::SampledDetector(double step, int broad_phase_min_uavs)
 std::vector<Conflict> SampledDetector::report(const Scenario& scenario, const Solution& solution) const {
   std::vector<Conflict> out;
   ReportSink sink{&out};
-  detail::for_each_candidate_pair(scenario, solution, broad_phase_min_uavs_,
-                                  [&](const PairContext& context, int a, int b, TimeSpan span) {
-                                    return sample_pair(context, a, b, span, step_, sink);
-                                  });
+  sample_all(scenario, solution, broad_phase_min_uavs_, step_, sink);
   return out;
 }
 
 bool SampledDetector::any_conflict(const Scenario& scenario, const Solution& solution) const {
   AnySink sink;
-  return detail::for_each_candidate_pair(scenario, solution, broad_phase_min_uavs_,
-                                         [&](const PairContext& context, int a, int b, TimeSpan span) {
-                                           return sample_pair(context, a, b, span, step_, sink);
-                                         });
+  return sample_all(scenario, solution, broad_phase_min_uavs_, step_, sink);
 }
 
 double SampledDetector::severity(const Scenario& scenario, const Solution& solution) const {
   SeveritySink sink;
-  detail::for_each_candidate_pair(scenario, solution, broad_phase_min_uavs_,
-                                  [&](const PairContext& context, int a, int b, TimeSpan span) {
-                                    return sample_pair(context, a, b, span, step_, sink);
-                                  });
+  sample_all(scenario, solution, broad_phase_min_uavs_, step_, sink);
   return sink.total;
 }
 
