@@ -15,6 +15,7 @@
 #include "solver/solve.hpp"
 #include "solver/uav_sets.hpp"
 #include "solver/whole_plan.hpp"
+#include "tests/conflict_checks.hpp"
 #include "tests/support.hpp"
 
 #include <gtest/gtest.h>
@@ -24,7 +25,6 @@
 #include <memory>
 #include <set>
 #include <string>
-#include <tuple>
 #include <vector>
 
 namespace deconflict {
@@ -71,6 +71,8 @@ TEST(PassBudget, WavesEndAtTheirShareOfThePassAndAnUnlimitedPartGetsThePapersRun
   EXPECT_EQ(*unlimited->iterations, 100);
 }
 
+using test::by_pair;
+using test::expect_same_conflicts;
 using test::same_trajectories;
 using test::same_trajectory;
 
@@ -207,14 +209,8 @@ TEST(Decompose, ExactActiveQueriesMatchTheFilteredReport) {
     const std::vector<Conflict> fast = exact.report_active(sc, nominal, active);
     // The base class's default: the full report without inactive pairs.
     const std::vector<Conflict> filtered = exact.Detector::report_active(sc, nominal, active);
-    ASSERT_EQ(fast.size(), filtered.size()) << uavs;
-    for (std::size_t k = 0; k < fast.size(); ++k) {
-      EXPECT_EQ(fast[k].a, filtered[k].a);
-      EXPECT_EQ(fast[k].b, filtered[k].b);
-      EXPECT_EQ(fast[k].t_begin, filtered[k].t_begin);
-      EXPECT_EQ(fast[k].t_end, filtered[k].t_end);
-      EXPECT_EQ(fast[k].penetration, filtered[k].penetration);
-    }
+    SCOPED_TRACE(uavs);
+    expect_same_conflicts(fast, filtered);
     EXPECT_FALSE(fast.empty()) << uavs;
     EXPECT_LT(fast.size(), exact.report(sc, nominal).size()) << uavs;
     EXPECT_DOUBLE_EQ(exact.severity_active(sc, nominal, active), conflict_severity(fast));
@@ -599,13 +595,6 @@ double terms_of(const WholePlan& whole, const std::vector<int>& uavs) {
   return sum;
 }
 
-std::vector<std::tuple<int, int, double, double>> pairs_and_times(const std::vector<Conflict>& conflicts) {
-  std::vector<std::tuple<int, int, double, double>> out;
-  for (const Conflict& c : conflicts) out.emplace_back(c.a, c.b, c.t_begin, c.t_end);
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 TEST(DecomposeParts, APlansMisfitsAreTheSameByTheNearIndexAndByThePlanIndex) {
   const Scenario sc = swarm(60);
   const WholePlan near(sc);
@@ -616,7 +605,7 @@ TEST(DecomposeParts, APlansMisfitsAreTheSameByTheNearIndexAndByThePlanIndex) {
     OwnPlan plan;
     for (const int i : members) plan.push_back(delayed(near, i, 2.0));
     const std::vector<Conflict> by_near = near.misfits(members, plan);
-    EXPECT_EQ(pairs_and_times(by_near), pairs_and_times(indexed.misfits(members, plan)));
+    expect_same_conflicts(by_pair(by_near), by_pair(indexed.misfits(members, plan)));
     for (const Conflict& c : by_near) EXPECT_FALSE(contains(members, c.a) && contains(members, c.b));
     found += by_near.size();
   }
@@ -639,7 +628,7 @@ TEST(DecomposeParts, AnAcceptedPlanChangesTheWholePlansCostsAndLateness) {
   double sum = 0.0;
   for (int i = 0; i < sc.size(); ++i) sum += whole.own_cost(i, whole.trajectory(i));
   EXPECT_DOUBLE_EQ(whole.own_costs(), sum);
-  EXPECT_EQ(pairs_and_times(whole.conflicts()), pairs_and_times(ExactDetector().report(sc, whole.plan())));
+  expect_same_conflicts(whole.conflicts(), ExactDetector().report(sc, whole.plan()));
   whole.accept({0}, {nominal});
   EXPECT_FALSE(whole.late(0));
   EXPECT_EQ(whole.late_count(), 0);

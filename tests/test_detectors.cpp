@@ -32,6 +32,7 @@
 #include "detectors/catalog.hpp"
 #include "detectors/exact.hpp"
 #include "detectors/sampled.hpp"
+#include "tests/conflict_checks.hpp"
 
 #include <tbb/global_control.h>
 
@@ -58,6 +59,8 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace deconflict {
 namespace {
+
+using test::expect_same_conflicts;
 
 constexpr double kTol = 1e-9;
 
@@ -461,27 +464,9 @@ TEST(Detectors, ReportIsSortedAndReportForFiltersIt) {
       std::vector<Conflict> expected;
       for (const Conflict& x : r)
         if (x.a == i || x.b == i) expected.push_back(x);
-      const std::vector<Conflict> mine = d->report_for(c.scenario, c.solution, i);
-      ASSERT_EQ(mine.size(), expected.size()) << d->name() << " uav " << i;
-      for (std::size_t k = 0; k < mine.size(); ++k) {
-        EXPECT_EQ(mine[k].a, expected[k].a);
-        EXPECT_EQ(mine[k].b, expected[k].b);
-        EXPECT_EQ(mine[k].t_begin, expected[k].t_begin);
-        EXPECT_EQ(mine[k].t_end, expected[k].t_end);
-        EXPECT_EQ(mine[k].penetration, expected[k].penetration);
-      }
+      SCOPED_TRACE(d->name() + " uav " + std::to_string(i));
+      expect_same_conflicts(d->report_for(c.scenario, c.solution, i), expected);
     }
-  }
-}
-
-void expect_same_reports(const std::vector<Conflict>& x, const std::vector<Conflict>& y) {
-  ASSERT_EQ(x.size(), y.size());
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    EXPECT_EQ(x[k].a, y[k].a);
-    EXPECT_EQ(x[k].b, y[k].b);
-    EXPECT_EQ(x[k].t_begin, y[k].t_begin);
-    EXPECT_EQ(x[k].t_end, y[k].t_end);
-    EXPECT_EQ(x[k].penetration, y[k].penetration);
   }
 }
 
@@ -501,7 +486,7 @@ TEST(BroadPhase, OneThreadAndTwoGiveTheSameCandidatesAndReport) {
   EXPECT_EQ(broad_phase_pairs(c.scenario, c.solution), pairs_one);
   EXPECT_GT(pairs_one.size(), 4u * 64u);  // several chunks of 64 pairs for the report
   EXPECT_FALSE(report_one.empty());
-  expect_same_reports(grid.report(c.scenario, c.solution), report_one);
+  expect_same_conflicts(grid.report(c.scenario, c.solution), report_one);
 }
 
 TEST(BroadPhase, GivesTheSameConflictsAsAllPairs) {
@@ -513,7 +498,7 @@ TEST(BroadPhase, GivesTheSameConflictsAsAllPairs) {
       const Case c = random_case(seed, 320, 120.0, presence);
       const std::vector<Conflict> expected = all_pairs.report(c.scenario, c.solution);
       EXPECT_GT(expected.size(), 50u);
-      expect_same_reports(grid.report(c.scenario, c.solution), expected);
+      expect_same_conflicts(grid.report(c.scenario, c.solution), expected);
       EXPECT_EQ(grid.severity(c.scenario, c.solution), all_pairs.severity(c.scenario, c.solution));
       EXPECT_EQ(grid.any_conflict(c.scenario, c.solution), !expected.empty());
 
@@ -531,7 +516,7 @@ TEST(BroadPhase, GivesTheSameConflictsAsAllPairs) {
       if (seed == 1 && presence == Presence::in_flight) {
         const SampledDetector sampled_all(0.1, INT_MAX);
         const SampledDetector sampled_grid(0.1, 0);
-        expect_same_reports(sampled_grid.report(c.scenario, c.solution), sampled_all.report(c.scenario, c.solution));
+        expect_same_conflicts(sampled_grid.report(c.scenario, c.solution), sampled_all.report(c.scenario, c.solution));
       }
     }
   }
@@ -551,7 +536,7 @@ TEST(BroadPhase, MalformedInputsGiveTheSameConflictsAsAllPairs) {
     c.solution.trajectories.pop_back();
     const std::vector<Conflict> expected = ExactDetector(INT_MAX).report(c.scenario, c.solution);
     EXPECT_GT(expected.size(), 10u);
-    expect_same_reports(ExactDetector(0).report(c.scenario, c.solution), expected);
+    expect_same_conflicts(ExactDetector(0).report(c.scenario, c.solution), expected);
     for (const Conflict& x : expected) {
       EXPECT_NE(x.a, 9);
       EXPECT_NE(x.b, 9);
@@ -626,7 +611,7 @@ TEST(BroadPhase, LargeCrossingTrafficGivesTheSameConflictsAsAllPairsOnASample) {
     std::sort(expected.begin(), expected.end(), [](const Conflict& x, const Conflict& y) {
       return std::tie(x.a, x.b, x.t_begin) < std::tie(y.a, y.b, y.t_begin);
     });
-    expect_same_reports(mine, expected);
+    expect_same_conflicts(mine, expected);
     compared += expected.size();
   }
   EXPECT_GT(compared, 200u);  // the sample meets the wide UAV and the rows at the sides
@@ -635,7 +620,7 @@ TEST(BroadPhase, LargeCrossingTrafficGivesTheSameConflictsAsAllPairsOnASample) {
 TEST(BroadPhase, DefaultThresholdSwitchesItOn) {
   // Above the default threshold ExactDetector() must still equal all pairs.
   const Case c = random_case(3, kDefaultBroadPhaseMinUavs + 20, 50.0, Presence::always);
-  expect_same_reports(ExactDetector().report(c.scenario, c.solution),
+  expect_same_conflicts(ExactDetector().report(c.scenario, c.solution),
                       ExactDetector(INT_MAX).report(c.scenario, c.solution));
 }
 

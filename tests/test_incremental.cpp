@@ -13,6 +13,7 @@
 #include "problems/incremental.hpp"
 #include "seeders/priority_planner.hpp"
 #include "seeders/seed_tools.hpp"
+#include "tests/conflict_checks.hpp"
 
 #include <gtest/gtest.h>
 
@@ -24,6 +25,7 @@ namespace deconflict {
 namespace {
 
 using Engine = std::mt19937_64;
+using test::expect_same_conflicts;
 
 double uniform(Engine& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
@@ -81,17 +83,6 @@ std::vector<int> draw_uavs(int n, std::size_t k, Engine& rng) {
   std::shuffle(all.begin(), all.end(), rng);
   all.resize(k);
   return all;
-}
-
-void expect_same_conflicts(const std::vector<Conflict>& got, const std::vector<Conflict>& want) {
-  ASSERT_EQ(got.size(), want.size());
-  for (std::size_t k = 0; k < got.size(); ++k) {
-    EXPECT_EQ(got[k].a, want[k].a);
-    EXPECT_EQ(got[k].b, want[k].b);
-    EXPECT_EQ(got[k].t_begin, want[k].t_begin);
-    EXPECT_EQ(got[k].t_end, want[k].t_end);
-    EXPECT_EQ(got[k].penetration, want[k].penetration);
-  }
 }
 
 struct Tally {
