@@ -1,10 +1,13 @@
 // Helpers that several test programs share (each tests/test_*.cpp is an
-// executable of its own): plans compared to the bit, the small random
-// scenarios the optimizer tests solve, what a refused generation says, and an
-// observer that stops a run. Header only: it adds nothing to link.
+// executable of its own): plans compared to the bit, a quadrotor by its
+// route, the small random scenarios the optimizer tests solve, what a
+// refused generation says, and an observer that stops a run. Header only: it
+// adds nothing to link.
 #pragma once
 
 #include "core/error.hpp"
+#include "core/geometry.hpp"
+#include "core/scenario.hpp"
 #include "core/solution.hpp"
 #include "core/trajectory.hpp"
 #include "generators/families.hpp"
@@ -12,6 +15,8 @@
 
 #include <cstddef>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace deconflict::test {
 
@@ -29,6 +34,17 @@ inline bool same_trajectories(const Solution& a, const Solution& b) {
   for (std::size_t i = 0; i < a.trajectories.size(); ++i)
     if (!same_trajectory(a.trajectories[i], b.trajectories[i])) return false;
   return true;
+}
+
+// A quadrotor (boxes that overlap horizontally within 1.0 m, vertically
+// within 0.45 m: docs/FORMATS.md) flying `waypoints` from t = 0, due at `eta`.
+inline UavSpec quadrotor(const std::string& id, std::vector<Vec3> waypoints, double eta) {
+  UavSpec u;
+  u.id = id;
+  u.waypoints = std::move(waypoints);
+  u.eta = eta;
+  u.envelope = quadrotor_envelope();
+  return u;
 }
 
 // Scenario `index` of the random family with `uavs` UAVs, generator seed 11.

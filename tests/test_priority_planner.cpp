@@ -15,6 +15,7 @@
 #include "seeders/vertical.hpp"
 
 #include "tests/seed_checks.hpp"
+#include "tests/support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -28,19 +29,11 @@ namespace {
 const ExactDetector kDetector;
 
 using test::expect_well_formed;
+using test::quadrotor;
 
 Scenario generated(const std::string& family, int uavs, double size, int index = 0, long long seed = 1) {
   FamilyOptions o = family_options(family, {{"uavs", uavs}, {"size", size}, {"seed", static_cast<double>(seed)}});
   return generate_scenario(family, o, index);
-}
-
-UavSpec quadrotor(const std::string& id, std::vector<Vec3> waypoints, double eta) {
-  UavSpec u;
-  u.id = id;
-  u.waypoints = std::move(waypoints);
-  u.eta = eta;
-  u.envelope = quadrotor_envelope();
-  return u;
 }
 
 TEST(PriorityPlanner, DenseRandomTrafficGetsAConflictFreePlan) {

@@ -5,6 +5,7 @@
 #include "problems/catalog.hpp"
 #include "problems/speed_only.hpp"
 #include "problems/waypoint_speed.hpp"
+#include "tests/support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,21 +15,15 @@
 namespace deconflict {
 namespace {
 
-UavSpec straight_uav(const std::string& id, Vec3 from, Vec3 to, double eta) {
-  UavSpec u;
-  u.id = id;
-  u.waypoints = {from, to};
-  u.eta = eta;
-  u.envelope = quadrotor_envelope();
-  return u;
-}
+using test::quadrotor;
 
 // Two UAVs crossing at (5, 5, 1.5) at t = 4: UAV0 west->east, UAV1 south->north, 1 m/s.
 Scenario crossing() {
   Scenario sc;
   sc.name = "crossing";
   sc.workspace = {Vec3(0, 0, 0), Vec3(10, 10, 3)};
-  sc.uavs = {straight_uav("A", {1, 5, 1.5}, {9, 5, 1.5}, 8.0), straight_uav("B", {5, 1, 1.5}, {5, 9, 1.5}, 8.0)};
+  sc.uavs = {quadrotor("A", {Vec3(1, 5, 1.5), Vec3(9, 5, 1.5)}, 8.0),
+             quadrotor("B", {Vec3(5, 1, 1.5), Vec3(5, 9, 1.5)}, 8.0)};
   return sc;
 }
 
@@ -43,7 +38,7 @@ Scenario routes() {
   a.eta = 18.0;  // 18 m at 1 m/s: at (8,2) at t=6, (8,8) at t=12
   a.envelope = quadrotor_envelope();
   // B leaves (5,5) at t = 6 at 1 m/s: at (8,5) at t = 9, just when A passes there.
-  UavSpec b = straight_uav("B", {5, 5, 1.5}, {9.5, 5, 1.5}, 10.5);
+  UavSpec b = quadrotor("B", {Vec3(5, 5, 1.5), Vec3(9.5, 5, 1.5)}, 10.5);
   b.start_time = 6.0;
   sc.uavs = {a, b};
   return sc;
@@ -207,7 +202,7 @@ TEST(WaypointSpeed, LatenessOfOneLegCarriesOverAndIsPenalised) {
 
 TEST(ProblemSpec, OnlyUavsInConflictAreVariables) {
   Scenario sc = crossing();
-  sc.uavs.push_back(straight_uav("C", {1, 9, 2.5}, {9, 9, 2.5}, 8.0));  // far from both
+  sc.uavs.push_back(quadrotor("C", {Vec3(1, 9, 2.5), Vec3(9, 9, 2.5)}, 8.0));  // far from both
   const std::vector<Conflict> conflicts = ExactDetector().report(sc, nominal_plan(sc));
   ProblemSpec spec;
   EXPECT_EQ(variable_uavs(sc, conflicts, spec), (std::vector<int>{0, 1}));

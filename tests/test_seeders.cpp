@@ -35,20 +35,10 @@ namespace {
 
 using test::expect_well_formed;
 using test::near;
+using test::quadrotor;
 using test::same_trajectory;
 
 const ExactDetector kDetector;
-
-// The quadrotor: boxes overlap horizontally within 1.0 m, vertically within
-// 0.45 m (docs/FORMATS.md).
-UavSpec uav(const std::string& id, std::vector<Vec3> waypoints, double eta) {
-  UavSpec u;
-  u.id = id;
-  u.waypoints = std::move(waypoints);
-  u.eta = eta;
-  u.envelope = quadrotor_envelope();
-  return u;
-}
 
 Scenario hand_made(const std::string& name, std::vector<UavSpec> uavs) {
   Scenario s;
@@ -138,8 +128,8 @@ bool auto_seeds(const Scenario& scenario) { return !checked_auto(scenario).empty
 
 // Two quadrotors swapping places along y = 5 at 1.5 m, 8 m in 8 s each.
 Scenario head_on_swap() {
-  return hand_made("swap", {uav("A", {Vec3(1, 5, 1.5), Vec3(9, 5, 1.5)}, 8.0),
-                            uav("B", {Vec3(9, 5, 1.5), Vec3(1, 5, 1.5)}, 8.0)});
+  return hand_made("swap", {quadrotor("A", {Vec3(1, 5, 1.5), Vec3(9, 5, 1.5)}, 8.0),
+                            quadrotor("B", {Vec3(9, 5, 1.5), Vec3(1, 5, 1.5)}, 8.0)});
 }
 
 
@@ -229,13 +219,14 @@ TEST(Seeders, InFlightPresenceIsRespected) {
 
 // --------------------------------------------------------------- hand-made
 
-// /work/shared/examples/routes-2.json: UAV0 flies three legs around a square,
-// UAV1 crosses it south to north through an inner waypoint 0.1 m higher;
-// they meet on UAV0's first leg at x = 5.
+// The shipped routes-2 example (examples/scenarios/routes-2.json): UAV0 flies
+// a square's three sides at 1.5 m, 18 m in 18 s; UAV1 crosses it twice,
+// south to north along x = 5 from y = 0.5 to 9.5 in 18 s, through an inner
+// waypoint 0.1 m higher; they meet on UAV0's first leg at x = 5.
 Scenario routes_2() {
   return hand_made("routes-2",
-                   {uav("UAV0", {Vec3(2, 2, 1.5), Vec3(8, 2, 1.5), Vec3(8, 8, 1.5), Vec3(2, 8, 1.5)}, 18.0),
-                    uav("UAV1", {Vec3(5, 0.5, 1.5), Vec3(5, 5, 1.6), Vec3(5, 9.5, 1.5)}, 18.004444)});
+                   {quadrotor("UAV0", {Vec3(2, 2, 1.5), Vec3(8, 2, 1.5), Vec3(8, 8, 1.5), Vec3(2, 8, 1.5)}, 18.0),
+                    quadrotor("UAV1", {Vec3(5, 0.5, 1.5), Vec3(5, 5, 1.6), Vec3(5, 9.5, 1.5)}, 18.004444)});
 }
 
 TEST(Seeders, MultiWaypointRoutesKeepEveryWaypoint) {
@@ -263,8 +254,8 @@ TEST(Seeders, MultiWaypointRoutesKeepEveryWaypoint) {
 TEST(Seeders, AUavNotInConflictKeepsItsNominalTrajectoryExactly) {
   Scenario s = head_on_swap();
   // Far from the swap, on its own lane: never near A or B.
-  s.uavs.push_back(uav("C", {Vec3(1, 9, 1.0), Vec3(9, 9.5, 2.0)}, 9.0));
-  s.uavs.push_back(uav("D", {Vec3(9, 1, 1.0), Vec3(2, 1, 2.5), Vec3(1, 1.5, 2.5)}, 10.0));
+  s.uavs.push_back(quadrotor("C", {Vec3(1, 9, 1.0), Vec3(9, 9.5, 2.0)}, 9.0));
+  s.uavs.push_back(quadrotor("D", {Vec3(9, 1, 1.0), Vec3(2, 1, 2.5), Vec3(1, 1.5, 2.5)}, 10.0));
   for (const auto& seeder : every_seeder()) {
     const SeedResult r = checked_seed(*seeder, s);
     if (!r.solution) continue;
@@ -278,8 +269,8 @@ TEST(Seeders, AUavNotInConflictKeepsItsNominalTrajectoryExactly) {
 // Nominally dx = |4 − 2t| < 1 for t in (1.5, 2.5) and dy = 0.5t < 1 for
 // t < 2: a conflict on (1.5, 2).
 Scenario leaves_first() {
-  return hand_made("leaves-first", {uav("UAV0", {Vec3(1, 5, 1.5), Vec3(9, 5, 1.5)}, 4.0),
-                                    uav("UAV1", {Vec3(5, 5, 1.5), Vec3(5, 9, 1.5)}, 8.0)});
+  return hand_made("leaves-first", {quadrotor("UAV0", {Vec3(1, 5, 1.5), Vec3(9, 5, 1.5)}, 4.0),
+                                    quadrotor("UAV1", {Vec3(5, 5, 1.5), Vec3(5, 9, 1.5)}, 8.0)});
 }
 
 TEST(OneAtATime, OrdersByWhoBlocksWhomNotByIndex) {
@@ -332,7 +323,7 @@ TEST(OneAtATime, AUavBroughtIntoConflictJoinsTheTurns) {
   // start at (1, 5) at t = 6, after UAV0 would have left: nominally clear.
   // In turns UAV0 waits there until t = 8, so C must join the turns.
   Scenario s = leaves_first();
-  s.uavs.push_back(uav("C", {Vec3(1, 1, 1.5), Vec3(1, 9, 1.5)}, 12.0));  // at y = 5 at t = 6
+  s.uavs.push_back(quadrotor("C", {Vec3(1, 1, 1.5), Vec3(1, 9, 1.5)}, 12.0));  // at y = 5 at t = 6
   ASSERT_EQ(conflicting_uavs(kDetector.report(s, nominal_plan(s))), (std::vector<int>{0, 1}));
   const SeedResult r = checked_seed(OneAtATimeSeeder(), s);
   ASSERT_TRUE(r.solution) << r.note;
@@ -344,7 +335,7 @@ TEST(OneAtATime, AUavBroughtIntoConflictJoinsTheTurns) {
 TEST(TwoVelocity, TrajectoryOfATwoWaypointRouteIsThePapersVector) {
   // 10 m in 10 s (v0 = 1); change at s = 4 after u1 = 2 (t = 2), then the
   // remaining 6 m in 8 s: u2 = 0.75, arriving at 10.
-  const UavSpec u = uav("U", {Vec3(0, 0, 1), Vec3(10, 0, 1)}, 10.0);
+  const UavSpec u = quadrotor("U", {Vec3(0, 0, 1), Vec3(10, 0, 1)}, 10.0);
   const Trajectory4D t = two_velocity_trajectory(u, 4.0, 2.0, 0.75);
   ASSERT_EQ(t.size(), 3u);
   EXPECT_DOUBLE_EQ(t.points()[1].t, 2.0);
@@ -356,7 +347,7 @@ TEST(TwoVelocity, ChangePointLandsOnItsLegAndKeepsTheWaypoints) {
   // Legs of 4 m and 6 m (L = 10, 10 s); s = 6 at u1 = 1.5 is 2 m up the
   // second leg: corner at 4/1.5 = 2.667 s, change point (4, 2) at 6/1.5 = 4 s,
   // then 4 m at u2 = 4/6 until 10 s.
-  const UavSpec u = uav("U", {Vec3(0, 0, 1), Vec3(4, 0, 1), Vec3(4, 6, 1)}, 10.0);
+  const UavSpec u = quadrotor("U", {Vec3(0, 0, 1), Vec3(4, 0, 1), Vec3(4, 6, 1)}, 10.0);
   const Trajectory4D t = two_velocity_trajectory(u, 6.0, 1.5, 4.0 / 6.0);
   ASSERT_EQ(t.size(), 4u);
   EXPECT_NEAR(t.points()[1].t, 4.0 / 1.5, 1e-12);
@@ -370,8 +361,8 @@ TEST(TwoVelocity, ChangePointLandsOnItsLegAndKeepsTheWaypoints) {
 
 TEST(TwoVelocity, CrossingIsResolvedOnTimeByTheSecondUavAlone) {
   // A west->east and B south->north through (5, 5) at t = 4, 8 m in 8 s.
-  const Scenario s = hand_made("cross", {uav("A", {Vec3(1, 5, 1.5), Vec3(9, 5, 1.5)}, 8.0),
-                                         uav("B", {Vec3(5, 1, 1.5), Vec3(5, 9, 1.5)}, 8.0)});
+  const Scenario s = hand_made("cross", {quadrotor("A", {Vec3(1, 5, 1.5), Vec3(9, 5, 1.5)}, 8.0),
+                                         quadrotor("B", {Vec3(5, 1, 1.5), Vec3(5, 9, 1.5)}, 8.0)});
   const SeedResult r = checked_seed(TwoVelocitySeeder(), s);
   ASSERT_TRUE(r.solution) << r.note;
   EXPECT_TRUE(on_time(s, *r.solution));
@@ -387,8 +378,8 @@ TEST(TwoVelocity, GridParametersAreUsed) {
   // With one change point and two speeds (speed_min, speed_max, plus v0) the
   // cheapest conflict-free pair of the crossing is among three: fewer
   // candidates cannot cost less than the default grid's choice.
-  const Scenario s = hand_made("cross", {uav("A", {Vec3(1, 5, 1.5), Vec3(9, 5, 1.5)}, 8.0),
-                                         uav("B", {Vec3(5, 1, 1.5), Vec3(5, 9, 1.5)}, 8.0)});
+  const Scenario s = hand_made("cross", {quadrotor("A", {Vec3(1, 5, 1.5), Vec3(9, 5, 1.5)}, 8.0),
+                                         quadrotor("B", {Vec3(5, 1, 1.5), Vec3(5, 9, 1.5)}, 8.0)});
   TwoVelocityOptions coarse;
   coarse.grid_s = 1;
   coarse.grid_u = 2;
@@ -401,19 +392,11 @@ TEST(TwoVelocity, GridParametersAreUsed) {
 
 // ---------------------------------------------------------------- vertical
 
-// The shipped routes-2 example (examples/scenarios/routes-2.json): UAV0 flies
-// a square's three sides at 1.5 m, 18 m in 18 s; UAV1 crosses it twice,
-// along x = 5 from y = 0.5 to 9.5 in 18 s. No single speed change, and no
-// turn-taking on time, separates them (UAV1 must pass y = 2 before t = 2 and
-// y = 8 after t = 16); crossing at another height does.
-Scenario routes_two() {
-  Scenario s = hand_made("routes-2", {uav("UAV0", {Vec3(2, 2, 1.5), Vec3(8, 2, 1.5), Vec3(8, 8, 1.5), Vec3(2, 8, 1.5)}, 18.0),
-                                      uav("UAV1", {Vec3(5, 0.5, 1.5), Vec3(5, 5, 1.6), Vec3(5, 9.5, 1.5)}, 18.004444)});
-  return s;
-}
-
 TEST(Vertical, CrossesAtAnotherHeightOnTimeAlongTheSameGroundTrack) {
-  const Scenario s = routes_two();
+  // No single speed change, and no turn-taking on time, separates routes-2's
+  // UAVs (UAV1 must pass y = 2 before t = 2 and y = 8 after t = 16);
+  // crossing at another height does.
+  const Scenario s = routes_2();
   const SeedResult speeds = TwoVelocitySeeder().seed(s, kDetector);
   ASSERT_TRUE(!speeds.solution || !on_time(s, *speeds.solution));
   const SeedResult r = checked_seed(VerticalSeeder(), s);
@@ -446,7 +429,7 @@ TEST(Vertical, CrossesAtAnotherHeightOnTimeAlongTheSameGroundTrack) {
 }
 
 TEST(Vertical, SaysWhyWhenTheWorkspaceHasNoRoomAboveOrBelow) {
-  Scenario s = routes_two();
+  Scenario s = routes_2();
   for (UavSpec& u : s.uavs)
     for (Vec3& w : u.waypoints) w.z() = 1.5;
   s.workspace = Workspace{Vec3(0, 0, 1.5), Vec3(10, 10, 1.5 + 1e-3)};
@@ -472,7 +455,7 @@ TEST(Vertical, CrossingFlowsTakeCruiseLevelsOnTimeNearTheBound) {
 
 TEST(Vertical, LevelStepIsUsed) {
   // A finer step finds a smaller sufficient offset; the note says which.
-  const Scenario s = routes_two();
+  const Scenario s = routes_2();
   VerticalOptions coarse;
   coarse.level_step = 2.0;
   const SeedResult fine = checked_seed(VerticalSeeder(), s);
@@ -576,9 +559,9 @@ TEST(Roundabout, SaysWhyWhenConflictsDoNotCluster) {
   // (x = 1.5 at t = 1, x = 8.5 at t = 8); B crosses x = 1.5 northwards at
   // 2 m/s, at y = 5 at t = 1; C leaves at t = 4 and crosses x = 8.5
   // southwards at 1 m/s, at y = 5 at t = 8. Centre (5, 5), spread 3.5 m.
-  Scenario s = hand_made("spread", {uav("A", {Vec3(0.5, 5, 1.5), Vec3(9.5, 5, 1.5)}, 9.0),
-                                    uav("B", {Vec3(1.5, 3, 1.5), Vec3(1.5, 9, 1.5)}, 3.0),
-                                    uav("C", {Vec3(8.5, 9, 1.5), Vec3(8.5, 1, 1.5)}, 12.0)});
+  Scenario s = hand_made("spread", {quadrotor("A", {Vec3(0.5, 5, 1.5), Vec3(9.5, 5, 1.5)}, 9.0),
+                                    quadrotor("B", {Vec3(1.5, 3, 1.5), Vec3(1.5, 9, 1.5)}, 3.0),
+                                    quadrotor("C", {Vec3(8.5, 9, 1.5), Vec3(8.5, 1, 1.5)}, 12.0)});
   s.uavs[2].start_time = 4.0;
   const std::vector<Conflict> nominal = kDetector.report(s, nominal_plan(s));
   ASSERT_EQ(conflicting_uavs(nominal), (std::vector<int>{0, 1, 2}));
@@ -622,8 +605,8 @@ TEST(Auto, KeepsThePlanOfEverySeederItRunsInItsOrder) {
 }
 
 TEST(Auto, ConflictFreeScenarioGivesTheNominalPlan) {
-  const Scenario s = hand_made("apart", {uav("A", {Vec3(1, 1, 1.5), Vec3(9, 1, 1.5)}, 8.0),
-                                         uav("B", {Vec3(1, 9, 1.5), Vec3(9, 9, 1.5)}, 8.0)});
+  const Scenario s = hand_made("apart", {quadrotor("A", {Vec3(1, 1, 1.5), Vec3(9, 1, 1.5)}, 8.0),
+                                         quadrotor("B", {Vec3(1, 9, 1.5), Vec3(9, 9, 1.5)}, 8.0)});
   for (const auto& seeder : every_seeder()) {
     const SeedResult r = checked_seed(*seeder, s);
     ASSERT_TRUE(r.solution) << seeder->name();
