@@ -1,5 +1,6 @@
-// The determinism check several optimizer test programs share: the same
-// seed gives the same run, serially and with parallel batch evaluation.
+// What several optimizer test programs share: a solve's options by its
+// optimizer, evaluation budget and seed, and the determinism check (the same
+// seed gives the same run, serially and with parallel batch evaluation).
 // The assertions are inside the helper: a failure is reported at a line of
 // this file, under the name of the test that called it. Header only, like
 // support.hpp.
@@ -11,8 +12,18 @@
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <cstdint>
+#include <string>
 
 namespace deconflict::test {
+
+inline SolveOptions solve_options(const std::string& optimizer, long long evaluations, std::uint64_t seed) {
+  SolveOptions o;
+  o.optimizer = optimizer;
+  o.budget.evaluations = evaluations;
+  o.seed = seed;
+  return o;
+}
 
 // Solves twice serially and once in parallel with options o (o.parallel is
 // set for each) and expects the three runs identical: trajectories to the

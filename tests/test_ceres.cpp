@@ -11,6 +11,7 @@
 #include "optimizers/optimizer.hpp"
 #include "problems/catalog.hpp"
 #include "solver/solve.hpp"
+#include "tests/solve_support.hpp"
 #include "tests/support.hpp"
 
 #include <gtest/gtest.h>
@@ -124,11 +125,7 @@ TEST(CeresDecode, NothingForAnEncodingWithoutATemplatedDecoder) {
 }
 
 SolveOptions options(const std::string& optimizer, long long evaluations) {
-  SolveOptions o;
-  o.optimizer = optimizer;
-  o.budget.evaluations = evaluations;
-  o.seed = 7;
-  return o;
+  return test::solve_options(optimizer, evaluations, 7);
 }
 
 TEST(Ceres, AfterPsoIsFeasibleAndUsuallyNoWorseThanPsoAlone) {

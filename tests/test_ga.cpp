@@ -27,11 +27,7 @@ using test::random_scenario;
 using test::same_trajectories;
 
 SolveOptions options(const std::string& optimizer, long long evaluations) {
-  SolveOptions o;
-  o.optimizer = optimizer;
-  o.budget.evaluations = evaluations;
-  o.seed = 5;
-  return o;
+  return test::solve_options(optimizer, evaluations, 5);
 }
 
 double median(std::vector<double> v) {

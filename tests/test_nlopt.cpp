@@ -9,6 +9,7 @@
 #include "optimizers/registry.hpp"
 #include "problems/catalog.hpp"
 #include "solver/solve.hpp"
+#include "tests/solve_support.hpp"
 #include "tests/support.hpp"
 
 #include <gtest/gtest.h>
@@ -26,13 +27,10 @@ using test::StopAt;
 Scenario small_scenario() { return random_scenario(3, 0); }
 
 SolveOptions options(const std::string& algorithm, long long evaluations) {
-  SolveOptions o;
-  o.optimizer = "nlopt:" + algorithm;
+  SolveOptions o = test::solve_options("nlopt:" + algorithm, evaluations, 7);
   // The roundabout's seed leaves room to improve (27.27 against about 26.2);
   // the default seeder's vertical seed is within 0.06 of the optimum here.
   o.seeder = "roundabout";
-  o.budget.evaluations = evaluations;
-  o.seed = 7;
   return o;
 }
 

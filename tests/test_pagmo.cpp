@@ -33,11 +33,7 @@ const std::vector<std::string> kAlgorithms = {
     "gwo",   "sea",  "ihs"};
 
 SolveOptions options(const std::string& algorithm, long long evaluations) {
-  SolveOptions o;
-  o.optimizer = "pagmo:" + algorithm;
-  o.budget.evaluations = evaluations;
-  o.seed = 7;
-  return o;
+  return test::solve_options("pagmo:" + algorithm, evaluations, 7);
 }
 
 std::unique_ptr<Optimizer> pagmo(const std::string& algorithm, const std::map<std::string, double>& params = {},

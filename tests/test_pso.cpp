@@ -10,6 +10,7 @@
 #include "optimizers/registry.hpp"
 #include "problems/catalog.hpp"
 #include "solver/solve.hpp"
+#include "tests/solve_support.hpp"
 #include "tests/support.hpp"
 
 #include <gtest/gtest.h>
@@ -26,13 +27,7 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-SolveOptions options(const std::string& optimizer, long long evaluations, std::uint64_t seed) {
-  SolveOptions o;
-  o.optimizer = optimizer;
-  o.budget.evaluations = evaluations;
-  o.seed = seed;
-  return o;
-}
+using test::solve_options;
 
 TEST(Pso, LeavesTheSeedOnTheEightUavCircle) {
   // Every pair conflicts and no seed is a vector of the encoding, so the
@@ -42,7 +37,7 @@ TEST(Pso, LeavesTheSeedOnTheEightUavCircle) {
   const Scenario sc = generate_scenario("circle", family_options("circle", {{"uavs", 8}}), 0);
   std::vector<double> costs;
   for (const std::uint64_t seed : {1, 2, 3, 4, 5}) {
-    const SolveResult r = solve(sc, options("pso", 10000, seed));
+    const SolveResult r = solve(sc, solve_options("pso", 10000, seed));
     ASSERT_TRUE(r.summary.seed_cost.has_value());
     EXPECT_TRUE(r.record.feasible);
     costs.push_back(r.record.cost.total());
@@ -57,10 +52,10 @@ TEST(Pso, ThePaperConfigurationIsTheFormerDefaultToTheBit) {
       {0, 43.184234051410947}, {1, 41.501684845426091}, {2, 40.378604225925152}, {3, 31.2618466671961}};
   for (const auto& [index, cost] : former) {
     const Scenario sc = generate_scenario("random", family_options("random", {{"uavs", 5}, {"seed", 1}}), index);
-    EXPECT_EQ(solve(sc, options("pso:paper", 3000, 5)).record.cost.total(), cost) << index;
+    EXPECT_EQ(solve(sc, solve_options("pso:paper", 3000, 5)).record.cost.total(), cost) << index;
   }
   const Scenario circle = generate_scenario("circle", family_options("circle", {{"uavs", 8}}), 0);
-  EXPECT_EQ(solve(circle, options("pso:paper", 10000, 2)).record.cost.total(), 77.819990007147638);
+  EXPECT_EQ(solve(circle, solve_options("pso:paper", 10000, 2)).record.cost.total(), 77.819990007147638);
 }
 
 TEST(Pso, TheTextbookBaselineTakesNoSeedParticle) {
@@ -90,7 +85,7 @@ TEST(Pso, TheTextbookBaselineTakesNoSeedParticle) {
 TEST(Pso, EachConfigurationRecordsItsOwnName) {
   const Scenario sc = random_scenario(4, 1);
   for (const char* name : {"pso", "pso:paper", "pso:textbook"}) {
-    const SolveResult r = solve(sc, options(name, 3000, 1));
+    const SolveResult r = solve(sc, solve_options(name, 3000, 1));
     ASSERT_LT(r.record.cost.total(), *r.summary.seed_cost) << name;
     EXPECT_EQ(r.record.extra["improved_by"], name);
   }
@@ -100,7 +95,7 @@ TEST(Chain, SpendsItsWholeEvaluationBudget) {
   // Ceres stops once it has converged; the chain then runs again on what is
   // left. Before, pso+ceres stopped at 4,001-4,320 of 5,000.
   for (int index = 0; index < 3; ++index) {
-    const SolveResult r = solve(random_scenario(5, index), options("pso+ceres", 5000, 1));
+    const SolveResult r = solve(random_scenario(5, index), solve_options("pso+ceres", 5000, 1));
     EXPECT_GE(r.summary.evaluations, 5000 - 40) << index;  // within one batch of the swarm (40)
     EXPECT_LE(r.summary.evaluations, 5000) << index;
   }
@@ -141,7 +136,7 @@ struct StopAfterTheSeed : Observer {
 
 TEST(Pso, AStopEndsAHugeSwarmWithinAChunk) {
   const Scenario sc = random_scenario(5, 1);
-  SolveOptions o = options("pso", 1'000'000, 1);
+  SolveOptions o = solve_options("pso", 1'000'000, 1);
   o.params["pso"]["swarm"] = 100000;
   StopAfterTheSeed stop;
   o.observer = &stop;

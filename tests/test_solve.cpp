@@ -20,13 +20,7 @@ namespace {
 using test::random_scenario;
 using test::same_trajectories;
 
-SolveOptions pso_options(long long evaluations) {
-  SolveOptions o;
-  o.optimizer = "pso";
-  o.budget.evaluations = evaluations;
-  o.seed = 5;
-  return o;
-}
+SolveOptions pso_options(long long evaluations) { return test::solve_options("pso", evaluations, 5); }
 
 TEST(Solve, PsoIsNeverWorseThanItsSeedAndEndsConflictFreeAndOnTime) {
   int improved = 0;
