@@ -2,6 +2,8 @@
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
+#include "core/solution.hpp"
+#include "detectors/exact.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +21,13 @@ Placement placement_for(const std::string& family, const FamilyOptions& options)
     throw InputError(family + ": size " + metres(options.size) + " is smaller than the UAV envelope (" +
                      metres(2.0 * bounds.half_size.x()) + " wide)");
   return placement;
+}
+
+Placement drawn_placement(const std::string& family, const FamilyOptions& options) {
+  if (options.nominal_speed_min > options.nominal_speed_max)
+    throw InputError(family + ": nominal_speed_min is above nominal_speed_max");
+  if (options.altitude_min > options.altitude_max) throw InputError(family + ": altitude_min is above altitude_max");
+  return placement_for(family, options);
 }
 
 void check_altitude(const std::string& family, const Placement& placement, double altitude, const char* what) {
@@ -95,6 +104,20 @@ Scenario empty_scenario(const std::string& family, const FamilyOptions& options,
   scenario.presence = Presence::always;
   scenario.uavs.reserve(static_cast<std::size_t>(options.uavs));
   return scenario;
+}
+
+Scenario first_draw_with_conflict(const std::string& family, const FamilyOptions& options, int index,
+                                  const std::function<void(Scenario&, RandomStream&)>& add_uavs) {
+  const ExactDetector detector;
+  RandomStream rng = RandomStream::for_scenario(options.seed, index);
+  for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
+    Scenario scenario = empty_scenario(family, options, index);
+    add_uavs(scenario, rng);
+    if (detector.any_conflict(scenario, nominal_plan(scenario))) return scenario;
+  }
+  throw InputError(family + ": no draw of " + std::to_string(options.uavs) + " UAVs on a " + metres(options.size) +
+                   " square had a conflict in its nominal plan after " + std::to_string(options.max_attempts) +
+                   " attempts (max_attempts); use more UAVs or a smaller size");
 }
 
 }  // namespace deconflict::generators

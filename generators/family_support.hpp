@@ -1,17 +1,20 @@
 // What the family builders share and nothing else needs: the inner square
 // where a UAV's position keeps its envelope inside the workspace, the
 // box-overlap clearance test between two parked UAVs, a spatial hash that
-// makes that test cheap for thousands of points, and the builders themselves
+// makes that test cheap for thousands of points, the draws kept only when
+// their nominal plan has a conflict, and the builders themselves
 // (families.cpp validates options against the catalog, then dispatches).
 #pragma once
 
 #include "generators/families.hpp"
+#include "generators/random_stream.hpp"
 
 #include "core/geometry.hpp"
 #include "core/number_text.hpp"
 #include "core/scenario.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -36,6 +39,10 @@ struct Placement {
 // or `altitude` (a z the family uses) would put it through floor or ceiling.
 Placement placement_for(const std::string& family, const FamilyOptions& options);
 void check_altitude(const std::string& family, const Placement& placement, double altitude, const char* what);
+// placement_for() of a family that draws each UAV's nominal speed and
+// altitude from [min, max]: InputError naming `family` when a range is
+// upside down.
+Placement drawn_placement(const std::string& family, const FamilyOptions& options);
 
 // True when the envelopes at p and q, each grown by margin/2, do not overlap:
 // for every pair of boxes some axis has |centre difference| >= sum of half
@@ -75,6 +82,12 @@ UavSpec straight_uav(int i, const Vec3& start, const Vec3& goal, double eta, con
 
 // The scenario shell: name, square workspace, presence "always", no UAVs yet.
 Scenario empty_scenario(const std::string& family, const FamilyOptions& options, int index);
+
+// The first of options.max_attempts draws whose nominal plan has a conflict,
+// each add_uavs() on a fresh empty_scenario() from scenario `index`'s random
+// stream; InputError naming `family` when none has.
+Scenario first_draw_with_conflict(const std::string& family, const FamilyOptions& options, int index,
+                                  const std::function<void(Scenario&, RandomStream&)>& add_uavs);
 
 Scenario build_random(const FamilyOptions& options, int index);
 Scenario build_circle(const FamilyOptions& options, int index);

@@ -15,8 +15,6 @@
 #include "generators/random_stream.hpp"
 
 #include "core/error.hpp"
-#include "core/solution.hpp"
-#include "detectors/exact.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -119,10 +117,7 @@ class LoopDraw {
 
 Scenario build_loops(const FamilyOptions& options, int index) {
   const std::string family = "loops";
-  if (options.nominal_speed_min > options.nominal_speed_max)
-    throw InputError("loops: nominal_speed_min is above nominal_speed_max");
-  if (options.altitude_min > options.altitude_max) throw InputError("loops: altitude_min is above altitude_max");
-  const Placement square = placement_for(family, options);
+  const Placement square = drawn_placement(family, options);
   check_altitude(family, square, options.altitude_min, "altitude_min");
   check_altitude(family, square, options.altitude_max, "altitude_max");
   // A UAV on its pad must be clear of the traffic above it.
@@ -134,16 +129,9 @@ Scenario build_loops(const FamilyOptions& options, int index) {
     throw InputError("loops: a " + metres(options.size) + " square holds fewer than two lanes " +
                      metres(options.spacing) + " apart; use a larger size or a smaller spacing");
 
-  const ExactDetector detector;
-  RandomStream rng = RandomStream::for_scenario(options.seed, index);
-  for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
-    Scenario scenario = empty_scenario(family, options, index);
+  return first_draw_with_conflict(family, options, index, [&](Scenario& scenario, RandomStream& rng) {
     LoopDraw(options, square, rng).add_uavs(scenario);
-    if (detector.any_conflict(scenario, nominal_plan(scenario))) return scenario;
-  }
-  throw InputError("loops: no draw of " + std::to_string(options.uavs) + " UAVs on a " + metres(options.size) +
-                   " square had a conflict in its nominal plan after " + std::to_string(options.max_attempts) +
-                   " attempts (max_attempts); use more UAVs or a smaller size");
+  });
 }
 
 }  // namespace deconflict::generators

@@ -5,8 +5,6 @@
 #include "generators/random_stream.hpp"
 
 #include "core/error.hpp"
-#include "core/solution.hpp"
-#include "detectors/exact.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -122,27 +120,16 @@ class RandomDraw {
 
 Scenario build_random(const FamilyOptions& options, int index) {
   const std::string family = "random";
-  if (options.nominal_speed_min > options.nominal_speed_max)
-    throw InputError("random: nominal_speed_min is above nominal_speed_max");
-  if (options.altitude_min > options.altitude_max) throw InputError("random: altitude_min is above altitude_max");
-  const Placement square = placement_for(family, options);
+  const Placement square = drawn_placement(family, options);
   if (options.route_length > 0.0 && options.route_length > std::hypot(square.width(), square.depth()))
     throw InputError("random: route_length " + metres(options.route_length) + " does not fit in a " +
                      metres(options.size) + " square; use a larger size or a shorter route");
   check_altitude(family, square, options.altitude_min, "altitude_min");
   check_altitude(family, square, options.altitude_max, "altitude_max");
 
-  const ExactDetector detector;
-  RandomStream rng = RandomStream::for_scenario(options.seed, index);
-  for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
-    Scenario scenario = empty_scenario(family, options, index);
+  return first_draw_with_conflict(family, options, index, [&](Scenario& scenario, RandomStream& rng) {
     RandomDraw(options, square, rng).add_uavs(scenario);
-    if (detector.any_conflict(scenario, nominal_plan(scenario))) return scenario;
-  }
-  throw InputError("random: no draw of " + std::to_string(options.uavs) + " UAVs on a " +
-                   metres(options.size) + " square had a conflict in its nominal plan after " +
-                   std::to_string(options.max_attempts) +
-                   " attempts (max_attempts); use more UAVs or a smaller size");
+  });
 }
 
 }  // namespace deconflict::generators
