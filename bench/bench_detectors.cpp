@@ -54,6 +54,18 @@ Vec3 on_side(int side, double f, double size, double z) {
   }
 }
 
+// UAV i of an input: a quadrotor flying `waypoints` from t = 0 at `speed`
+// (m/s, in [0.5, 1.5) as drawn).
+UavSpec bench_uav(int i, std::vector<Vec3> waypoints, double speed) {
+  UavSpec uav;
+  uav.id = std::to_string(i);
+  uav.waypoints = std::move(waypoints);
+  uav.start_time = 0.0;
+  uav.eta = uav.route_length() / speed;
+  uav.envelope = quadrotor_envelope();
+  return uav;
+}
+
 Input make_input(int uavs, double size, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -70,13 +82,7 @@ Input make_input(int uavs, double size, unsigned seed) {
     Vec3 via = 0.5 * (from + to) + 0.2 * size * Vec3(unit(rng) - 0.5, unit(rng) - 0.5, 0.0);
     via = via.cwiseMax(Vec3::Zero()).cwiseMin(Vec3(size, size, 0.0));
     via.z() = 1.0 + unit(rng);
-    UavSpec uav;
-    uav.id = std::to_string(i);
-    uav.waypoints = {from, via, to};
-    uav.start_time = 0.0;
-    uav.eta = uav.route_length() / (0.5 + unit(rng));  // nominal speed in [0.5, 1.5) m/s
-    uav.envelope = quadrotor_envelope();
-    in.scenario.uavs.push_back(uav);
+    in.scenario.uavs.push_back(bench_uav(i, {from, via, to}, 0.5 + unit(rng)));
   }
   in.solution = nominal_plan(in.scenario);
   return in;
@@ -353,13 +359,7 @@ Input crossing_input(int uavs) {
     const int from_side = side(rng);
     const Vec3 from = on_side(from_side, unit(rng), size, 0.5 + 2.0 * unit(rng));
     const Vec3 to = on_side((from_side + other_side(rng)) % 4, unit(rng), size, 0.5 + 2.0 * unit(rng));
-    UavSpec uav;
-    uav.id = std::to_string(i);
-    uav.waypoints = {from, to};
-    uav.start_time = 0.0;
-    uav.eta = uav.route_length() / (0.5 + unit(rng));
-    uav.envelope = quadrotor_envelope();
-    in.scenario.uavs.push_back(uav);
+    in.scenario.uavs.push_back(bench_uav(i, {from, to}, 0.5 + unit(rng)));
   }
   in.solution = nominal_plan(in.scenario);
   return in;
