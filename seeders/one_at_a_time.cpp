@@ -14,8 +14,6 @@ namespace {
 constexpr const char* kName = "one-at-a-time";
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
-
 // A UAV standing still where a mover might meet it.
 struct Obstacle {
   int uav = 0;

@@ -18,8 +18,6 @@ namespace {
 // Shorter than this (m) is no stretch at all.
 constexpr double kTiny = 1e-9;
 
-const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
-
 // The stretch [in, out] (arc length from the leg's start) of one leg flown
 // displaced, reached over `ramp` before it and left over `ramp` after it.
 struct Window {
@@ -96,7 +94,6 @@ std::vector<std::optional<Window>> windows_of(const UavSpec& uav, Stretch stretc
   }
   return windows;
 }
-
 
 // Rings round a hub: radii in multiples of the envelope's width, pieces of
 // the circumscribed polyline at most this angle, the most layers tried.

@@ -1,5 +1,7 @@
 #include "seeders/planner_orders.hpp"
 
+#include "seeders/seed_tools.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -7,8 +9,6 @@
 namespace deconflict::planner {
 
 namespace {
-
-const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
 
 // Whether UAV a standing at pa and UAV b standing at pb overlap (some box
 // of one strictly overlaps some box of the other on every axis).

@@ -35,8 +35,6 @@ constexpr int kMaxBumps = 3;
 // second can avoid.
 constexpr int kPairTries = 24;
 
-const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
-
 std::vector<int> sorted(std::vector<int> v) {
   std::sort(v.begin(), v.end());
   return v;

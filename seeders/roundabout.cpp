@@ -26,8 +26,6 @@ constexpr double kRadiusFactors[] = {1.0, 1.5, 2.0, 3.0};
 // Rounds of moving a ring off leg ends and walls.
 constexpr int kPlacementRounds = 4;
 
-const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
-
 double wrap_angle(double a) {
   a = std::fmod(a, kTwoPi);
   return a < 0.0 ? a + kTwoPi : a;

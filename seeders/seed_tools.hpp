@@ -1,7 +1,8 @@
-// Building blocks the seeders share: which UAVs a set of conflicts touches,
-// a builder that times a path point by point, a checker that tests one UAV's
-// candidate trajectory against a fixed set of others through the detector, and
-// the last gate every seed passes (conflict-free and well formed, or a note).
+// Building blocks the seeders share: a UAV by its index, which UAVs a set of
+// conflicts touches, a builder that times a path point by point, a checker
+// that tests one UAV's candidate trajectory against a fixed set of others
+// through the detector, and the last gate every seed passes (conflict-free
+// and well formed, or a note).
 #pragma once
 
 #include "core/conflict.hpp"
@@ -18,6 +19,8 @@
 #include <vector>
 
 namespace deconflict {
+
+inline const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
 
 // Scenario indices of every UAV in at least one of the conflicts, ascending.
 std::vector<int> conflicting_uavs(const std::vector<Conflict>& conflicts);

@@ -18,8 +18,6 @@ constexpr double kSnap = 1e-9;
 // Relative slack on the speed bounds when judging u2: rounding, not more.
 constexpr double kBoundSlack = 1e-12;
 
-const UavSpec& uav_at(const Scenario& scenario, int i) { return scenario.uavs[static_cast<std::size_t>(i)]; }
-
 // One (s, u1) pair of the grid with its u2 and speed cost.
 struct Candidate {
   double s = 0.0;
