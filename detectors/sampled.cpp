@@ -12,11 +12,8 @@ namespace deconflict {
 
 namespace {
 
-using detail::AnySink;
 using detail::Cursor;
 using detail::PairContext;
-using detail::ReportSink;
-using detail::SeveritySink;
 using detail::TimeSpan;
 
 // A run of consecutive conflicting samples.
@@ -133,25 +130,25 @@ SampledDetector::SampledDetector(double step, int broad_phase_min_uavs)
 
 std::vector<Conflict> SampledDetector::report(const Scenario& scenario, const Solution& solution) const {
   std::vector<Conflict> out;
-  ReportSink sink{&out};
+  detail::ReportSink sink{&out};
   sample_all(scenario, solution, broad_phase_min_uavs_, step_, sink);
   return out;
 }
 
 bool SampledDetector::any_conflict(const Scenario& scenario, const Solution& solution) const {
-  AnySink sink;
+  detail::AnySink sink;
   return sample_all(scenario, solution, broad_phase_min_uavs_, step_, sink);
 }
 
 double SampledDetector::severity(const Scenario& scenario, const Solution& solution) const {
-  SeveritySink sink;
+  detail::SeveritySink sink;
   sample_all(scenario, solution, broad_phase_min_uavs_, step_, sink);
   return sink.total;
 }
 
 std::vector<Conflict> SampledDetector::report_for(const Scenario& scenario, const Solution& solution, int i) const {
   std::vector<Conflict> out;
-  ReportSink sink{&out};
+  detail::ReportSink sink{&out};
   detail::for_each_candidate_partner(scenario, solution, i,
                                      [&](const PairContext& context, int a, int b, TimeSpan span) {
                                        return sample_pair(context, a, b, span, step_, sink);
