@@ -12,7 +12,7 @@
 #include "study/mpi.hpp"
 #include "study/results.hpp"
 #include "study/runner.hpp"
-#include "study/study.hpp"
+#include "study/spec.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -135,7 +135,7 @@ int run_study_on_ranks(const StudyRunCli& o, const mpi::World& world) {
   const auto t0 = std::chrono::steady_clock::now();
   const int rank = world.rank(), ranks = world.size();
   Outcome outcome;
-  std::optional<Study> study;
+  std::optional<StudySpec> study;
   std::string out;
   attempt(outcome, [&] {
     if (!o.shard.empty())
@@ -236,7 +236,7 @@ int run_study_command(const StudyRunCli& o) {
   if (!o.shard.empty()) options.shard = parse_shard(o.shard);
   if (o.jobs < 0) throw InputError("--jobs must be at least 1 (0 = one per core)");
   options.jobs = o.jobs;
-  const Study study = read_study(o.study);
+  const StudySpec study = read_study(o.study);
   options.out = !o.out.empty() ? o.out
                 : options.shard.whole()
                     ? study.name

@@ -483,7 +483,7 @@ auto interruptible(Work work, std::atomic<bool>& stop) {
 }
 
 py::dict run_study_py(const py::handle& study_arg, const std::string& out, int jobs, const std::string& shard) {
-  const Study study = is_path(study_arg)                     ? read_study(path_of(study_arg))
+  const StudySpec study = is_path(study_arg)                     ? read_study(path_of(study_arg))
                       : py::isinstance<py::dict>(study_arg) ? study_from_json(json_of(study_arg, "study"), "study")
                                                             : throw InputError("a study is a path or a dict");
   if (jobs < 0) throw InputError("--jobs must be at least 1 (0 = one per core)");

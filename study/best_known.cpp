@@ -8,7 +8,7 @@
 #include "generators/suite.hpp"
 #include "study/csv.hpp"
 #include "study/results.hpp"
-#include "study/study.hpp"
+#include "study/spec.hpp"
 
 #include <cmath>
 #include <filesystem>

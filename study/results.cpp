@@ -77,7 +77,7 @@ bool timing_column(const std::string& name) {
          name.rfind("cost_t", 0) == 0;
 }
 
-std::string run_row(const Study& study, const RunSpec& spec, const SolveResult& result, double cpu_s) {
+std::string run_row(const StudySpec& study, const RunSpec& spec, const SolveResult& result, double cpu_s) {
   const StudyProblem& p = study.problems[static_cast<std::size_t>(spec.problem)];
   const StudyConfig& c = study.configs[static_cast<std::size_t>(spec.config)];
   const SolutionRecord& rec = result.record;
@@ -101,7 +101,7 @@ std::string run_row(const Study& study, const RunSpec& spec, const SolveResult& 
   return csv::join(f);
 }
 
-std::string trace_rows(const Study& study, const RunSpec& spec, const SolveResult& result) {
+std::string trace_rows(const StudySpec& study, const RunSpec& spec, const SolveResult& result) {
   const StudyProblem& p = study.problems[static_cast<std::size_t>(spec.problem)];
   const StudyConfig& c = study.configs[static_cast<std::size_t>(spec.config)];
   // The fields every row of this run shares, formatted once.

@@ -18,7 +18,7 @@
 #pragma once
 
 #include "solver/solve.hpp"
-#include "study/study.hpp"
+#include "study/spec.hpp"
 
 #include <memory>
 #include <string>
@@ -34,9 +34,9 @@ std::vector<std::string> traces_header();
 bool timing_column(const std::string& name);
 
 // The runs.csv row of a finished run (no '\n'), which took cpu_s of CPU time.
-std::string run_row(const Study& study, const RunSpec& spec, const SolveResult& result, double cpu_s);
+std::string run_row(const StudySpec& study, const RunSpec& spec, const SolveResult& result, double cpu_s);
 // Its traces.csv rows, each ending with '\n'.
-std::string trace_rows(const Study& study, const RunSpec& spec, const SolveResult& result);
+std::string trace_rows(const StudySpec& study, const RunSpec& spec, const SolveResult& result);
 
 // A results file in memory: its header and its complete rows with their
 // ids. Rows are views into the text of the files read (a big study's

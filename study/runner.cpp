@@ -149,7 +149,7 @@ void write_meta(const fs::path& out, const json& meta) { write_file_atomically(p
 
 // The study file as the user wrote it when it can be read back; else its
 // content re-serialised.
-std::string study_copy_text(const Study& study) {
+std::string study_copy_text(const StudySpec& study) {
   if (const auto text = read_text(study.source)) {
     try {
       if (json::parse(*text) == study.json) return *text;
@@ -176,7 +176,7 @@ bool holds_study(const json& study, const std::string& source, const fs::path& o
 
 // Creates the folder, or checks that it holds this study and shard. Returns
 // whether run.json already says complete.
-bool prepare_folder(const Study& study, const Shard& shard, const fs::path& out, long long in_shard) {
+bool prepare_folder(const StudySpec& study, const Shard& shard, const fs::path& out, long long in_shard) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw InputError(out.string() + ": cannot create directory: " + ec.message());
@@ -211,7 +211,7 @@ bool prepare_folder(const Study& study, const Shard& shard, const fs::path& out,
 // checked against the study; traces only of those runs. Rewrites a file
 // only when something was dropped (a torn line, a run not finished) or
 // runs.csv lacked its stop column (written before it had one).
-std::vector<char> recover(const Study& study, const Shard& shard, const fs::path& out, int& dropped) {
+std::vector<char> recover(const StudySpec& study, const Shard& shard, const fs::path& out, int& dropped) {
   const long long total = run_count(study);
   std::vector<char> done(static_cast<std::size_t>(total), 0);
   TableNotes notes;
@@ -289,7 +289,7 @@ double thread_cpu_s() {
 
 // Each problem of the pending runs, once, in out's scenario folder (and the
 // solution folder made), for a study that saves its solutions.
-void write_scenarios(const Study& study, const fs::path& out, const std::vector<long long>& pending) {
+void write_scenarios(const StudySpec& study, const fs::path& out, const std::vector<long long>& pending) {
   fs::create_directories(out / kSolutions);
   fs::create_directories(out / kScenarios);
   std::vector<char> written(study.problems.size(), 0);
@@ -311,7 +311,7 @@ struct FinishedRun {
 
 // Solves run `spec` on one core and writes its solution file when the study
 // saves them; nothing when a stop cut it short (not a result).
-std::optional<FinishedRun> run_one(const Study& study, const RunSpec& spec, const std::function<bool()>& stop,
+std::optional<FinishedRun> run_one(const StudySpec& study, const RunSpec& spec, const std::function<bool()>& stop,
                                    const fs::path& out) {
   const StudyProblem& problem = study.problems[static_cast<std::size_t>(spec.problem)];
   SolveOptions options = study.configs[static_cast<std::size_t>(spec.config)].options;
@@ -352,7 +352,7 @@ Shard parse_shard(const std::string& text) {
   return Shard{static_cast<int>(*k), static_cast<int>(*n)};
 }
 
-StudyRunSummary run_study(const Study& study, const StudyRunOptions& o) {
+StudyRunSummary run_study(const StudySpec& study, const StudyRunOptions& o) {
   const Shard& shard = o.shard;
   if (shard.count < 1 || shard.index < 1 || shard.index > shard.count) throw InputError("bad shard " + shard.text());
   if (o.out.empty()) throw InputError("study run: no output folder");
@@ -489,7 +489,7 @@ MergeSummary merge_study_folders(const std::vector<std::string>& inputs, const s
   return summary;
 }
 
-void check_study_folder(const Study& study, const std::string& dir) { holds_study(study.json, study.source, dir); }
+void check_study_folder(const StudySpec& study, const std::string& dir) { holds_study(study.json, study.source, dir); }
 
 MergeSummary merge_study_folders_over(const std::vector<std::string>& inputs, const std::string& out,
                                       const std::string& scratch) {

@@ -12,7 +12,7 @@
 // a folder made from another study file, or another shard, is refused.
 #pragma once
 
-#include "study/study.hpp"
+#include "study/spec.hpp"
 
 #include <functional>
 #include <string>
@@ -62,7 +62,7 @@ struct StudyRunSummary {
   int dropped_lines = 0;    // torn or invalid lines removed on resume
 };
 
-StudyRunSummary run_study(const Study& study, const StudyRunOptions& options);
+StudyRunSummary run_study(const StudySpec& study, const StudyRunOptions& options);
 
 struct MergeSummary {
   long long total = 0;    // runs of the whole study
@@ -87,7 +87,7 @@ MergeSummary merge_study_folders_over(const std::vector<std::string>& inputs, co
 
 // Throws InputError when `dir` holds another study's folder, or results
 // without a study.json: the folders `study run` refuses to go on with.
-void check_study_folder(const Study& study, const std::string& dir);
+void check_study_folder(const StudySpec& study, const std::string& dir);
 
 // The files of a study folder that merging it needs (study.json, run.json,
 // runs.csv, traces.csv, solutions/ and scenarios/; not ioh/, which a merge

@@ -36,7 +36,7 @@ class StudyFolderTest : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
   // Runs study into dir_/out on two jobs.
-  StudyRunSummary run_into(const Study& study, const std::string& out, Shard shard = {},
+  StudyRunSummary run_into(const StudySpec& study, const std::string& out, Shard shard = {},
                            std::function<bool()> stop = nullptr) const {
     StudyRunOptions o;
     o.out = (dir_ / out).string();

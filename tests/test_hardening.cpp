@@ -15,7 +15,7 @@
 #include "generators/families.hpp"
 #include "solver/solve.hpp"
 #include "study/runner.hpp"
-#include "study/study.hpp"
+#include "study/spec.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -161,7 +161,7 @@ class StudyFolder : public ::testing::Test {
   fs::path dir_;
 };
 
-Study tiny_study() {
+StudySpec tiny_study() {
   return study_from_json(nlohmann::json::parse(R"({"name": "tiny", "problems": [{"family": "random", "uavs": 3}],
       "optimizers": ["none"], "budget": {"evaluations": 5}})"),
                          "tiny.json");

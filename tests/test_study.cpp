@@ -7,7 +7,7 @@
 #include "study/results.hpp"
 #include "study/runner.hpp"
 #include "solver/summary.hpp"
-#include "study/study.hpp"
+#include "study/spec.hpp"
 #include "tests/study_support.hpp"
 
 #include <gmock/gmock.h>
@@ -59,11 +59,11 @@ json tiny_study() {
 class StudyTest : public test::StudyFolderTest {
  protected:
   // Writes j as a study file and reads it back as the CLI would.
-  Study study_of(const json& j, const std::string& file = "study.json") const {
+  StudySpec study_of(const json& j, const std::string& file = "study.json") const {
     spit(dir_ / file, j.dump(2));
     return read_study((dir_ / file).string());
   }
-  StudyRunSummary run(const Study& study, const std::string& out, Shard shard = {},
+  StudyRunSummary run(const StudySpec& study, const std::string& out, Shard shard = {},
                       std::function<bool()> stop = nullptr) const {
     return run_into(study, out, shard, std::move(stop));
   }
@@ -78,7 +78,7 @@ TEST_F(StudyTest, ListsSweepEveryCombinationInAFixedOrder) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"([{"name": "pso", "params": {"phi_g": [0.5, 0.9], "swarm": [10, 20]}},
                                     "pso[phi_p=0.2]", {"name": "none", "encoding": "speed-only"}])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   std::vector<std::string> labels;
   for (const StudyConfig& c : s.configs) labels.push_back(c.label);
   // 2 x 2 sweep, first key outermost, then the two single configurations.
@@ -108,7 +108,7 @@ TEST_F(StudyTest, ALabelNamesAnEntryAndItsSweepAlone) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"([{"name": "pso", "label": "mine", "seeder": "two-velocity",
                                      "params": {"phi_g": [0.5, 0.9], "swarm": 10}}])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_EQ(s.configs.size(), 2u);
   EXPECT_EQ(s.configs[0].label, "mine[phi_g=0.5]");  // swarm and the seeder are fixed: not in the label
   EXPECT_EQ(s.configs[1].label, "mine[phi_g=0.9]");
@@ -119,7 +119,7 @@ TEST_F(StudyTest, ALabelNamesAnEntryAndItsSweepAlone) {
 TEST_F(StudyTest, EveryPartRunsTheNamedOptimizerUnlessTheEntryAsksForLns) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"(["pso", "pso[lns_parts=16]", {"name": "ga", "lns_parts": 8}])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_EQ(s.configs.size(), 3u);
   EXPECT_EQ(s.configs[0].options.lns_parts_from, 0);  // the solver's own default would send big parts to lns
   EXPECT_EQ(s.configs[1].label, "pso[lns_parts=16]");
@@ -139,7 +139,7 @@ TEST_F(StudyTest, EveryPartRunsTheNamedOptimizerUnlessTheEntryAsksForLns) {
 TEST_F(StudyTest, AnEntryMayResolveTheWholePlanAtOnce) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"(["pso", "pso[decompose=off]", {"name": "ga", "decompose": "on"}])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_EQ(s.configs.size(), 3u);
   EXPECT_EQ(s.configs[0].options.decompose, "auto");
   EXPECT_EQ(s.configs[1].label, "pso[decompose=off]");
@@ -157,7 +157,7 @@ TEST_F(StudyTest, ANamedChoiceIsGivenAndLabelledByName) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"(["lns[inner=pso]", {"name": "lns", "params": {"inner": ["planner", "ga"]}},
                                      "lns[lns.inner=1,size=8]"])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_EQ(s.configs.size(), 4u);
   EXPECT_EQ(s.configs[0].label, "lns[inner=pso]");
   EXPECT_EQ(s.configs[0].options.params.at("lns").at("inner"), 0);  // its index among LnsParams::inner_choices()
@@ -177,7 +177,7 @@ TEST_F(StudyTest, ANamedChoiceIsGivenAndLabelledByName) {
 TEST_F(StudyTest, ChainParametersGoToTheStageThatHasThem) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"([{"name": "pso+none", "params": {"swarm": 12, "chain.share": 0.5}}])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_EQ(s.configs.size(), 1u);
   EXPECT_EQ(s.configs[0].options.params.at("pso").at("swarm"), 12);
   EXPECT_EQ(s.configs[0].options.params.at("chain").at("share"), 0.5);
@@ -248,7 +248,7 @@ TEST(StudyCsv, QuotesOnlyWhatMustBeAndReadsItBack) {
 // --- running -------------------------------------------------------------------
 
 TEST_F(StudyTest, RunWritesEveryRunWithTheSpecColumnsAndTheIohExport) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
   const StudyRunSummary sum = run(s, "out");
   EXPECT_TRUE(sum.complete);
   EXPECT_EQ(sum.total, 16);
@@ -428,7 +428,7 @@ TEST_F(StudyTest, IohPrecisionExportWritesTheGapToTheBestKnown) {
 }
 
 TEST_F(StudyTest, ResumeAfterAKillLosesNothingAndRepeatsNothing) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
   ASSERT_TRUE(run(s, "whole").complete);
 
   // A study stopped after 5 runs, as Ctrl-C does; then a kill tears the
@@ -477,7 +477,7 @@ TEST_F(StudyTest, ResumeAfterAKillLosesNothingAndRepeatsNothing) {
 // runs.csv's result columns are the run's summary fields (solver/summary.hpp)
 // under the same names: the cost terms its breakdown's, stop its reason.
 TEST_F(StudyTest, ARunsRowHoldsTheSummaryOfItsRun) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
   const RunSpec spec = run_spec(s, 0);
   SolveOptions options = s.configs[static_cast<std::size_t>(spec.config)].options;
   options.budget = s.budget;
@@ -508,7 +508,7 @@ TEST_F(StudyTest, ARunsRowHoldsTheSummaryOfItsRun) {
 // stop, the runs made now their reason, and every other column is what a
 // run of today writes.
 TEST_F(StudyTest, AFolderWrittenBeforeTheStopColumnResumes) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
   ASSERT_TRUE(run(s, "whole").complete);
   const Table whole = table_of(dir_ / "whole/runs.csv");
   const std::size_t stop = whole.column("stop");
@@ -542,7 +542,7 @@ TEST_F(StudyTest, AFolderWrittenBeforeTheStopColumnResumes) {
 }
 
 TEST_F(StudyTest, ShardsMergeToTheWholeRun) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
   ASSERT_TRUE(run(s, "whole").complete);
   std::vector<std::string> parts;
   for (int k = 1; k <= 3; ++k) {
@@ -572,7 +572,7 @@ TEST_F(StudyTest, ShardsMergeToTheWholeRun) {
 TEST_F(StudyTest, SolutionsAndScenariosAreSavedWhenAskedAndMerged) {
   json j = tiny_study();
   j["solutions"] = true;
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_TRUE(run(s, "one", Shard{1, 2}).complete);
   ASSERT_TRUE(run(s, "two", Shard{2, 2}).complete);
   const MergeSummary m = merge_study_folders({(dir_ / "one").string(), (dir_ / "two").string()},
@@ -598,7 +598,7 @@ TEST_F(StudyTest, SolutionsAndScenariosAreSavedWhenAskedAndMerged) {
 TEST_F(StudyTest, PackedFoldersMergeOverAnEarlierResult) {
   json j = tiny_study();
   j["solutions"] = true;
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_TRUE(run(s, "whole").complete);
   ASSERT_TRUE(run(s, "one", Shard{1, 2}).complete);
   ASSERT_TRUE(run(s, "two", Shard{2, 2}).complete);
@@ -627,7 +627,7 @@ TEST_F(StudyTest, PackedFoldersMergeOverAnEarlierResult) {
 
   json other = tiny_study();
   other["repetitions"] = 1;
-  const Study o = study_of(other, "other.json");
+  const StudySpec o = study_of(other, "other.json");
   EXPECT_THROW(check_study_folder(o, over.string()), InputError);
   EXPECT_NO_THROW(check_study_folder(s, over.string()));
   ASSERT_TRUE(run(o, "o").complete);
@@ -641,7 +641,7 @@ TEST_F(StudyTest, PackedFoldersMergeOverAnEarlierResult) {
 }
 
 TEST_F(StudyTest, AFolderOfAnotherStudyOrShardIsRefused) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
   ASSERT_TRUE(run(s, "out", Shard{1, 2}).complete);
   json other = tiny_study();
   other["budget"]["evaluations"] = 300;

@@ -5,7 +5,7 @@
 #include "study/csv.hpp"
 #include "study/results.hpp"
 #include "study/runner.hpp"
-#include "study/study.hpp"
+#include "study/spec.hpp"
 #include "tests/study_support.hpp"
 
 #include <gmock/gmock.h>

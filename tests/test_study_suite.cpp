@@ -6,7 +6,7 @@
 #include "generators/suite.hpp"
 #include "study/best_known.hpp"
 #include "study/runner.hpp"
-#include "study/study.hpp"
+#include "study/spec.hpp"
 #include "tests/study_support.hpp"
 
 #include <gmock/gmock.h>
@@ -43,18 +43,18 @@ json suite_study() {
 
 class StudySuiteTest : public test::StudyFolderTest {
  protected:
-  Study study_of(const json& j) const { return study_from_json(j, (dir_ / "study.json").string()); }
+  StudySpec study_of(const json& j) const { return study_from_json(j, (dir_ / "study.json").string()); }
   std::string refusal(const json& j) const {
     return test::refusal_of([&] { study_of(j); });
   }
-  std::string run(const Study& study) const {
+  std::string run(const StudySpec& study) const {
     run_into(study, "out");
     return (dir_ / "out").string();
   }
 };
 
 TEST_F(StudySuiteTest, ProblemsNameASuiteSubset) {
-  const Study s = study_of(suite_study());
+  const StudySpec s = study_of(suite_study());
   ASSERT_EQ(s.problems.size(), 6u);
   // In the suite's order, whatever the order of "families".
   EXPECT_EQ(s.problems[0].name, "random-5u-i0");
@@ -85,7 +85,7 @@ TEST_F(StudySuiteTest, ProblemsNameASuiteSubset) {
 }
 
 TEST_F(StudySuiteTest, TheSearchProtocolRunsWithoutASeed) {
-  const Study s = study_of(suite_study());
+  const StudySpec s = study_of(suite_study());
   ASSERT_EQ(s.configs.size(), 2u);
   EXPECT_EQ(s.configs[0].label, "pso[swarm=10]");
   EXPECT_EQ(s.configs[0].protocol, Protocol::anytime);
@@ -100,7 +100,7 @@ TEST_F(StudySuiteTest, TheSearchProtocolRunsWithoutASeed) {
   json named = suite_study();
   named.erase("protocol");
   named["optimizers"] = {"ga[protocol=search]", "ga"};
-  const Study n = study_of(named);
+  const StudySpec n = study_of(named);
   EXPECT_EQ(n.configs[0].protocol, Protocol::search);
   EXPECT_EQ(n.configs[1].protocol, Protocol::anytime);
 
@@ -337,7 +337,7 @@ TEST_F(StudySuiteTest, BestKnownEntriesAreReproducible) {
               {"optimizers", {b.config}},
               {"budget", b.budget},
               {"seed", b.seed}};
-    const Study s = study_of(j);
+    const StudySpec s = study_of(j);
     fs::remove_all(dir_ / "out");
     const std::string out = run(s);
     const Table runs = test::table_of(fs::path(out) / "runs.csv");

@@ -1,4 +1,4 @@
-#include "study/study.hpp"
+#include "study/spec.hpp"
 
 #include "core/error.hpp"
 #include "core/json_io.hpp"
@@ -108,7 +108,7 @@ fs::path find_folder(const Reader& r, const std::string& folder, const std::stri
   r.fail(field, "no folder '" + folder + "' (looked in the current directory and beside the study file)");
 }
 
-void add_folder(const Reader& r, const json& entry, const std::string& field, int set, Study& study) {
+void add_folder(const Reader& r, const json& entry, const std::string& field, int set, StudySpec& study) {
   r.only_keys(entry, field, {"folder"});
   ProblemSet ps;
   ps.name = r.string(entry["folder"], field + ".folder");
@@ -126,7 +126,7 @@ void add_folder(const Reader& r, const json& entry, const std::string& field, in
   study.problem_sets.push_back(std::move(ps));
 }
 
-void add_family(const Reader& r, const json& entry, const std::string& field, int set, Study& study) {
+void add_family(const Reader& r, const json& entry, const std::string& field, int set, StudySpec& study) {
   ProblemSet ps;
   ps.family = r.string(entry["family"], field + ".family");
   ps.name = ps.family;
@@ -180,7 +180,7 @@ void add_family(const Reader& r, const json& entry, const std::string& field, in
 
 // {"suite": NAME, "families": [...], "uavs": [...]}: the suite's instances of
 // those families and UAV counts (all when not given).
-void add_suite(const Reader& r, const json& entry, const std::string& field, int set, Study& study) {
+void add_suite(const Reader& r, const json& entry, const std::string& field, int set, StudySpec& study) {
   r.only_keys(entry, field, {"suite", "families", "uavs"});
   ProblemSet ps;
   ps.suite = r.string(entry["suite"], field + ".suite");
@@ -218,7 +218,7 @@ void add_suite(const Reader& r, const json& entry, const std::string& field, int
   study.problem_sets.push_back(std::move(ps));
 }
 
-void read_problems(const Reader& r, const json& j, Study& study) {
+void read_problems(const Reader& r, const json& j, StudySpec& study) {
   if (!j.is_array()) r.fail("problems", std::string("must be a list, got ") + j.type_name());
   if (j.empty()) r.fail("problems", "the list is empty");
   for (std::size_t k = 0; k < j.size(); ++k) {
@@ -520,7 +520,7 @@ StudyConfig make_config(const Reader& r, const std::string& field, const Entry& 
   return c;
 }
 
-void read_optimizers(const Reader& r, const json& j, const std::vector<Protocol>& protocols, Study& study) {
+void read_optimizers(const Reader& r, const json& j, const std::vector<Protocol>& protocols, StudySpec& study) {
   if (!j.is_array()) r.fail("optimizers", std::string("must be a list, got ") + j.type_name());
   if (j.empty()) r.fail("optimizers", "the list is empty");
   std::set<std::string> labels;
@@ -626,12 +626,12 @@ ConfigName parse_config_name(const std::string& text) {
   return c;
 }
 
-Study study_from_json(const json& j, const std::string& source) {
+StudySpec study_from_json(const json& j, const std::string& source) {
   const Reader r(source);
   if (!j.is_object()) r.fail("(top level)", std::string("must be an object, got ") + j.type_name());
   r.only_keys(j, "", {"name", "description", "problems", "optimizers", "budget", "repetitions", "seed",
                       "checkpoints", "solutions", "protocol"});
-  Study study;
+  StudySpec study;
   study.source = source;
   study.json = j;
   study.name = j.contains("name") ? r.string(j["name"], "name") : fs::path(source).stem().string();
@@ -661,14 +661,14 @@ Study study_from_json(const json& j, const std::string& source) {
   return study;
 }
 
-Study read_study(const std::string& path) { return study_from_json(read_json_file(path), path); }
+StudySpec read_study(const std::string& path) { return study_from_json(read_json_file(path), path); }
 
-long long run_count(const Study& study) {
+long long run_count(const StudySpec& study) {
   return static_cast<long long>(study.problems.size()) * static_cast<long long>(study.configs.size()) *
          study.repetitions;
 }
 
-RunSpec run_spec(const Study& study, long long id) {
+RunSpec run_spec(const StudySpec& study, long long id) {
   const long long per_problem = static_cast<long long>(study.configs.size()) * study.repetitions;
   RunSpec s;
   s.id = id;

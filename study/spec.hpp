@@ -34,7 +34,7 @@ struct ProblemSet {
 
 struct StudyProblem {
   std::string name;  // the scenario's name; unique in the study
-  int set = 0;       // index into Study::problem_sets
+  int set = 0;       // index into StudySpec::problem_sets
   int uavs = 0;
   int instance = 0;  // index within its set and UAV count (a folder: within the folder; a suite: within its cell)
   std::shared_ptr<const Scenario> scenario;
@@ -64,7 +64,7 @@ struct Checkpoints {
   std::vector<double> time_s;          // increasing
 };
 
-struct Study {
+struct StudySpec {
   std::string name;
   std::string source;  // the study file's path
   nlohmann::json json;  // the file as read
@@ -93,12 +93,12 @@ struct RunSpec {
 // the scenarios and reads the folders. InputError "SOURCE: FIELD: reason" for
 // the first thing wrong. Folders are looked up from the current directory,
 // then from the study file's directory.
-Study study_from_json(const nlohmann::json& j, const std::string& source);
-Study read_study(const std::string& path);
+StudySpec study_from_json(const nlohmann::json& j, const std::string& source);
+StudySpec read_study(const std::string& path);
 
-long long run_count(const Study& study);
+long long run_count(const StudySpec& study);
 // Run id (0 <= id < run_count) of the fixed enumeration order.
-RunSpec run_spec(const Study& study, long long id);
+RunSpec run_spec(const StudySpec& study, long long id);
 
 // "pso[phi_g=0.5]" -> optimizer "pso" with phi_g = 0.5 (how the study file
 // may name a configuration, and how labels read). Exposed for tests.
