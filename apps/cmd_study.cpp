@@ -10,8 +10,8 @@
 #include "core/error.hpp"
 #include "study/ioh.hpp"
 #include "study/mpi.hpp"
-#include "study/results.hpp"
-#include "study/runner.hpp"
+#include "study/rows.hpp"
+#include "study/execution.hpp"
 #include "study/spec.hpp"
 
 #include <chrono>
@@ -135,7 +135,7 @@ int run_study_on_ranks(const StudyRunCli& o, const mpi::World& world) {
   const auto t0 = std::chrono::steady_clock::now();
   const int rank = world.rank(), ranks = world.size();
   Outcome outcome;
-  std::optional<StudySpec> study;
+  std::optional<StudyPlan> plan;
   std::string out;
   attempt(outcome, [&] {
     if (!o.shard.empty())
@@ -143,15 +143,14 @@ int run_study_on_ranks(const StudyRunCli& o, const mpi::World& world) {
                        " ranks: the ranks are the shards (rank r runs shard r+1/" + std::to_string(ranks) +
                        "); drop --shard");
     if (o.jobs < 0) throw InputError("--jobs must be at least 1 (0 = one per core)");
-    study.emplace(read_study(o.study));
-    out = !o.out.empty() ? o.out : study->name;
-    if (rank == 0) check_study_folder(*study, out);
+    plan.emplace(plan_study(read_study(o.study), Shard{rank + 1, ranks}));
+    out = !o.out.empty() ? o.out : plan->spec().name;
+    if (rank == 0) check_study_folder(plan->spec(), out);
   });
   if (const int status = agree(world, outcome)) return status;
 
   StudyRunOptions options;
-  options.shard = Shard{rank + 1, ranks};
-  options.out = (fs::path(out) / kRanksFolder / shard_name(options.shard)).string();
+  options.out = (fs::path(out) / kRanksFolder / shard_name(plan->shard())).string();
   options.jobs = o.jobs;
   // Rank 0 shows its own shard's progress; the others are quiet.
   ProgressLine progress(!o.quiet && rank == 0);
@@ -161,7 +160,7 @@ int run_study_on_ranks(const StudyRunCli& o, const mpi::World& world) {
   StudyRunSummary s;
   std::string packed;
   attempt(outcome, [&] {
-    s = run_study(*study, options);
+    s = run_study(*plan, options);
     if (s.complete && rank != 0) packed = pack_study_folder(options.out);
   });
   progress.finish();
@@ -198,7 +197,7 @@ int run_study_on_ranks(const StudyRunCli& o, const mpi::World& world) {
 
   const auto now = std::chrono::steady_clock::now();
   const auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
-  std::cout << "study " << study->name << " on " << ranks << " MPI ranks: " << counts[1] + counts[2] << " of "
+  std::cout << "study " << plan->spec().name << " on " << ranks << " MPI ranks: " << counts[1] + counts[2] << " of "
             << counts[0] << " runs done (" << counts[1] << " found in " << (fs::path(out) / kRanksFolder).string()
             << ", " << counts[2] << " run now)\n";
   if (counts[3] > 0) std::cout << "  dropped " << counts[3] << " torn or unfinished lines left by an earlier run\n";
@@ -232,27 +231,27 @@ int run_study_command(const StudyRunCli& o) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = process_cpu_s();
-  StudyRunOptions options;
-  if (!o.shard.empty()) options.shard = parse_shard(o.shard);
+  const Shard shard = o.shard.empty() ? Shard{} : parse_shard(o.shard);
   if (o.jobs < 0) throw InputError("--jobs must be at least 1 (0 = one per core)");
+  const StudyPlan plan = plan_study(read_study(o.study), shard);
+  const std::string& name = plan.spec().name;
+  StudyRunOptions options;
   options.jobs = o.jobs;
-  const StudySpec study = read_study(o.study);
   options.out = !o.out.empty() ? o.out
-                : options.shard.whole()
-                    ? study.name
-                    : study.name + "-shard-" + std::to_string(options.shard.index) + "-of-" +
-                          std::to_string(options.shard.count);
+                : shard.whole()
+                    ? name
+                    : name + "-shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count);
   ProgressLine progress(!o.quiet);
   options.on_progress = [&progress](const StudyProgress& p) { progress.update(p); };
   const InterruptGuard interrupt;  // Ctrl-C: stop, keep every finished run
   options.stop_requested = [] { return InterruptGuard::interrupted(); };
   const double read_s = seconds_since(t0);
-  const StudyRunSummary s = run_study(study, options);
+  const StudyRunSummary s = run_study(plan, options);
   progress.finish();
   const double total_s = seconds_since(t0);
   const double cpu_s = process_cpu_s() - cpu0;
 
-  std::cout << "study " << study.name << (options.shard.whole() ? "" : " shard " + options.shard.text()) << ": "
+  std::cout << "study " << name << (shard.whole() ? "" : " shard " + shard.text()) << ": "
             << s.resumed + s.ran << " of " << s.total << " runs done (" << s.resumed << " found in " << options.out
             << ", " << s.ran << " run now)\n";
   if (s.dropped_lines > 0)

@@ -20,8 +20,8 @@
 #include "solver/catalog.hpp"
 #include "solver/solve.hpp"
 #include "solver/summary.hpp"
-#include "study/results.hpp"
-#include "study/runner.hpp"
+#include "study/rows.hpp"
+#include "study/execution.hpp"
 
 #include <pybind11/stl.h>
 
@@ -483,19 +483,19 @@ auto interruptible(Work work, std::atomic<bool>& stop) {
 }
 
 py::dict run_study_py(const py::handle& study_arg, const std::string& out, int jobs, const std::string& shard) {
-  const StudySpec study = is_path(study_arg)                     ? read_study(path_of(study_arg))
-                      : py::isinstance<py::dict>(study_arg) ? study_from_json(json_of(study_arg, "study"), "study")
-                                                            : throw InputError("a study is a path or a dict");
+  StudySpec spec = is_path(study_arg)                     ? read_study(path_of(study_arg))
+                   : py::isinstance<py::dict>(study_arg) ? study_from_json(json_of(study_arg, "study"), "study")
+                                                         : throw InputError("a study is a path or a dict");
   if (jobs < 0) throw InputError("--jobs must be at least 1 (0 = one per core)");
+  const StudyPlan plan = plan_study(std::move(spec), shard.empty() ? Shard{} : parse_shard(shard));
   std::atomic<bool> stop{false};
   StudyRunOptions options;
   options.out = out;
   options.jobs = jobs;
-  if (!shard.empty()) options.shard = parse_shard(shard);
   options.stop_requested = [&stop] { return stop.load(); };
-  const StudyRunSummary s = interruptible([&] { return run_study(study, options); }, stop);
+  const StudyRunSummary s = interruptible([&] { return run_study(plan, options); }, stop);
   py::dict d;
-  d["name"] = study.name;
+  d["name"] = plan.spec().name;
   d["total"] = s.total;
   d["resumed"] = s.resumed;
   d["ran"] = s.ran;

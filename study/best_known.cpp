@@ -7,7 +7,7 @@
 #include "detectors/exact.hpp"
 #include "generators/suite.hpp"
 #include "study/csv.hpp"
-#include "study/results.hpp"
+#include "study/rows.hpp"
 #include "study/spec.hpp"
 
 #include <cmath>

@@ -30,7 +30,7 @@
 // run.json are not.
 #pragma once
 
-#include "study/results.hpp"
+#include "study/rows.hpp"
 
 #include <map>
 #include <string>

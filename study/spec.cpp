@@ -668,15 +668,4 @@ long long run_count(const StudySpec& study) {
          study.repetitions;
 }
 
-RunSpec run_spec(const StudySpec& study, long long id) {
-  const long long per_problem = static_cast<long long>(study.configs.size()) * study.repetitions;
-  RunSpec s;
-  s.id = id;
-  s.problem = static_cast<int>(id / per_problem);
-  s.config = static_cast<int>((id % per_problem) / study.repetitions);
-  s.repetition = static_cast<int>(id % study.repetitions);
-  s.seed = study.first_seed + static_cast<std::uint64_t>(s.repetition);
-  return s;
-}
-
 }  // namespace deconflict

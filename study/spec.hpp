@@ -1,9 +1,11 @@
-// A study (docs/FORMATS.md): which scenarios, which optimizer configurations, what
-// budget and how many repetitions; read from a study file, checked whole
-// before anything runs, and unrolled into a fixed list of runs. Run i is
-// always the same (problem, configuration, seed) for the same study file:
-// problem-major, then configuration, then repetition. Shards, resuming and
-// merging all rest on that order.
+// The first step of a study (README "Studies"): its file read and checked
+// whole before anything runs (docs/FORMATS.md) into the study's spec, the
+// value the later steps are handed: the scenarios (generated, read from
+// folders or taken from a suite), the optimizer configurations, the budget,
+// the repetitions and the checkpoints. The steps after it, each a file of
+// its own: study/plan.hpp (the spec's runs), study/execution.hpp (the runs
+// executed into a folder), study/rows.hpp (a run's rows in that folder) and
+// study/report.hpp (the folder's sorted tables and IOH export).
 #pragma once
 
 #include "core/anytime.hpp"
@@ -80,14 +82,6 @@ struct StudySpec {
   bool save_solutions = false;
 };
 
-struct RunSpec {
-  long long id = 0;
-  int problem = 0;
-  int config = 0;
-  int repetition = 0;
-  std::uint64_t seed = 0;
-};
-
 // Checks and unrolls a study file's content: every field, every optimizer
 // configuration (through check_solve_options), every family option; generates
 // the scenarios and reads the folders. InputError "SOURCE: FIELD: reason" for
@@ -96,9 +90,8 @@ struct RunSpec {
 StudySpec study_from_json(const nlohmann::json& j, const std::string& source);
 StudySpec read_study(const std::string& path);
 
+// How many runs the study makes: problems x configurations x repetitions.
 long long run_count(const StudySpec& study);
-// Run id (0 <= id < run_count) of the fixed enumeration order.
-RunSpec run_spec(const StudySpec& study, long long id);
 
 // "pso[phi_g=0.5]" -> optimizer "pso" with phi_g = 0.5 (how the study file
 // may name a configuration, and how labels read). Exposed for tests.

@@ -6,8 +6,8 @@
 
 #include "core/error.hpp"
 #include "study/csv.hpp"
-#include "study/results.hpp"
-#include "study/runner.hpp"
+#include "study/rows.hpp"
+#include "study/execution.hpp"
 #include "tests/shell_support.hpp"
 
 #include <gtest/gtest.h>
@@ -41,9 +41,8 @@ class StudyFolderTest : public ::testing::Test {
     StudyRunOptions o;
     o.out = (dir_ / out).string();
     o.jobs = 2;
-    o.shard = shard;
     o.stop_requested = std::move(stop);
-    return run_study(study, o);
+    return run_study(plan_study(study, shard), o);
   }
 
   std::filesystem::path dir_;

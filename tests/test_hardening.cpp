@@ -14,7 +14,7 @@
 #include "detectors/exact.hpp"
 #include "generators/families.hpp"
 #include "solver/solve.hpp"
-#include "study/runner.hpp"
+#include "study/execution.hpp"
 #include "study/spec.hpp"
 
 #include <fcntl.h>
@@ -177,7 +177,7 @@ TEST_F(StudyFolder, ASecondRunOnALockedFolderIsRefusedAndWritesNothing) {
   StudyRunOptions o;
   o.out = out.string();
   try {
-    run_study(tiny_study(), o);
+    run_study(plan_study(tiny_study()), o);
     FAIL() << "ran beside another run";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("another `study run` is using this folder"));
@@ -185,16 +185,16 @@ TEST_F(StudyFolder, ASecondRunOnALockedFolderIsRefusedAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out / "runs.csv"));
   EXPECT_FALSE(fs::exists(out / "study.json"));
   ::close(fd);  // the first run ends: the folder is free again
-  EXPECT_EQ(run_study(tiny_study(), o).total, 1);
+  EXPECT_EQ(run_study(plan_study(tiny_study()), o).total, 1);
 }
 
 TEST_F(StudyFolder, ATamperedRunRecordIsRefusedWithOneLine) {
   StudyRunOptions o;
   o.out = (dir_ / "tiny").string();
-  run_study(tiny_study(), o);
+  run_study(plan_study(tiny_study()), o);
   write_file_atomically(o.out + "/run.json", R"({"shard": 1, "runs_total": 1, "complete": true})");
   try {
-    run_study(tiny_study(), o);
+    run_study(plan_study(tiny_study()), o);
     FAIL() << "accepted";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("not the run record"));

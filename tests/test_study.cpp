@@ -4,8 +4,8 @@
 #include "core/error.hpp"
 #include "study/csv.hpp"
 #include "study/ioh.hpp"
-#include "study/results.hpp"
-#include "study/runner.hpp"
+#include "study/rows.hpp"
+#include "study/execution.hpp"
 #include "solver/summary.hpp"
 #include "study/spec.hpp"
 #include "tests/study_support.hpp"
@@ -95,13 +95,45 @@ TEST_F(StudyTest, ListsSweepEveryCombinationInAFixedOrder) {
   EXPECT_EQ(s.problems[3].uavs, 3);
   EXPECT_EQ(s.problems[3].instance, 1);
   // 4 problems x 6 configurations x 2 repetitions.
-  EXPECT_EQ(run_count(s), 48);
+  const StudyPlan plan = plan_study(s);
+  EXPECT_EQ(plan.total(), 48);
   // Run 19 = problem 19 / 12 = 1, then (19 % 12) / 2 = configuration 3, repetition 1 (seed 1 + 1).
-  const RunSpec r = run_spec(s, 19);
-  EXPECT_EQ(r.problem, 1);
-  EXPECT_EQ(r.config, 3);
+  const PlannedRun r = plan.run(19);
+  EXPECT_EQ(r.problem, &plan.spec().problems[1]);
+  EXPECT_EQ(r.config, &plan.spec().configs[3]);
   EXPECT_EQ(r.repetition, 1);
   EXPECT_EQ(r.seed, 2u);
+}
+
+// A shard's runs are every N-th id from K - 1, each carrying the options it
+// is solved with: the configuration's, the study's budget, its repetition's
+// seed, one core.
+TEST_F(StudyTest, APlanListsItsShardsRunsWithTheOptionsEachIsSolvedWith) {
+  const StudySpec s = study_of(tiny_study());  // 4 problems x 2 configurations x 2 repetitions
+  EXPECT_EQ(plan_study(s).size(), 16);
+  const StudyPlan plan = plan_study(s, Shard{2, 3});
+  EXPECT_EQ(plan.total(), 16);
+  std::vector<long long> ids;
+  for (long long k = 0; k < plan.size(); ++k) ids.push_back(plan.id(k));
+  EXPECT_EQ(ids, (std::vector<long long>{1, 4, 7, 10, 13}));
+  for (long long id = 0; id <= 16; ++id) EXPECT_EQ(plan.holds(id), id < 16 && id % 3 == 1) << id;
+
+  // Run 13: problem 13 / 4 = 3, configuration (13 % 4) / 2 = 0, repetition 1.
+  const PlannedRun run = plan.run(13);
+  EXPECT_EQ(run.problem->name, s.problems[3].name);
+  EXPECT_EQ(run.set, &plan.spec().problem_sets[0]);
+  EXPECT_EQ(run.config->label, "pso[swarm=10]");
+  EXPECT_EQ(run.repetition, 1);
+  const SolveOptions o = run.solve_options();
+  EXPECT_EQ(o.optimizer, "pso");
+  EXPECT_EQ(o.params.at("pso").at("swarm"), 10);
+  EXPECT_EQ(o.budget.evaluations.value_or(0), 200);
+  EXPECT_EQ(o.seed, 2u);
+  EXPECT_FALSE(o.parallel);
+
+  EXPECT_EQ(plan_study(s, Shard{16, 20}).size(), 1);
+  EXPECT_EQ(plan_study(s, Shard{17, 20}).size(), 0);
+  EXPECT_THROW(plan_study(s, Shard{4, 3}), InputError);
 }
 
 TEST_F(StudyTest, ALabelNamesAnEntryAndItsSweepAlone) {
@@ -249,6 +281,7 @@ TEST(StudyCsv, QuotesOnlyWhatMustBeAndReadsItBack) {
 
 TEST_F(StudyTest, RunWritesEveryRunWithTheSpecColumnsAndTheIohExport) {
   const StudySpec s = study_of(tiny_study());
+  const StudyPlan plan = plan_study(s);
   const StudyRunSummary sum = run(s, "out");
   EXPECT_TRUE(sum.complete);
   EXPECT_EQ(sum.total, 16);
@@ -270,10 +303,10 @@ TEST_F(StudyTest, RunWritesEveryRunWithTheSpecColumnsAndTheIohExport) {
   for (std::size_t k = 0; k < runs.rows.size(); ++k) {
     const auto f = *csv::split(runs.rows[k]);
     const auto at = [&](const std::string& c) { return f[runs.column(c)]; };
-    const RunSpec spec = run_spec(s, runs.ids[k]);
-    EXPECT_EQ(at("problem"), s.problems[static_cast<std::size_t>(spec.problem)].name);
-    EXPECT_EQ(at("config"), s.configs[static_cast<std::size_t>(spec.config)].label);
-    EXPECT_EQ(at("seed"), std::to_string(spec.seed));
+    const PlannedRun planned = plan.run(runs.ids[k]);
+    EXPECT_EQ(at("problem"), planned.problem->name);
+    EXPECT_EQ(at("config"), planned.config->label);
+    EXPECT_EQ(at("seed"), std::to_string(planned.seed));
     EXPECT_LE(*csv::to_integer(at("evaluations")), 200);
     const std::vector<double>& c = costs[runs.ids[k]];
     ASSERT_FALSE(c.empty());
@@ -439,7 +472,7 @@ TEST_F(StudyTest, ResumeAfterAKillLosesNothingAndRepeatsNothing) {
   o.jobs = 2;
   o.on_progress = [&](const StudyProgress&) { ++finished; };
   o.stop_requested = [&] { return finished.load() >= 5; };
-  const StudyRunSummary stopped = run_study(s, o);
+  const StudyRunSummary stopped = run_study(plan_study(s), o);
   EXPECT_FALSE(stopped.complete);
   EXPECT_GE(stopped.ran, 5);
   EXPECT_LT(stopped.ran, 16);
@@ -477,15 +510,14 @@ TEST_F(StudyTest, ResumeAfterAKillLosesNothingAndRepeatsNothing) {
 // runs.csv's result columns are the run's summary fields (solver/summary.hpp)
 // under the same names: the cost terms its breakdown's, stop its reason.
 TEST_F(StudyTest, ARunsRowHoldsTheSummaryOfItsRun) {
-  const StudySpec s = study_of(tiny_study());
-  const RunSpec spec = run_spec(s, 0);
-  SolveOptions options = s.configs[static_cast<std::size_t>(spec.config)].options;
-  options.budget = s.budget;
-  options.seed = spec.seed;
-  const SolveResult result = solve(*s.problems[static_cast<std::size_t>(spec.problem)].scenario, options);
+  const StudyPlan plan = plan_study(study_of(tiny_study()));
+  const PlannedRun run = plan.run(0);
+  const SolveResult result = solve(*run.problem->scenario, run.solve_options());
   const json summary = summary_json(result);
-  const std::vector<std::string> header = runs_header(s.checkpoints);
-  const std::vector<std::string> row = *csv::split(run_row(s, spec, result, 0.0));
+  const std::vector<std::string> header = runs_header(plan.spec().checkpoints);
+  const std::string text = rows_of(run, result, 0.0).run;
+  ASSERT_EQ(text.back(), '\n');
+  const std::vector<std::string> row = *csv::split(text.substr(0, text.size() - 1));
   ASSERT_EQ(row.size(), header.size());
   const auto at = [&](const std::string& c) {
     return row[static_cast<std::size_t>(std::find(header.begin(), header.end(), c) - header.begin())];

@@ -3,8 +3,8 @@
 // also when the ranks see different folders (no shared file system); running
 // again resumes; bad input ends every rank with status 2 and one line.
 #include "study/csv.hpp"
-#include "study/results.hpp"
-#include "study/runner.hpp"
+#include "study/rows.hpp"
+#include "study/execution.hpp"
 #include "study/spec.hpp"
 #include "tests/study_support.hpp"
 
@@ -62,7 +62,7 @@ class StudyMpi : public test::StudyFolderTest {
     StudyRunOptions o;
     o.out = out.string();
     o.jobs = 2;
-    ASSERT_TRUE(run_study(read_study(study_file), o).complete);
+    ASSERT_TRUE(run_study(plan_study(read_study(study_file)), o).complete);
   }
 };
 

@@ -5,7 +5,7 @@
 #include "core/json_io.hpp"
 #include "generators/suite.hpp"
 #include "study/best_known.hpp"
-#include "study/runner.hpp"
+#include "study/execution.hpp"
 #include "study/spec.hpp"
 #include "tests/study_support.hpp"
 

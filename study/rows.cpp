@@ -1,4 +1,4 @@
-#include "study/results.hpp"
+#include "study/rows.hpp"
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -55,6 +55,58 @@ std::string summary_field(const nlohmann::json& summary, std::string_view column
   return csv::number(value.get<double>());
 }
 
+// The runs.csv row of a finished run, without its '\n'.
+std::string run_row(const PlannedRun& run, const SolveResult& result, double cpu_s) {
+  const StudyProblem& p = *run.problem;
+  const StudyConfig& c = *run.config;
+  const nlohmann::json summary = summary_json(result);
+  std::vector<std::string> f = {csv::number(run.id),
+                                csv::field(p.name),
+                                csv::number(static_cast<long long>(p.uavs)),
+                                csv::field(c.options.optimizer),
+                                csv::field(c.label),
+                                csv::number(static_cast<long long>(run.seed))};
+  for (const std::string_view name : kOutcomeColumns) f.push_back(summary_field(summary, name));
+  f.insert(f.end(), {csv::number(cpu_s), csv::number(static_cast<long long>(run.repetition)),
+                     csv::number(static_cast<long long>(p.set)), csv::field(run.set->name),
+                     csv::number(static_cast<long long>(p.instance))});
+  for (const std::string_view name : kEffortColumns) f.push_back(summary_field(summary, name));
+  const Trace& trace = result.record.trace;
+  for (const long long e : run.checkpoints->evaluations)
+    f.push_back(cost_at(trace, [e](const TraceEntry& t) { return t.evaluations <= e; }));
+  for (const double t : run.checkpoints->time_s)
+    f.push_back(cost_at(trace, [t](const TraceEntry& x) { return x.wall_s <= t; }));
+  return csv::join(f);
+}
+
+// Its traces.csv rows, each ending with '\n'.
+std::string trace_rows(const PlannedRun& run, const SolveResult& result) {
+  const StudyProblem& p = *run.problem;
+  const StudyConfig& c = *run.config;
+  // The fields every row of this run shares, formatted once.
+  const std::string head = csv::number(run.id) + "," + csv::field(p.name) + "," + csv::field(c.options.optimizer) +
+                           "," + csv::field(c.label) + "," + csv::number(static_cast<long long>(run.seed)) + ",";
+  std::string tail = ",";  // built by += : GCC 12 warns wrongly (-Wrestrict) about "," + string
+  tail += csv::number(static_cast<long long>(p.uavs));
+  tail += '\n';
+  std::string out;
+  out.reserve(result.record.trace.size() * (head.size() + tail.size() + 48));
+  for (const TraceEntry& e : result.record.trace) {
+    out += head;
+    out += csv::number(e.evaluations);
+    out += ',';
+    out += csv::number(e.wall_s);
+    out += ',';
+    out += csv::number(e.cost);
+    out += ',';
+    out += flag(e.feasible);
+    out += ',';
+    out += csv::number(e.iteration);
+    out += tail;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::string> runs_header(const Checkpoints& checkpoints) {
@@ -77,55 +129,8 @@ bool timing_column(const std::string& name) {
          name.rfind("cost_t", 0) == 0;
 }
 
-std::string run_row(const StudySpec& study, const RunSpec& spec, const SolveResult& result, double cpu_s) {
-  const StudyProblem& p = study.problems[static_cast<std::size_t>(spec.problem)];
-  const StudyConfig& c = study.configs[static_cast<std::size_t>(spec.config)];
-  const SolutionRecord& rec = result.record;
-  const nlohmann::json summary = summary_json(result);
-  std::vector<std::string> f = {csv::number(spec.id),
-                                csv::field(p.name),
-                                csv::number(static_cast<long long>(p.uavs)),
-                                csv::field(c.options.optimizer),
-                                csv::field(c.label),
-                                csv::number(static_cast<long long>(spec.seed))};
-  for (const std::string_view name : kOutcomeColumns) f.push_back(summary_field(summary, name));
-  f.insert(f.end(), {csv::number(cpu_s), csv::number(static_cast<long long>(spec.repetition)),
-                     csv::number(static_cast<long long>(p.set)),
-                     csv::field(study.problem_sets[static_cast<std::size_t>(p.set)].name),
-                     csv::number(static_cast<long long>(p.instance))});
-  for (const std::string_view name : kEffortColumns) f.push_back(summary_field(summary, name));
-  for (const long long e : study.checkpoints.evaluations)
-    f.push_back(cost_at(rec.trace, [e](const TraceEntry& t) { return t.evaluations <= e; }));
-  for (const double t : study.checkpoints.time_s)
-    f.push_back(cost_at(rec.trace, [t](const TraceEntry& x) { return x.wall_s <= t; }));
-  return csv::join(f);
-}
-
-std::string trace_rows(const StudySpec& study, const RunSpec& spec, const SolveResult& result) {
-  const StudyProblem& p = study.problems[static_cast<std::size_t>(spec.problem)];
-  const StudyConfig& c = study.configs[static_cast<std::size_t>(spec.config)];
-  // The fields every row of this run shares, formatted once.
-  const std::string head = csv::number(spec.id) + "," + csv::field(p.name) + "," + csv::field(c.options.optimizer) +
-                           "," + csv::field(c.label) + "," + csv::number(static_cast<long long>(spec.seed)) + ",";
-  std::string tail = ",";  // built by += : GCC 12 warns wrongly (-Wrestrict) about "," + string
-  tail += csv::number(static_cast<long long>(p.uavs));
-  tail += '\n';
-  std::string out;
-  out.reserve(result.record.trace.size() * (head.size() + tail.size() + 48));
-  for (const TraceEntry& e : result.record.trace) {
-    out += head;
-    out += csv::number(e.evaluations);
-    out += ',';
-    out += csv::number(e.wall_s);
-    out += ',';
-    out += csv::number(e.cost);
-    out += ',';
-    out += flag(e.feasible);
-    out += ',';
-    out += csv::number(e.iteration);
-    out += tail;
-  }
-  return out;
+RunRows rows_of(const PlannedRun& run, const SolveResult& result, double cpu_s) {
+  return {run_row(run, result, cpu_s) + "\n", trace_rows(run, result)};
 }
 
 std::size_t Table::column(const std::string& name) const {

@@ -1,10 +1,10 @@
-#include "study/runner.hpp"
+#include "study/execution.hpp"
 
 #include "core/error.hpp"
 #include "core/json_io.hpp"
 #include "study/csv.hpp"
 #include "study/ioh.hpp"
-#include "study/results.hpp"
+#include "study/rows.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/info.h>
@@ -24,6 +24,7 @@
 #include <fstream>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -36,8 +37,6 @@ using nlohmann::json;
 
 const char* const kStudyCopy = "study.json";
 const char* const kRunMeta = "run.json";
-const char* const kRuns = "runs.csv";
-const char* const kTraces = "traces.csv";
 const char* const kSolutions = "solutions";
 const char* const kScenarios = "scenarios";
 // The first line of pack_study_folder's bytes.
@@ -169,19 +168,21 @@ bool holds_study(const json& study, const std::string& source, const fs::path& o
                        "); choose another --out");
     return true;
   }
-  if (exists(path_in(out, kRuns)) || exists(path_in(out, kTraces)))
+  if (exists(path_in(out, kRunsFile)) || exists(path_in(out, kTracesFile)))
     throw InputError(out.string() + ": holds results but no " + kStudyCopy + "; not a study folder");
   return false;
 }
 
 // Creates the folder, or checks that it holds this study and shard. Returns
 // whether run.json already says complete.
-bool prepare_folder(const StudySpec& study, const Shard& shard, const fs::path& out, long long in_shard) {
+bool prepare_folder(const StudyPlan& plan, const fs::path& out) {
+  const StudySpec& study = plan.spec();
+  const Shard& shard = plan.shard();
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw InputError(out.string() + ": cannot create directory: " + ec.message());
   const std::string copy = path_in(out, kStudyCopy);
-  const long long total = run_count(study);
+  const long long total = plan.total(), in_shard = plan.size();
   if (holds_study(study.json, study.source, out)) {
     if (!exists(path_in(out, kRunMeta))) {  // killed between writing the two files
       write_meta(out, run_meta(study.name, total, shard, in_shard, false));
@@ -207,30 +208,31 @@ bool prepare_folder(const StudySpec& study, const Shard& shard, const fs::path& 
   return false;
 }
 
-// The rows already in the folder that belong to this shard, each run once,
-// checked against the study; traces only of those runs. Rewrites a file
+// The runs of the plan's shard not yet in the folder, in id order: the rows
+// already there that belong to the shard are kept, each run once and
+// checked against the plan, and traces only of those runs. Rewrites a file
 // only when something was dropped (a torn line, a run not finished) or
 // runs.csv lacked its stop column (written before it had one).
-std::vector<char> recover(const StudySpec& study, const Shard& shard, const fs::path& out, int& dropped) {
-  const long long total = run_count(study);
+std::vector<long long> runs_to_do(const StudyPlan& plan, const fs::path& out, int& dropped) {
+  const long long total = plan.total();
   std::vector<char> done(static_cast<std::size_t>(total), 0);
   TableNotes notes;
-  const std::string runs_path = path_in(out, kRuns), traces_path = path_in(out, kTraces);
+  const std::string runs_path = path_in(out, kRunsFile), traces_path = path_in(out, kTracesFile);
   const bool had_runs = exists(runs_path), had_traces = exists(traces_path);
-  Table runs = read_runs_table(runs_path, study.checkpoints, notes);
+  Table runs = read_runs_table(runs_path, plan.spec().checkpoints, notes);
   Table kept = runs.empty_like();
   int extra = 0;
   for (std::size_t k = 0; k < runs.rows.size(); ++k) {
     const long long id = runs.ids[k];
-    if (id >= total || id % shard.count != shard.index - 1 || done[static_cast<std::size_t>(id)]) {
+    if (!plan.holds(id) || done[static_cast<std::size_t>(id)]) {
       ++extra;
       continue;
     }
-    const RunSpec spec = run_spec(study, id);
+    const PlannedRun run = plan.run(id);
     const auto f = csv::split(runs.rows[k]);
-    const std::string& problem = study.problems[static_cast<std::size_t>(spec.problem)].name;
-    const std::string& config = study.configs[static_cast<std::size_t>(spec.config)].label;
-    if ((*f)[1] != problem || (*f)[4] != config || (*f)[5] != std::to_string(spec.seed))
+    const std::string& problem = run.problem->name;
+    const std::string& config = run.config->label;
+    if ((*f)[1] != problem || (*f)[4] != config || (*f)[5] != std::to_string(run.seed))
       throw InputError(runs_path + ": run " + std::to_string(id) + " is " + (*f)[1] + " / " + (*f)[4] +
                        ", the study now says " + problem + " / " + config + " (did a scenario folder change?)");
     done[static_cast<std::size_t>(id)] = 1;
@@ -255,18 +257,22 @@ std::vector<char> recover(const StudySpec& study, const Shard& shard, const fs::
   }
   if (!had_traces || trace_notes.torn + trace_notes.invalid + unfinished > 0) write_table(traces_path, kept_traces);
   dropped += trace_notes.torn + trace_notes.invalid + unfinished;
-  return done;
+
+  std::vector<long long> pending;
+  for (long long k = 0; k < plan.size(); ++k)
+    if (!done[static_cast<std::size_t>(plan.id(k))]) pending.push_back(plan.id(k));
+  return pending;
 }
 
 // Rows sorted by run id and the IOH export, once every run is in.
 void finalize(const fs::path& out, const std::vector<std::string>& header) {
   TableNotes notes;
-  Table runs = read_table(path_in(out, kRuns), header, notes);
-  Table traces = read_table(path_in(out, kTraces), traces_header(), notes);
+  Table runs = read_table(path_in(out, kRunsFile), header, notes);
+  Table traces = read_table(path_in(out, kTracesFile), traces_header(), notes);
   runs.sort_by_id();
   traces.sort_by_id();
-  write_table(path_in(out, kRuns), runs);
-  write_table(path_in(out, kTraces), traces);
+  write_table(path_in(out, kRunsFile), runs);
+  write_table(path_in(out, kTracesFile), traces);
   write_ioh_export(runs, traces, out.string());
 }
 
@@ -289,89 +295,67 @@ double thread_cpu_s() {
 
 // Each problem of the pending runs, once, in out's scenario folder (and the
 // solution folder made), for a study that saves its solutions.
-void write_scenarios(const StudySpec& study, const fs::path& out, const std::vector<long long>& pending) {
+void write_scenarios(const StudyPlan& plan, const fs::path& out, const std::vector<long long>& pending) {
   fs::create_directories(out / kSolutions);
   fs::create_directories(out / kScenarios);
-  std::vector<char> written(study.problems.size(), 0);
+  std::set<const StudyProblem*> written;
   for (const long long id : pending) {
-    const auto p = static_cast<std::size_t>(run_spec(study, id).problem);
-    const fs::path file = out / kScenarios / scenario_file(study.problems[p].name);
-    if (!written[p] && !exists(file.string())) write_scenario(file.string(), *study.problems[p].scenario);
-    written[p] = 1;
+    const StudyProblem* problem = plan.run(id).problem;
+    if (!written.insert(problem).second) continue;
+    const fs::path file = out / kScenarios / scenario_file(problem->name);
+    if (!exists(file.string())) write_scenario(file.string(), *problem->scenario);
   }
 }
 
 // One run's rows for the result files and what it took.
 struct FinishedRun {
-  std::string traces_text;
-  std::string run_text;
+  RunRows rows;
   double call_s = 0.0;
   double cpu_s = 0.0;
 };
 
-// Solves run `spec` on one core and writes its solution file when the study
+// Solves `run` on one core and writes its solution file when the study
 // saves them; nothing when a stop cut it short (not a result).
-std::optional<FinishedRun> run_one(const StudySpec& study, const RunSpec& spec, const std::function<bool()>& stop,
+std::optional<FinishedRun> run_one(const PlannedRun& run, bool save_solution, const std::function<bool()>& stop,
                                    const fs::path& out) {
-  const StudyProblem& problem = study.problems[static_cast<std::size_t>(spec.problem)];
-  SolveOptions options = study.configs[static_cast<std::size_t>(spec.config)].options;
-  options.budget = study.budget;
-  options.seed = spec.seed;
-  options.parallel = false;  // one core per run: wall times stay comparable
+  SolveOptions options = run.solve_options();
   StopObserver observer(stop);
   options.observer = &observer;
   // A run's share of the study is the whole call: also the checks
   // before solve's own clock starts and the clean-up after it stops.
   const auto call0 = std::chrono::steady_clock::now();
   const double cpu0 = thread_cpu_s();
-  const SolveResult result = solve(*problem.scenario, options);
-  FinishedRun run;
-  run.call_s = seconds_since(call0);
-  run.cpu_s = thread_cpu_s() - cpu0;
+  const SolveResult result = solve(*run.problem->scenario, options);
+  FinishedRun finished;
+  finished.call_s = seconds_since(call0);
+  finished.cpu_s = thread_cpu_s() - cpu0;
   if (stop()) return std::nullopt;
-  if (study.save_solutions) {  // before the rows: a run without its row is run again
+  if (save_solution) {  // before the rows: a run without its row is run again
     SolutionRecord record = result.record;
-    record.extra["run_id"] = spec.id;
-    record.extra["problem"] = problem.name;
-    record.extra["config"] = study.configs[static_cast<std::size_t>(spec.config)].label;
-    write_solution(solution_path(out, spec.id), *problem.scenario, record);
+    record.extra["run_id"] = run.id;
+    record.extra["problem"] = run.problem->name;
+    record.extra["config"] = run.config->label;
+    write_solution(solution_path(out, run.id), *run.problem->scenario, record);
   }
-  run.traces_text = trace_rows(study, spec, result);
-  run.run_text = run_row(study, spec, result, run.cpu_s) + "\n";
-  return run;
+  finished.rows = rows_of(run, result, finished.cpu_s);
+  return finished;
 }
 
 }  // namespace
 
-Shard parse_shard(const std::string& text) {
-  const auto slash = text.find('/');
-  const auto k = slash == std::string::npos ? std::nullopt : csv::to_integer(text.substr(0, slash));
-  const auto n = slash == std::string::npos ? std::nullopt : csv::to_integer(text.substr(slash + 1));
-  if (!k || !n || *n < 1 || *k < 1 || *k > *n || *n > 1000000)
-    throw InputError("--shard " + text + ": must be K/N with 1 <= K <= N, e.g. 2/3");
-  return Shard{static_cast<int>(*k), static_cast<int>(*n)};
-}
-
-StudyRunSummary run_study(const StudySpec& study, const StudyRunOptions& o) {
-  const Shard& shard = o.shard;
-  if (shard.count < 1 || shard.index < 1 || shard.index > shard.count) throw InputError("bad shard " + shard.text());
+StudyRunSummary run_study(const StudyPlan& plan, const StudyRunOptions& o) {
   if (o.out.empty()) throw InputError("study run: no output folder");
-  const long long total = run_count(study);
-  std::vector<long long> ids;
-  for (long long id = shard.index - 1; id < total; id += shard.count) ids.push_back(id);
   const auto t_call = std::chrono::steady_clock::now();
   const fs::path out(o.out);
   const FolderLock folder_lock(out);
-  const bool was_complete = prepare_folder(study, shard, out, static_cast<long long>(ids.size()));
+  const bool was_complete = prepare_folder(plan, out);
 
   StudyRunSummary summary;
-  summary.total = static_cast<long long>(ids.size());
-  const std::vector<char> done = recover(study, shard, out, summary.dropped_lines);
-  std::vector<long long> pending;
-  for (const long long id : ids)
-    if (!done[static_cast<std::size_t>(id)]) pending.push_back(id);
+  summary.total = plan.size();
+  const std::vector<long long> pending = runs_to_do(plan, out, summary.dropped_lines);
   summary.resumed = summary.total - static_cast<long long>(pending.size());
-  if (study.save_solutions) write_scenarios(study, out, pending);
+  const bool save_solutions = plan.spec().save_solutions;
+  if (save_solutions) write_scenarios(plan, out, pending);
   summary.jobs = o.jobs > 0 ? o.jobs : tbb::info::default_concurrency();
 
   std::atomic<bool> stopping{false};
@@ -381,7 +365,7 @@ StudyRunSummary run_study(const StudySpec& study, const StudyRunOptions& o) {
   };
   const auto t0 = std::chrono::steady_clock::now();
   {
-    AppendFile runs_file(path_in(out, kRuns)), traces_file(path_in(out, kTraces));
+    AppendFile runs_file(path_in(out, kRunsFile)), traces_file(path_in(out, kTracesFile));
     std::mutex lock;
     tbb::task_arena arena(summary.jobs);
     arena.execute([&] {
@@ -390,11 +374,11 @@ StudyRunSummary run_study(const StudySpec& study, const StudyRunOptions& o) {
           [&](const tbb::blocked_range<std::size_t>& range) {
             for (std::size_t k = range.begin(); k != range.end(); ++k) {
               if (stop()) return;
-              const std::optional<FinishedRun> run = run_one(study, run_spec(study, pending[k]), stop, out);
+              const std::optional<FinishedRun> run = run_one(plan.run(pending[k]), save_solutions, stop, out);
               if (!run) return;
               const std::lock_guard<std::mutex> guard(lock);
-              traces_file.write(run->traces_text);  // first: a run is done once its runs.csv row is in
-              runs_file.write(run->run_text);
+              traces_file.write(run->rows.traces);  // first: a run is done once its runs.csv row is in
+              runs_file.write(run->rows.run);
               ++summary.ran;
               summary.run_s_sum += run->call_s;
               summary.run_cpu_s_sum += run->cpu_s;
@@ -409,8 +393,8 @@ StudyRunSummary run_study(const StudySpec& study, const StudyRunOptions& o) {
   summary.runs_s = seconds_since(t0);
   summary.complete = summary.resumed + summary.ran == summary.total;
   if (summary.complete && (summary.ran > 0 || summary.dropped_lines > 0 || !was_complete)) {
-    finalize(out, runs_header(study.checkpoints));
-    write_meta(out, run_meta(study.name, total, shard, summary.total, true));
+    finalize(out, runs_header(plan.spec().checkpoints));
+    write_meta(out, run_meta(plan.spec().name, plan.total(), plan.shard(), summary.total, true));
   }
   summary.wall_s = seconds_since(t_call);
   return summary;
@@ -433,13 +417,13 @@ MergeSummary merge_study_folders(const std::vector<std::string>& inputs, const s
       throw InputError(in + ": holds a different number of runs than " + inputs.front());
   }
   TableNotes notes;
-  const Table first = read_table(path_in(inputs.front(), kRuns), {}, notes);
-  if (first.header.empty()) throw InputError(path_in(inputs.front(), kRuns) + ": missing or empty");
+  const Table first = read_table(path_in(inputs.front(), kRunsFile), {}, notes);
+  if (first.header.empty()) throw InputError(path_in(inputs.front(), kRunsFile) + ": missing or empty");
   Table runs{first.header, {}, {}, {}}, traces{traces_header(), {}, {}, {}};
   // The folder each run is taken from: its first.
   std::vector<int> owner(static_cast<std::size_t>(summary.total), -1);
   for (std::size_t i = 0; i < inputs.size(); ++i) {
-    Table part = read_table(path_in(inputs[i], kRuns), first.header, notes);
+    Table part = read_table(path_in(inputs[i], kRunsFile), first.header, notes);
     runs.text.insert(runs.text.end(), part.text.begin(), part.text.end());
     for (std::size_t k = 0; k < part.rows.size(); ++k) {
       const long long id = part.ids[k];
@@ -455,7 +439,7 @@ MergeSummary merge_study_folders(const std::vector<std::string>& inputs, const s
     }
   }
   for (std::size_t i = 0; i < inputs.size(); ++i) {
-    Table part = read_table(path_in(inputs[i], kTraces), traces_header(), notes);
+    Table part = read_table(path_in(inputs[i], kTracesFile), traces_header(), notes);
     traces.text.insert(traces.text.end(), part.text.begin(), part.text.end());
     for (std::size_t k = 0; k < part.rows.size(); ++k) {
       const long long id = part.ids[k];
@@ -474,8 +458,8 @@ MergeSummary merge_study_folders(const std::vector<std::string>& inputs, const s
   if (ec) throw InputError(out + ": cannot create directory: " + ec.message());
   const std::string copy = read_text(path_in(inputs.front(), kStudyCopy)).value_or(study.dump(1) + "\n");
   write_file_atomically(path_in(out, kStudyCopy), copy);
-  write_table(path_in(out, kRuns), runs);
-  write_table(path_in(out, kTraces), traces);
+  write_table(path_in(out, kRunsFile), runs);
+  write_table(path_in(out, kTracesFile), traces);
   write_ioh_export(runs, traces, out);
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     copy_files(inputs[i], out, kSolutions, [&](const fs::path& file) {
@@ -504,7 +488,7 @@ MergeSummary merge_study_folders_over(const std::vector<std::string>& inputs, co
   // is not complete, which running again puts right.
   const fs::path to(out), from(scratch);
   fs::remove(to / kRunMeta, ec);
-  for (const char* name : {kStudyCopy, kRuns, kTraces, "ioh", kSolutions, kScenarios, kRunMeta}) {
+  for (const char* name : {kStudyCopy, kRunsFile, kTracesFile, "ioh", kSolutions, kScenarios, kRunMeta}) {
     if (fs::is_directory(to / name, ec)) fs::remove_all(to / name);
     if (fs::exists(from / name, ec)) fs::rename(from / name, to / name);
   }
@@ -515,7 +499,7 @@ MergeSummary merge_study_folders_over(const std::vector<std::string>& inputs, co
 std::string pack_study_folder(const std::string& dir) {
   const fs::path root(dir);
   std::vector<std::string> names;
-  for (const char* name : {kStudyCopy, kRunMeta, kRuns, kTraces})
+  for (const char* name : {kStudyCopy, kRunMeta, kRunsFile, kTracesFile})
     if (fs::is_regular_file(root / name)) names.emplace_back(name);
   for (const char* sub : {kSolutions, kScenarios}) {
     if (!fs::is_directory(root / sub)) continue;

@@ -1,35 +1,28 @@
-// Running a study into its output folder, resuming it, and merging shards.
+// The third step of a study: a plan's runs (study/plan.hpp) executed into
+// its output folder, resumably, and the folders of a study's shards merged.
 //
 // The folder holds study.json (a copy of the study file), run.json (which
-// shard, how many runs), runs.csv and traces.csv (study/results.hpp) and,
-// once every run of the folder's shard is done, ioh/ (study/ioh.hpp), with
-// the rows then sorted by run id. A study with "solutions": true also gets
-// solutions/RUN_ID.json (docs/FORMATS.md, plus run_id, problem and config) and
-// scenarios/PROBLEM.json. Runs go in parallel on TBB, each
-// single-threaded so their wall times are comparable; each finished run's
-// rows are appended with one write per file under a lock, so a kill loses
-// only the runs in flight. Running again skips the runs already in runs.csv;
-// a folder made from another study file, or another shard, is refused.
+// shard, how many runs), runs.csv and traces.csv (study/rows.hpp) and,
+// once every run of the folder's shard is done, the report
+// (study/report.hpp): the rows sorted by run id and ioh/. A study with
+// "solutions": true also gets solutions/RUN_ID.json (docs/FORMATS.md, plus
+// run_id, problem and config) and scenarios/PROBLEM.json. Runs go in
+// parallel on TBB, each single-threaded so their wall times are comparable;
+// each finished run's rows are appended with one write per file under a
+// lock, so a kill loses only the runs in flight. Running again skips the
+// runs already in runs.csv; a folder made from another study file, or
+// another shard, is refused. Under MPI (`study run`, apps/cmd_study.cpp)
+// each rank executes one shard and rank 0 merges the folders the others
+// send it packed as bytes.
 #pragma once
 
-#include "study/spec.hpp"
+#include "study/plan.hpp"
 
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace deconflict {
-
-// Run i belongs to shard `index` (1..count) when i % count == index - 1.
-struct Shard {
-  int index = 1;
-  int count = 1;
-  bool whole() const { return count == 1; }
-  std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
-};
-
-// "K/N" with 1 <= K <= N; InputError otherwise.
-Shard parse_shard(const std::string& text);
 
 struct StudyProgress {
   long long done = 0;      // runs of the shard done, including those found done
@@ -41,7 +34,6 @@ struct StudyProgress {
 struct StudyRunOptions {
   std::string out;          // the output folder (created when missing)
   int jobs = 0;             // runs at once; 0 = one per core
-  Shard shard;
   // Told after every finished run (under the results lock: keep it short).
   std::function<void(const StudyProgress&)> on_progress;
   // Polled between runs and inside them; true ends the study early. Runs
@@ -62,7 +54,8 @@ struct StudyRunSummary {
   int dropped_lines = 0;    // torn or invalid lines removed on resume
 };
 
-StudyRunSummary run_study(const StudySpec& study, const StudyRunOptions& options);
+// Executes the runs of the plan that the folder options.out does not hold yet.
+StudyRunSummary run_study(const StudyPlan& plan, const StudyRunOptions& options);
 
 struct MergeSummary {
   long long total = 0;    // runs of the whole study

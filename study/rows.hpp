@@ -1,8 +1,11 @@
-// The result files of a study folder: runs.csv (one row per run) and
-// traces.csv (one row per improvement), both with a leading run_id column.
-// Rows are appended as runs finish, one run at a time, so a file cut short by
-// a kill loses at most the last, torn, line; a run counts as done only once
-// its runs.csv row is complete (its traces.csv rows are written first).
+// The fourth step of a study: a finished run (a run of study/plan.hpp and
+// the SolveResult study/execution.hpp got for it) as rows of its folder's
+// result files, runs.csv (one row per run) and traces.csv (one row per
+// improvement), both with a leading run_id column; and those files read
+// back. Rows are appended as runs finish, one run at a time, so a file cut
+// short by a kill loses at most the last, torn, line; a run counts as done
+// only once its runs.csv row is complete (its traces.csv rows are written
+// first).
 //
 // runs.csv: run_id, then docs/FORMATS.md's problem, uavs, optimizer, config, seed,
 // cost, feasible, on_time, evaluations, wall_s, first_feasible_s, then
@@ -18,7 +21,7 @@
 #pragma once
 
 #include "solver/solve.hpp"
-#include "study/spec.hpp"
+#include "study/plan.hpp"
 
 #include <memory>
 #include <string>
@@ -27,16 +30,24 @@
 
 namespace deconflict {
 
+// The result files' names in a study folder.
+inline constexpr const char* kRunsFile = "runs.csv";
+inline constexpr const char* kTracesFile = "traces.csv";
+
 std::vector<std::string> runs_header(const Checkpoints& checkpoints);
 std::vector<std::string> traces_header();
 // Columns that depend on the machine's speed (wall and CPU times, time checkpoints):
 // all others are the same for the same study, however it was run.
 bool timing_column(const std::string& name);
 
-// The runs.csv row of a finished run (no '\n'), which took cpu_s of CPU time.
-std::string run_row(const StudySpec& study, const RunSpec& spec, const SolveResult& result, double cpu_s);
-// Its traces.csv rows, each ending with '\n'.
-std::string trace_rows(const StudySpec& study, const RunSpec& spec, const SolveResult& result);
+// A finished run's rows, each ending with '\n'.
+struct RunRows {
+  std::string run;     // its runs.csv row
+  std::string traces;  // its traces.csv rows, one per improvement
+};
+
+// The rows of `run`, which came to `result` in cpu_s of CPU time.
+RunRows rows_of(const PlannedRun& run, const SolveResult& result, double cpu_s);
 
 // A results file in memory: its header and its complete rows with their
 // ids. Rows are views into the text of the files read (a big study's
