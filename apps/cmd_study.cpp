@@ -4,11 +4,11 @@
 // with several ranks, one shard per rank gathered on rank 0; `merge` joins
 // shard folders; `report` hands a folder to the Python tool
 // deconflict_tools.report; `ioh` writes a folder's IOH export again, in raw
-// costs or in relative precision (study/ioh.hpp).
+// costs or in relative precision (study/report.hpp).
 #include "apps/cli.hpp"
 #include "cli/progress.hpp"
 #include "core/error.hpp"
-#include "study/ioh.hpp"
+#include "study/report.hpp"
 #include "study/mpi.hpp"
 #include "study/rows.hpp"
 #include "study/execution.hpp"

@@ -3,7 +3,7 @@
 #include "core/error.hpp"
 #include "core/json_io.hpp"
 #include "study/csv.hpp"
-#include "study/ioh.hpp"
+#include "study/report.hpp"
 #include "study/rows.hpp"
 
 #include <tbb/blocked_range.h>
@@ -264,18 +264,6 @@ std::vector<long long> runs_to_do(const StudyPlan& plan, const fs::path& out, in
   return pending;
 }
 
-// Rows sorted by run id and the IOH export, once every run is in.
-void finalize(const fs::path& out, const std::vector<std::string>& header) {
-  TableNotes notes;
-  Table runs = read_table(path_in(out, kRunsFile), header, notes);
-  Table traces = read_table(path_in(out, kTracesFile), traces_header(), notes);
-  runs.sort_by_id();
-  traces.sort_by_id();
-  write_table(path_in(out, kRunsFile), runs);
-  write_table(path_in(out, kTracesFile), traces);
-  write_ioh_export(runs, traces, out.string());
-}
-
 // Stops a run when the study is asked to stop.
 class StopObserver final : public Observer {
  public:
@@ -393,7 +381,9 @@ StudyRunSummary run_study(const StudyPlan& plan, const StudyRunOptions& o) {
   summary.runs_s = seconds_since(t0);
   summary.complete = summary.resumed + summary.ran == summary.total;
   if (summary.complete && (summary.ran > 0 || summary.dropped_lines > 0 || !was_complete)) {
-    finalize(out, runs_header(plan.spec().checkpoints));
+    TableNotes notes;
+    write_report(o.out, read_table(path_in(out, kRunsFile), runs_header(plan.spec().checkpoints), notes),
+                 read_table(path_in(out, kTracesFile), traces_header(), notes));
     write_meta(out, run_meta(plan.spec().name, plan.total(), plan.shard(), summary.total, true));
   }
   summary.wall_s = seconds_since(t_call);
@@ -449,8 +439,6 @@ MergeSummary merge_study_folders(const std::vector<std::string>& inputs, const s
       }
     }
   }
-  runs.sort_by_id();
-  traces.sort_by_id();
   summary.merged = static_cast<long long>(runs.rows.size());
   summary.dropped_lines = notes.torn + notes.invalid;
 
@@ -458,9 +446,7 @@ MergeSummary merge_study_folders(const std::vector<std::string>& inputs, const s
   if (ec) throw InputError(out + ": cannot create directory: " + ec.message());
   const std::string copy = read_text(path_in(inputs.front(), kStudyCopy)).value_or(study.dump(1) + "\n");
   write_file_atomically(path_in(out, kStudyCopy), copy);
-  write_table(path_in(out, kRunsFile), runs);
-  write_table(path_in(out, kTracesFile), traces);
-  write_ioh_export(runs, traces, out);
+  write_report(out, std::move(runs), std::move(traces));
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     copy_files(inputs[i], out, kSolutions, [&](const fs::path& file) {
       const auto id = csv::to_integer(file.stem().string());

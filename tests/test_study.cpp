@@ -3,7 +3,7 @@
 // the CLI's exit statuses.
 #include "core/error.hpp"
 #include "study/csv.hpp"
-#include "study/ioh.hpp"
+#include "study/report.hpp"
 #include "study/rows.hpp"
 #include "study/execution.hpp"
 #include "solver/summary.hpp"
@@ -389,6 +389,30 @@ void write_ioh_results(const fs::path& dir) {
        "1,0,0.1,9\n"
        "1,1,0.2,8\n"
        "1,4,0.7,5.000000000001\n");
+}
+
+// A finished folder's report: its rows sorted by run id, a run's traces in
+// the order they came, and the IOH export of them.
+TEST_F(StudyTest, AReportSortsTheRowsByRunIdAndExportsThem) {
+  write_ioh_results(dir_);
+  const std::string runs = slurp(dir_ / "runs.csv"), traces = slurp(dir_ / "traces.csv");
+  spit(dir_ / "runs.csv",
+       "run_id,problem,config,set,set_name,uavs,instance,evaluations,cost,wall_s\n"
+       "2,q,a,0,s,2,1,10,3,2\n"
+       "0,p,a,0,s,2,0,0,4.9,0.5\n"
+       "3,r,a,0,s,2,0,10,4,1\n"
+       "1,p,a,0,s,2,0,10,5.000000000001,1.5\n");
+  spit(dir_ / "traces.csv",
+       "run_id,evaluations,wall_s,cost\n"
+       "1,0,0.1,9\n"
+       "0,0,0.1,4.9\n"
+       "1,1,0.2,8\n"
+       "1,4,0.7,5.000000000001\n");
+  write_report(dir_.string(), table_of(dir_ / "runs.csv"), table_of(dir_ / "traces.csv"));
+  EXPECT_EQ(slurp(dir_ / "runs.csv"), runs);
+  EXPECT_EQ(slurp(dir_ / "traces.csv"), traces);
+  EXPECT_THAT(slurp(dir_ / "ioh/a/data_f1_s/IOHprofiler_f1_DIM2.dat"),
+              HasSubstr("evaluations raw_y wall_s\n1 8 0.2\n4 5.000000000001 0.7\n"));
 }
 
 // The IOH export's edge cases: a best before the first evaluation (a

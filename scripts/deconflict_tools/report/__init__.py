@@ -17,7 +17,7 @@ speed changes of Fig. 6), and writes DIR/report.md with its PNG figures (with
 --html also DIR/report.html, the same as one page with interactive plots:
 report/page.py), and DIR/ioh-precision/: the runs for IOHanalyzer in
 relative precision to the best known costs, written by the program's own
-exporter (`deconflict study ioh DIR --best TABLE`, study/ioh.hpp), so only
+exporter (`deconflict study ioh DIR --best TABLE`, study/report.hpp), so only
 when --cli names the program (`deconflict study report` gives its own path);
 without it stderr says the folder is not written.
 

@@ -1,6 +1,6 @@
 """DIR/ioh-precision for IOHanalyzer: the study's runs in relative precision
 to the best-known costs the report measured them against. The export is the
-program's own (`deconflict study ioh DIR --best TABLE`, study/ioh.hpp), the
+program's own (`deconflict study ioh DIR --best TABLE`, study/report.hpp), the
 one IOH writer of the project: this module hands it those costs as a
 best-known table and stages its folder, to be moved in with the report.
 """

@@ -1,4 +1,4 @@
-#include "study/ioh.hpp"
+#include "study/report.hpp"
 
 #include "core/error.hpp"
 #include "core/json_io.hpp"
@@ -224,6 +224,14 @@ void write_export(const std::vector<const RunInfo*>& infos, const Traces& points
 }
 
 }  // namespace
+
+void write_report(const std::string& dir, Table runs, Table traces) {
+  runs.sort_by_id();
+  traces.sort_by_id();
+  write_table((fs::path(dir) / kRunsFile).string(), runs);
+  write_table((fs::path(dir) / kTracesFile).string(), traces);
+  write_ioh_export(runs, traces, dir);
+}
 
 void write_ioh_export(const Table& runs, const Table& traces, const std::string& dir) {
   std::vector<RunInfo> infos = read_runs(runs);

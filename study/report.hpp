@@ -1,6 +1,8 @@
-// The traces of a study in the IOHprofiler format, so IOHanalyzer reads them
-// as it reads IOHexperimenter's output (its analyzer logger, improvement
-// triggered, JSON meta files):
+// The last step of a study: once every run of a folder is in
+// (study/execution.hpp), its result files (study/rows.hpp) written sorted
+// by run id, and its traces exported in the IOHprofiler format, so
+// IOHanalyzer reads them as it reads IOHexperimenter's output (its analyzer
+// logger, improvement triggered, JSON meta files):
 //
 //   DIR/ioh/<configuration>/IOHprofiler_f<F>_<set>.json
 //   DIR/ioh/<configuration>/data_f<F>_<set>/IOHprofiler_f<F>_DIM<uavs>.dat
@@ -37,8 +39,13 @@
 
 namespace deconflict {
 
+// A finished folder's report: runs.csv and traces.csv of DIR replaced by
+// these rows sorted by run id (a run's traces keep their order), and DIR/ioh
+// by their export in raw costs.
+void write_report(const std::string& dir, Table runs, Table traces);
+
 // Replaces DIR/ioh with the export of these runs and their traces (files in
-// study/results.hpp's columns), raw_y the cost.
+// study/rows.hpp's columns), raw_y the cost.
 void write_ioh_export(const Table& runs, const Table& traces, const std::string& dir);
 
 // Replaces `folder` with the export in relative precision to `best` (f* by
