@@ -8,10 +8,10 @@
 #include "apps/cli.hpp"
 #include "cli/progress.hpp"
 #include "core/error.hpp"
-#include "study/report.hpp"
-#include "study/mpi.hpp"
-#include "study/rows.hpp"
 #include "study/execution.hpp"
+#include "study/mpi.hpp"
+#include "study/report.hpp"
+#include "study/rows.hpp"
 #include "study/spec.hpp"
 
 #include <chrono>

@@ -20,8 +20,8 @@
 #include "solver/catalog.hpp"
 #include "solver/solve.hpp"
 #include "solver/summary.hpp"
-#include "study/rows.hpp"
 #include "study/execution.hpp"
+#include "study/rows.hpp"
 
 #include <pybind11/stl.h>
 

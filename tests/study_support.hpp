@@ -6,8 +6,8 @@
 
 #include "core/error.hpp"
 #include "study/csv.hpp"
-#include "study/rows.hpp"
 #include "study/execution.hpp"
+#include "study/rows.hpp"
 #include "tests/shell_support.hpp"
 
 #include <gtest/gtest.h>

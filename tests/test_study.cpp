@@ -2,11 +2,11 @@
 // result files, resuming after a kill, shards merging to the whole run, and
 // the CLI's exit statuses.
 #include "core/error.hpp"
+#include "solver/summary.hpp"
 #include "study/csv.hpp"
+#include "study/execution.hpp"
 #include "study/report.hpp"
 #include "study/rows.hpp"
-#include "study/execution.hpp"
-#include "solver/summary.hpp"
 #include "study/spec.hpp"
 #include "tests/study_support.hpp"
 

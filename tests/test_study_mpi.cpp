@@ -3,8 +3,8 @@
 // also when the ranks see different folders (no shared file system); running
 // again resumes; bad input ends every rank with status 2 and one line.
 #include "study/csv.hpp"
-#include "study/rows.hpp"
 #include "study/execution.hpp"
+#include "study/rows.hpp"
 #include "study/spec.hpp"
 #include "tests/study_support.hpp"
 
