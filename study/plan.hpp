@@ -46,7 +46,7 @@ struct PlannedRun {
 };
 
 // The runs of one shard of a study, in id order, with the spec they come
-// from. Copies share the spec, so a run outlives the copy it was made by.
+// from. Copies share the spec: a run's pointers hold while any copy lives.
 class StudyPlan {
  public:
   const StudySpec& spec() const { return *spec_; }
