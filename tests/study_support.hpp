@@ -6,8 +6,8 @@
 
 #include "core/error.hpp"
 #include "study/csv.hpp"
-#include "study/results.hpp"
-#include "study/runner.hpp"
+#include "study/execution.hpp"
+#include "study/rows.hpp"
 #include "tests/shell_support.hpp"
 
 #include <gtest/gtest.h>
@@ -36,14 +36,13 @@ class StudyFolderTest : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
   // Runs study into dir_/out on two jobs.
-  StudyRunSummary run_into(const Study& study, const std::string& out, Shard shard = {},
+  StudyRunSummary run_into(const StudySpec& study, const std::string& out, Shard shard = {},
                            std::function<bool()> stop = nullptr) const {
     StudyRunOptions o;
     o.out = (dir_ / out).string();
     o.jobs = 2;
-    o.shard = shard;
     o.stop_requested = std::move(stop);
-    return run_study(study, o);
+    return run_study(plan_study(study, shard), o);
   }
 
   std::filesystem::path dir_;

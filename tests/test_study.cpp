@@ -2,12 +2,12 @@
 // result files, resuming after a kill, shards merging to the whole run, and
 // the CLI's exit statuses.
 #include "core/error.hpp"
-#include "study/csv.hpp"
-#include "study/ioh.hpp"
-#include "study/results.hpp"
-#include "study/runner.hpp"
 #include "solver/summary.hpp"
-#include "study/study.hpp"
+#include "study/csv.hpp"
+#include "study/execution.hpp"
+#include "study/report.hpp"
+#include "study/rows.hpp"
+#include "study/spec.hpp"
 #include "tests/study_support.hpp"
 
 #include <gmock/gmock.h>
@@ -59,11 +59,11 @@ json tiny_study() {
 class StudyTest : public test::StudyFolderTest {
  protected:
   // Writes j as a study file and reads it back as the CLI would.
-  Study study_of(const json& j, const std::string& file = "study.json") const {
+  StudySpec study_of(const json& j, const std::string& file = "study.json") const {
     spit(dir_ / file, j.dump(2));
     return read_study((dir_ / file).string());
   }
-  StudyRunSummary run(const Study& study, const std::string& out, Shard shard = {},
+  StudyRunSummary run(const StudySpec& study, const std::string& out, Shard shard = {},
                       std::function<bool()> stop = nullptr) const {
     return run_into(study, out, shard, std::move(stop));
   }
@@ -78,7 +78,7 @@ TEST_F(StudyTest, ListsSweepEveryCombinationInAFixedOrder) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"([{"name": "pso", "params": {"phi_g": [0.5, 0.9], "swarm": [10, 20]}},
                                     "pso[phi_p=0.2]", {"name": "none", "encoding": "speed-only"}])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   std::vector<std::string> labels;
   for (const StudyConfig& c : s.configs) labels.push_back(c.label);
   // 2 x 2 sweep, first key outermost, then the two single configurations.
@@ -95,20 +95,52 @@ TEST_F(StudyTest, ListsSweepEveryCombinationInAFixedOrder) {
   EXPECT_EQ(s.problems[3].uavs, 3);
   EXPECT_EQ(s.problems[3].instance, 1);
   // 4 problems x 6 configurations x 2 repetitions.
-  EXPECT_EQ(run_count(s), 48);
+  const StudyPlan plan = plan_study(s);
+  EXPECT_EQ(plan.total(), 48);
   // Run 19 = problem 19 / 12 = 1, then (19 % 12) / 2 = configuration 3, repetition 1 (seed 1 + 1).
-  const RunSpec r = run_spec(s, 19);
-  EXPECT_EQ(r.problem, 1);
-  EXPECT_EQ(r.config, 3);
+  const PlannedRun r = plan.run(19);
+  EXPECT_EQ(r.problem, &plan.spec().problems[1]);
+  EXPECT_EQ(r.config, &plan.spec().configs[3]);
   EXPECT_EQ(r.repetition, 1);
   EXPECT_EQ(r.seed, 2u);
+}
+
+// A shard's runs are every N-th id from K - 1, each carrying the options it
+// is solved with: the configuration's, the study's budget, its repetition's
+// seed, one core.
+TEST_F(StudyTest, APlanListsItsShardsRunsWithTheOptionsEachIsSolvedWith) {
+  const StudySpec s = study_of(tiny_study());  // 4 problems x 2 configurations x 2 repetitions
+  EXPECT_EQ(plan_study(s).size(), 16);
+  const StudyPlan plan = plan_study(s, Shard{2, 3});
+  EXPECT_EQ(plan.total(), 16);
+  std::vector<long long> ids;
+  for (long long k = 0; k < plan.size(); ++k) ids.push_back(plan.id(k));
+  EXPECT_EQ(ids, (std::vector<long long>{1, 4, 7, 10, 13}));
+  for (long long id = 0; id <= 16; ++id) EXPECT_EQ(plan.holds(id), id < 16 && id % 3 == 1) << id;
+
+  // Run 13: problem 13 / 4 = 3, configuration (13 % 4) / 2 = 0, repetition 1.
+  const PlannedRun run = plan.run(13);
+  EXPECT_EQ(run.problem->name, s.problems[3].name);
+  EXPECT_EQ(run.set, &plan.spec().problem_sets[0]);
+  EXPECT_EQ(run.config->label, "pso[swarm=10]");
+  EXPECT_EQ(run.repetition, 1);
+  const SolveOptions o = run.solve_options();
+  EXPECT_EQ(o.optimizer, "pso");
+  EXPECT_EQ(o.params.at("pso").at("swarm"), 10);
+  EXPECT_EQ(o.budget.evaluations.value_or(0), 200);
+  EXPECT_EQ(o.seed, 2u);
+  EXPECT_FALSE(o.parallel);
+
+  EXPECT_EQ(plan_study(s, Shard{16, 20}).size(), 1);
+  EXPECT_EQ(plan_study(s, Shard{17, 20}).size(), 0);
+  EXPECT_THROW(plan_study(s, Shard{4, 3}), InputError);
 }
 
 TEST_F(StudyTest, ALabelNamesAnEntryAndItsSweepAlone) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"([{"name": "pso", "label": "mine", "seeder": "two-velocity",
                                      "params": {"phi_g": [0.5, 0.9], "swarm": 10}}])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_EQ(s.configs.size(), 2u);
   EXPECT_EQ(s.configs[0].label, "mine[phi_g=0.5]");  // swarm and the seeder are fixed: not in the label
   EXPECT_EQ(s.configs[1].label, "mine[phi_g=0.9]");
@@ -119,7 +151,7 @@ TEST_F(StudyTest, ALabelNamesAnEntryAndItsSweepAlone) {
 TEST_F(StudyTest, EveryPartRunsTheNamedOptimizerUnlessTheEntryAsksForLns) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"(["pso", "pso[lns_parts=16]", {"name": "ga", "lns_parts": 8}])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_EQ(s.configs.size(), 3u);
   EXPECT_EQ(s.configs[0].options.lns_parts_from, 0);  // the solver's own default would send big parts to lns
   EXPECT_EQ(s.configs[1].label, "pso[lns_parts=16]");
@@ -139,7 +171,7 @@ TEST_F(StudyTest, EveryPartRunsTheNamedOptimizerUnlessTheEntryAsksForLns) {
 TEST_F(StudyTest, AnEntryMayResolveTheWholePlanAtOnce) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"(["pso", "pso[decompose=off]", {"name": "ga", "decompose": "on"}])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_EQ(s.configs.size(), 3u);
   EXPECT_EQ(s.configs[0].options.decompose, "auto");
   EXPECT_EQ(s.configs[1].label, "pso[decompose=off]");
@@ -157,7 +189,7 @@ TEST_F(StudyTest, ANamedChoiceIsGivenAndLabelledByName) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"(["lns[inner=pso]", {"name": "lns", "params": {"inner": ["planner", "ga"]}},
                                      "lns[lns.inner=1,size=8]"])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_EQ(s.configs.size(), 4u);
   EXPECT_EQ(s.configs[0].label, "lns[inner=pso]");
   EXPECT_EQ(s.configs[0].options.params.at("lns").at("inner"), 0);  // its index among LnsParams::inner_choices()
@@ -177,7 +209,7 @@ TEST_F(StudyTest, ANamedChoiceIsGivenAndLabelledByName) {
 TEST_F(StudyTest, ChainParametersGoToTheStageThatHasThem) {
   json j = tiny_study();
   j["optimizers"] = json::parse(R"([{"name": "pso+none", "params": {"swarm": 12, "chain.share": 0.5}}])");
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_EQ(s.configs.size(), 1u);
   EXPECT_EQ(s.configs[0].options.params.at("pso").at("swarm"), 12);
   EXPECT_EQ(s.configs[0].options.params.at("chain").at("share"), 0.5);
@@ -248,7 +280,8 @@ TEST(StudyCsv, QuotesOnlyWhatMustBeAndReadsItBack) {
 // --- running -------------------------------------------------------------------
 
 TEST_F(StudyTest, RunWritesEveryRunWithTheSpecColumnsAndTheIohExport) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
+  const StudyPlan plan = plan_study(s);
   const StudyRunSummary sum = run(s, "out");
   EXPECT_TRUE(sum.complete);
   EXPECT_EQ(sum.total, 16);
@@ -270,10 +303,10 @@ TEST_F(StudyTest, RunWritesEveryRunWithTheSpecColumnsAndTheIohExport) {
   for (std::size_t k = 0; k < runs.rows.size(); ++k) {
     const auto f = *csv::split(runs.rows[k]);
     const auto at = [&](const std::string& c) { return f[runs.column(c)]; };
-    const RunSpec spec = run_spec(s, runs.ids[k]);
-    EXPECT_EQ(at("problem"), s.problems[static_cast<std::size_t>(spec.problem)].name);
-    EXPECT_EQ(at("config"), s.configs[static_cast<std::size_t>(spec.config)].label);
-    EXPECT_EQ(at("seed"), std::to_string(spec.seed));
+    const PlannedRun planned = plan.run(runs.ids[k]);
+    EXPECT_EQ(at("problem"), planned.problem->name);
+    EXPECT_EQ(at("config"), planned.config->label);
+    EXPECT_EQ(at("seed"), std::to_string(planned.seed));
     EXPECT_LE(*csv::to_integer(at("evaluations")), 200);
     const std::vector<double>& c = costs[runs.ids[k]];
     ASSERT_FALSE(c.empty());
@@ -358,6 +391,30 @@ void write_ioh_results(const fs::path& dir) {
        "1,4,0.7,5.000000000001\n");
 }
 
+// A finished folder's report: its rows sorted by run id, a run's traces in
+// the order they came, and the IOH export of them.
+TEST_F(StudyTest, AReportSortsTheRowsByRunIdAndExportsThem) {
+  write_ioh_results(dir_);
+  const std::string runs = slurp(dir_ / "runs.csv"), traces = slurp(dir_ / "traces.csv");
+  spit(dir_ / "runs.csv",
+       "run_id,problem,config,set,set_name,uavs,instance,evaluations,cost,wall_s\n"
+       "2,q,a,0,s,2,1,10,3,2\n"
+       "0,p,a,0,s,2,0,0,4.9,0.5\n"
+       "3,r,a,0,s,2,0,10,4,1\n"
+       "1,p,a,0,s,2,0,10,5.000000000001,1.5\n");
+  spit(dir_ / "traces.csv",
+       "run_id,evaluations,wall_s,cost\n"
+       "1,0,0.1,9\n"
+       "0,0,0.1,4.9\n"
+       "1,1,0.2,8\n"
+       "1,4,0.7,5.000000000001\n");
+  write_report(dir_.string(), table_of(dir_ / "runs.csv"), table_of(dir_ / "traces.csv"));
+  EXPECT_EQ(slurp(dir_ / "runs.csv"), runs);
+  EXPECT_EQ(slurp(dir_ / "traces.csv"), traces);
+  EXPECT_THAT(slurp(dir_ / "ioh/a/data_f1_s/IOHprofiler_f1_DIM2.dat"),
+              HasSubstr("evaluations raw_y wall_s\n1 8 0.2\n4 5.000000000001 0.7\n"));
+}
+
 // The IOH export's edge cases: a best before the first evaluation (a
 // decomposition with nothing to solve) is counted at 1, as IOH counts and as
 // IOHanalyzer needs (it drops running times below 1); two improvements at one
@@ -428,7 +485,7 @@ TEST_F(StudyTest, IohPrecisionExportWritesTheGapToTheBestKnown) {
 }
 
 TEST_F(StudyTest, ResumeAfterAKillLosesNothingAndRepeatsNothing) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
   ASSERT_TRUE(run(s, "whole").complete);
 
   // A study stopped after 5 runs, as Ctrl-C does; then a kill tears the
@@ -439,7 +496,7 @@ TEST_F(StudyTest, ResumeAfterAKillLosesNothingAndRepeatsNothing) {
   o.jobs = 2;
   o.on_progress = [&](const StudyProgress&) { ++finished; };
   o.stop_requested = [&] { return finished.load() >= 5; };
-  const StudyRunSummary stopped = run_study(s, o);
+  const StudyRunSummary stopped = run_study(plan_study(s), o);
   EXPECT_FALSE(stopped.complete);
   EXPECT_GE(stopped.ran, 5);
   EXPECT_LT(stopped.ran, 16);
@@ -477,15 +534,14 @@ TEST_F(StudyTest, ResumeAfterAKillLosesNothingAndRepeatsNothing) {
 // runs.csv's result columns are the run's summary fields (solver/summary.hpp)
 // under the same names: the cost terms its breakdown's, stop its reason.
 TEST_F(StudyTest, ARunsRowHoldsTheSummaryOfItsRun) {
-  const Study s = study_of(tiny_study());
-  const RunSpec spec = run_spec(s, 0);
-  SolveOptions options = s.configs[static_cast<std::size_t>(spec.config)].options;
-  options.budget = s.budget;
-  options.seed = spec.seed;
-  const SolveResult result = solve(*s.problems[static_cast<std::size_t>(spec.problem)].scenario, options);
+  const StudyPlan plan = plan_study(study_of(tiny_study()));
+  const PlannedRun run = plan.run(0);
+  const SolveResult result = solve(*run.problem->scenario, run.solve_options());
   const json summary = summary_json(result);
-  const std::vector<std::string> header = runs_header(s.checkpoints);
-  const std::vector<std::string> row = *csv::split(run_row(s, spec, result, 0.0));
+  const std::vector<std::string> header = runs_header(plan.spec().checkpoints);
+  const std::string text = rows_of(run, result, 0.0).run;
+  ASSERT_EQ(text.back(), '\n');
+  const std::vector<std::string> row = *csv::split(text.substr(0, text.size() - 1));
   ASSERT_EQ(row.size(), header.size());
   const auto at = [&](const std::string& c) {
     return row[static_cast<std::size_t>(std::find(header.begin(), header.end(), c) - header.begin())];
@@ -508,7 +564,7 @@ TEST_F(StudyTest, ARunsRowHoldsTheSummaryOfItsRun) {
 // stop, the runs made now their reason, and every other column is what a
 // run of today writes.
 TEST_F(StudyTest, AFolderWrittenBeforeTheStopColumnResumes) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
   ASSERT_TRUE(run(s, "whole").complete);
   const Table whole = table_of(dir_ / "whole/runs.csv");
   const std::size_t stop = whole.column("stop");
@@ -542,7 +598,7 @@ TEST_F(StudyTest, AFolderWrittenBeforeTheStopColumnResumes) {
 }
 
 TEST_F(StudyTest, ShardsMergeToTheWholeRun) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
   ASSERT_TRUE(run(s, "whole").complete);
   std::vector<std::string> parts;
   for (int k = 1; k <= 3; ++k) {
@@ -572,7 +628,7 @@ TEST_F(StudyTest, ShardsMergeToTheWholeRun) {
 TEST_F(StudyTest, SolutionsAndScenariosAreSavedWhenAskedAndMerged) {
   json j = tiny_study();
   j["solutions"] = true;
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_TRUE(run(s, "one", Shard{1, 2}).complete);
   ASSERT_TRUE(run(s, "two", Shard{2, 2}).complete);
   const MergeSummary m = merge_study_folders({(dir_ / "one").string(), (dir_ / "two").string()},
@@ -598,7 +654,7 @@ TEST_F(StudyTest, SolutionsAndScenariosAreSavedWhenAskedAndMerged) {
 TEST_F(StudyTest, PackedFoldersMergeOverAnEarlierResult) {
   json j = tiny_study();
   j["solutions"] = true;
-  const Study s = study_of(j);
+  const StudySpec s = study_of(j);
   ASSERT_TRUE(run(s, "whole").complete);
   ASSERT_TRUE(run(s, "one", Shard{1, 2}).complete);
   ASSERT_TRUE(run(s, "two", Shard{2, 2}).complete);
@@ -627,7 +683,7 @@ TEST_F(StudyTest, PackedFoldersMergeOverAnEarlierResult) {
 
   json other = tiny_study();
   other["repetitions"] = 1;
-  const Study o = study_of(other, "other.json");
+  const StudySpec o = study_of(other, "other.json");
   EXPECT_THROW(check_study_folder(o, over.string()), InputError);
   EXPECT_NO_THROW(check_study_folder(s, over.string()));
   ASSERT_TRUE(run(o, "o").complete);
@@ -641,7 +697,7 @@ TEST_F(StudyTest, PackedFoldersMergeOverAnEarlierResult) {
 }
 
 TEST_F(StudyTest, AFolderOfAnotherStudyOrShardIsRefused) {
-  const Study s = study_of(tiny_study());
+  const StudySpec s = study_of(tiny_study());
   ASSERT_TRUE(run(s, "out", Shard{1, 2}).complete);
   json other = tiny_study();
   other["budget"]["evaluations"] = 300;
