@@ -41,8 +41,8 @@ class NearIndex {
             std::vector<int>& out) const;
 
   // near() a cell at a time, for callers that remember cells: cell (ix, iy)
-  // during slices from..to, and its number (unique among the cells of one
-  // slice, from == to).
+  // during slices from..to and, for one slice (from == to), a number that
+  // no other cell and slice has.
   struct QueryCell {
     int from;
     int to;

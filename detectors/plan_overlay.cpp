@@ -99,7 +99,7 @@ void PlanOverlay::SeenCells::grow() {
   const std::size_t mask = slots_.size() - 1;
   for (const Slot& slot : old) {
     if (slot.stamp != stamp_) continue;
-    std::size_t i = static_cast<std::size_t>(slot.key * 0x9E3779B97F4A7C15ULL >> 32) & mask;
+    std::size_t i = home(slot.key, mask);
     while (slots_[i].stamp == stamp_) i = (i + 1) & mask;
     slots_[i] = slot;
   }
@@ -109,7 +109,7 @@ template <class Fill>
 void PlanOverlay::SeenCells::append(std::uint64_t key, std::vector<int>& out, Fill&& fill) {
   if (4 * (cells_ + 1) > 3 * slots_.size()) grow();
   const std::size_t mask = slots_.size() - 1;
-  std::size_t i = static_cast<std::size_t>(key * 0x9E3779B97F4A7C15ULL >> 32) & mask;
+  std::size_t i = home(key, mask);
   for (; slots_[i].stamp == stamp_; i = (i + 1) & mask)
     if (slots_[i].key == key) {
       const auto first = uavs_.begin() + static_cast<std::ptrdiff_t>(slots_[i].begin);

@@ -97,6 +97,9 @@ class PlanOverlay {
       std::uint32_t count = 0;
       std::size_t begin = 0;  // the cell's UAVs are uavs_[begin, begin + count)
     };
+    static std::size_t home(std::uint64_t key, std::size_t mask) {
+      return static_cast<std::size_t>(key * 0x9E3779B97F4A7C15ULL >> 32) & mask;
+    }
     void grow();
     std::vector<Slot> slots_;  // a power of two of them, or none
     std::vector<int> uavs_;
