@@ -121,13 +121,7 @@ std::optional<std::vector<double>> nearest_vector(const PlanPart& sub, const Enc
     if (sub.scenario->uavs[k].waypoints.size() != 2) return std::nullopt;
   Solution plain = seed;
   for (std::size_t k = 0; k < sub.members; ++k) plain.trajectories[k] = cut_nominal(sub.scenario->uavs[k], sectors);
-  Solution mixed = plain;
-  for (std::size_t k = 0; k < sub.members; ++k) {
-    Solution probe = plain;
-    probe.trajectories[k] = seed.trajectories[k];
-    if (encoding.encode(probe)) mixed.trajectories[k] = seed.trajectories[k];
-  }
-  return encoding.encode(mixed);
+  return encoding.encode_preferring(seed, plain);
 }
 
 }  // namespace deconflict

@@ -40,16 +40,29 @@ void SpeedOnlyEncoding::decode_into(std::span<const double> x, Solution& out) co
   decode_plan(decoders_, nominal_, x, out);
 }
 
+bool SpeedOnlyEncoding::extract_uav(std::size_t k, const std::vector<Point4D>& q, std::vector<double>& x) const {
+  const UavDecoder& d = decoders_[k];
+  if (q.size() != d.max_segments() + 1) return false;
+  for (std::size_t s = 0; s < d.size(); ++s) x.push_back((q[s + 1].p - q[s].p).norm() / (q[s + 1].t - q[s].t));
+  return true;
+}
+
 std::optional<std::vector<double>> SpeedOnlyEncoding::encode(const Solution& solution) const {
   if (solution.trajectories.size() != nominal_.trajectories.size()) return std::nullopt;
   std::vector<double> x;
   x.reserve(bounds_.size());
-  for (const UavDecoder& d : decoders_) {
-    const auto& q = solution.trajectories[static_cast<std::size_t>(d.uav)].points();
-    if (q.size() != d.max_segments() + 1) return std::nullopt;
-    for (std::size_t s = 0; s < d.size(); ++s) x.push_back((q[s + 1].p - q[s].p).norm() / (q[s + 1].t - q[s].t));
-  }
+  for (std::size_t k = 0; k < decoders_.size(); ++k)
+    if (!extract_uav(k, solution.trajectories[static_cast<std::size_t>(decoders_[k].uav)].points(), x))
+      return std::nullopt;
   return reproducing(*this, std::move(x), solution);
+}
+
+std::optional<std::vector<double>> SpeedOnlyEncoding::encode_preferring(const Solution& preferred,
+                                                                        const Solution& fallback) const {
+  return encode_by_blocks(bounds_, decoders_, nominal_, preferred, fallback,
+                          [this](std::size_t k, const std::vector<Point4D>& q, std::vector<double>& x) {
+                            return extract_uav(k, q, x);
+                          });
 }
 
 }  // namespace deconflict

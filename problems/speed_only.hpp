@@ -19,11 +19,16 @@ class SpeedOnlyEncoding final : public Encoding {
   const std::vector<int>& variables() const override { return variables_; }
   void decode_into(std::span<const double> x, Solution& out) const override;
   std::optional<std::vector<double>> encode(const Solution& solution) const override;
+  std::optional<std::vector<double>> encode_preferring(const Solution& preferred,
+                                                       const Solution& fallback) const override;
   std::span<const UavDecoder> uav_decoders() const override { return decoders_; }
 
  private:
   // The decoder of uav: its route's start, then every sector's end.
   SpeedOnlyUav sectors_of(const UavSpec& uav) const;
+  // Appends variable k's sector speeds read off trajectory points; false if
+  // the points do not have the encoding's shape.
+  bool extract_uav(std::size_t k, const std::vector<Point4D>& pts, std::vector<double>& x) const;
 
   std::vector<int> variables_;
   int sectors_;

@@ -83,4 +83,12 @@ std::optional<std::vector<double>> WaypointSpeedEncoding::encode(const Solution&
   return reproducing(*this, std::move(x), solution);
 }
 
+std::optional<std::vector<double>> WaypointSpeedEncoding::encode_preferring(const Solution& preferred,
+                                                                            const Solution& fallback) const {
+  return encode_by_blocks(bounds_, decoders_, nominal_, preferred, fallback,
+                          [this](std::size_t k, const std::vector<Point4D>& pts, std::vector<double>& x) {
+                            return extract_uav(k, pts, x);
+                          });
+}
+
 }  // namespace deconflict

@@ -26,6 +26,8 @@ class WaypointSpeedEncoding final : public Encoding {
   const std::vector<int>& variables() const override { return layout_.variables; }
   void decode_into(std::span<const double> x, Solution& out) const override;
   std::optional<std::vector<double>> encode(const Solution& solution) const override;
+  std::optional<std::vector<double>> encode_preferring(const Solution& preferred,
+                                                       const Solution& fallback) const override;
   std::span<const UavDecoder> uav_decoders() const override { return decoders_; }
 
  private:

@@ -138,6 +138,72 @@ TEST(WaypointSpeed, CannotHoldAHover) {
   EXPECT_FALSE(enc.encode(s).has_value());
 }
 
+// Six UAVs on straight routes across the square, UAV 5 not a variable.
+Scenario six_routes() {
+  Scenario sc;
+  sc.name = "six";
+  sc.workspace = {Vec3(0, 0, 0), Vec3(10, 10, 3)};
+  for (int k = 0; k < 6; ++k) {
+    std::string id = "U";
+    id += std::to_string(k);  // not "U" + ...: GCC 12's -Wrestrict misfires on it
+    sc.uavs.push_back(quadrotor(id, {Vec3(1, 1 + k, 1.5), Vec3(9, 9 - k, 1.5)}, 10.0));
+  }
+  return sc;
+}
+
+// A random x within the encoding's bounds.
+std::vector<double> draw(const Encoding& enc, std::mt19937_64& rng) {
+  std::vector<double> x(enc.dimension());
+  for (std::size_t d = 0; d < x.size(); ++d)
+    x[d] = enc.bounds().lower[d] +
+           (enc.bounds().upper[d] - enc.bounds().lower[d]) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  return x;
+}
+
+// A hover at the start: a segment at speed 0, which no block holds (as no
+// block holds a late arrival).
+Trajectory4D hovering(const UavSpec& uav) {
+  Trajectory4D t;
+  t.push_back(0.0, uav.waypoints[0]);
+  t.push_back(2.0, uav.waypoints[0]);
+  t.push_back(uav.eta, uav.waypoints[1]);
+  return t;
+}
+
+// encode_preferring of an encoding answers as the default, UAV by UAV with
+// encode() of the whole plan: preferred trajectories where a block holds
+// them, fallback ones elsewhere, nothing when neither holds a UAV's.
+void expect_preferring_as_the_default(const Encoding& enc, const Scenario& sc) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    Solution preferred = enc.decode(draw(enc, rng));
+    const Solution fallback = enc.decode(draw(enc, rng));
+    for (std::size_t i = 0; i < sc.uavs.size(); ++i) {
+      const auto roll = rng() & 3;
+      if (roll == 0) preferred.trajectories[i] = hovering(sc.uavs[i]);
+      if (roll == 1) preferred.trajectories[i].points().back().t += 1.0;  // late: the shape, not the timing
+    }
+    const auto fast = enc.encode_preferring(preferred, fallback);
+    const auto slow = enc.Encoding::encode_preferring(preferred, fallback);
+    ASSERT_EQ(fast.has_value(), slow.has_value()) << enc.name() << " trial " << trial;
+    ASSERT_TRUE(fast.has_value()) << enc.name() << " trial " << trial;
+    EXPECT_EQ(*fast, *slow) << enc.name() << " trial " << trial;
+    Solution both_hover = fallback;
+    both_hover.trajectories[2] = hovering(sc.uavs[2]);
+    Solution hover_too = preferred;
+    hover_too.trajectories[2] = both_hover.trajectories[2];
+    EXPECT_FALSE(enc.encode_preferring(hover_too, both_hover).has_value()) << enc.name();
+    EXPECT_FALSE(enc.Encoding::encode_preferring(hover_too, both_hover).has_value()) << enc.name();
+  }
+}
+
+TEST(Encodings, EncodePreferringAnswersAsEncodingTheMixedPlan) {
+  const Scenario sc = six_routes();
+  const std::vector<int> variables{0, 1, 2, 3, 4};
+  expect_preferring_as_the_default(WaypointSpeedEncoding(sc, {variables, {{0}, {0}, {0}, {0}, {0}}}, 2), sc);
+  expect_preferring_as_the_default(SpeedOnlyEncoding(sc, variables, 3), sc);
+}
+
 TEST(SpeedOnly, SplitsLegsIntoSectorsAndMeetsTheEta) {
   const Scenario sc = crossing();
   const SpeedOnlyEncoding enc(sc, {0}, 2);
