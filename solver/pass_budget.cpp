@@ -47,9 +47,13 @@ std::optional<Budget> part_budget(const Budget& whole, const PassShare& share,
     b.evaluations = static_cast<long long>(*share.evaluations * fraction);
     if (*b.evaluations < 1) return std::nullopt;
   }
-  if (wave_end)
-    b.time_s = std::max(0.0, std::chrono::duration<double>(*wave_end - PassClock::now()).count()) * threads *
-               static_cast<double>(uavs) / wave_weight;
+  if (wave_end) {
+    // Never past the wave's end: a part runs on one thread, however much
+    // of the wave's time on its threads its UAVs' share comes to (a part
+    // of most of a wave's UAVs would otherwise get twice the time left).
+    const double left = std::max(0.0, std::chrono::duration<double>(*wave_end - PassClock::now()).count());
+    b.time_s = std::min(left, left * threads * static_cast<double>(uavs) / wave_weight);
+  }
   // A target cost is the whole plan's: a part's run needs a budget of its own.
   if (b.unlimited()) b.iterations = kUnlimitedPartIterations;
   return b;

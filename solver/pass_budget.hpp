@@ -4,7 +4,8 @@
 // last pass all of it; a wave of the pass ends when its parts' share of the
 // pass's time (by their UAVs) is used; a part gets its UAVs' share of the
 // pass's evaluations and of its wave's time left on the threads the wave
-// runs on, and the whole budget's iteration limit.
+// runs on (never more than the wave's time left), and the whole budget's
+// iteration limit.
 #pragma once
 
 #include "core/anytime.hpp"

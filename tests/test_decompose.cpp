@@ -66,6 +66,10 @@ TEST(PassBudget, WavesEndAtTheirShareOfThePassAndAnUnlimitedPartGetsThePapersRun
   const std::optional<Budget> part = part_budget(whole, *share, half, 2.0, 2.0, 1);
   ASSERT_TRUE(part.has_value() && part->time_s.has_value());
   EXPECT_NEAR(*part->time_s, 45.0, 0.5);
+  // A part of most of its wave's UAVs: still not past the wave's end.
+  const std::optional<Budget> most = part_budget(whole, *share, half, 2.0, 2.0, 2);
+  ASSERT_TRUE(most.has_value() && most->time_s.has_value());
+  EXPECT_NEAR(*most->time_s, 45.0, 0.5);
   const std::optional<Budget> unlimited = part_budget(whole, PassShare{}, std::nullopt, 1.0, 1.0, 1);
   ASSERT_TRUE(unlimited.has_value());
   EXPECT_EQ(*unlimited->iterations, 100);
