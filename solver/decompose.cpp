@@ -91,9 +91,11 @@ class Decomposition {
   }
 
   // Part p's plan into the whole plan; with a plan index, returns the
-  // conflicts its UAVs now have there (WholePlan::misfits()).
-  std::vector<Conflict> accept(Part& part, const OwnPlan& plan, double cost) {
-    std::vector<Conflict> met = whole_.accept(part.members, plan);
+  // conflicts its UAVs now have there (WholePlan::misfits(), whose
+  // judgement of the change `judged` is when there is one).
+  std::vector<Conflict> accept(Part& part, const OwnPlan& plan, double cost,
+                               std::optional<PlanIndex::Judged> judged = std::nullopt) {
+    std::vector<Conflict> met = whole_.accept(part.members, plan, std::move(judged));
     part.accepted = true;
     part.accepted_wave = waves_;
     part.cost = cost;
@@ -168,10 +170,11 @@ class Decomposition {
         if (!again.empty()) parts_.split_left_out(p, again, r.out_of_time);
         return;
       }
-      std::vector<Conflict> misfit = whole_.misfits(members, *r.plan);
+      std::optional<PlanIndex::Judged> judged;
+      std::vector<Conflict> misfit = whole_.misfits(members, *r.plan, &judged);
       misfit.erase(std::remove_if(misfit.begin(), misfit.end(), fits_later), misfit.end());
       if (misfit.empty()) {
-        accept(part, *r.plan, r.cost);
+        accept(part, *r.plan, r.cost, std::move(judged));
         part.seeds = r.seeds;
         part.seed_s = r.end_s - r.start_s;
         trace_part(members, "seed", r, true, "");
@@ -311,9 +314,10 @@ class Decomposition {
       trace_part(members, "optimize", r, false, r.plan ? "no improvement" : "");
       return -1;
     }
-    const std::vector<Conflict> misfit = whole_.misfits(members, *r.plan);
+    std::optional<PlanIndex::Judged> judged;
+    const std::vector<Conflict> misfit = whole_.misfits(members, *r.plan, &judged);
     if (misfit.empty()) {
-      accept(part, *r.plan, r.cost);
+      accept(part, *r.plan, r.cost, std::move(judged));
       trace_part(members, "optimize", r, true, "");
       record_global(false);
       return -1;

@@ -79,8 +79,9 @@ std::vector<int> WholePlan::near_plan(const std::vector<int>& members, const Own
   return sorted_unique(std::move(near));
 }
 
-std::vector<Conflict> WholePlan::misfits(const std::vector<int>& members, const OwnPlan& plan) const {
-  if (plan_index_) return misfits_by_plan_index(members, plan);
+std::vector<Conflict> WholePlan::misfits(const std::vector<int>& members, const OwnPlan& plan,
+                                         std::optional<PlanIndex::Judged>* judged) const {
+  if (plan_index_) return misfits_by_plan_index(members, plan, judged);
   std::vector<int> others;
   for (std::size_t k = 0; k < plan.size(); ++k)
     index().near(plan[k], sc_.uavs[static_cast<std::size_t>(members[k])].envelope, 0.0, 0, others);
@@ -117,24 +118,36 @@ std::vector<Conflict> WholePlan::misfits(const std::vector<int>& members, const 
   return found;
 }
 
+namespace {
+
+// The members flying `plan`, as a change of the plan index's plan.
+std::vector<TrajectoryChange> changes_of(const std::vector<int>& members, const OwnPlan& plan) {
+  std::vector<TrajectoryChange> changes;
+  for (std::size_t k = 0; k < plan.size(); ++k) changes.push_back(TrajectoryChange{members[k], &plan[k]});
+  return changes;
+}
+
+}  // namespace
+
 // misfits() as the plan index gives them: its conflicts of the changed plan
 // that a member takes part in, without those among members.
-std::vector<Conflict> WholePlan::misfits_by_plan_index(const std::vector<int>& members, const OwnPlan& plan) const {
-  std::vector<TrajectoryChange> changes;
-  for (std::size_t k = 0; k < members.size(); ++k) changes.push_back(TrajectoryChange{members[k], &plan[k]});
-  std::vector<Conflict> found = plan_index_->changed_conflicts(changes);
+std::vector<Conflict> WholePlan::misfits_by_plan_index(const std::vector<int>& members, const OwnPlan& plan,
+                                                       std::optional<PlanIndex::Judged>* judged) const {
+  PlanIndex::Judged judgement = plan_index_->judge(changes_of(members, plan));
+  std::vector<Conflict> found = judgement.changed_conflicts();
+  if (judged != nullptr) *judged = std::move(judgement);
   found.erase(std::remove_if(found.begin(), found.end(),
                              [&](const Conflict& c) { return contains(members, c.a) && contains(members, c.b); }),
               found.end());
   return found;
 }
 
-std::vector<Conflict> WholePlan::accept(const std::vector<int>& members, const OwnPlan& plan) {
+std::vector<Conflict> WholePlan::accept(const std::vector<int>& members, const OwnPlan& plan,
+                                        std::optional<PlanIndex::Judged> judged) {
   std::vector<Conflict> met;
   if (plan_index_) {
-    std::vector<TrajectoryChange> changes;
-    for (std::size_t k = 0; k < plan.size(); ++k) changes.push_back(TrajectoryChange{members[k], &plan[k]});
-    met = plan_index_->apply(changes);
+    const std::vector<TrajectoryChange> changes = changes_of(members, plan);
+    met = judged ? plan_index_->apply(changes, std::move(*judged)) : plan_index_->apply(changes);
   }
   for (std::size_t k = 0; k < plan.size(); ++k) {
     const int i = members[k];

@@ -62,16 +62,21 @@ class WholePlan {
   // every other UAV of the whole plan: the exact verdict, over the UAVs the
   // index puts near the plan (no conflict is missed). Conflicts among the
   // part's own UAVs are its sub-problem's business (judged by the chosen
-  // detector).
-  std::vector<Conflict> misfits(const std::vector<int>& members, const OwnPlan& plan) const;
+  // detector). With a plan index, *judged (when given) keeps its judgement
+  // of the change, for accept() to apply without judging it again.
+  std::vector<Conflict> misfits(const std::vector<int>& members, const OwnPlan& plan,
+                                std::optional<PlanIndex::Judged>* judged = nullptr) const;
 
   // A part's plan into the whole plan; with a plan index, returns the
-  // conflicts its UAVs now have there (misfits()).
-  std::vector<Conflict> accept(const std::vector<int>& members, const OwnPlan& plan);
+  // conflicts its UAVs now have there (misfits(), whose judgement of the
+  // change `judged` is when there is one).
+  std::vector<Conflict> accept(const std::vector<int>& members, const OwnPlan& plan,
+                               std::optional<PlanIndex::Judged> judged = std::nullopt);
 
  private:
   const NearIndex& index() const;
-  std::vector<Conflict> misfits_by_plan_index(const std::vector<int>& members, const OwnPlan& plan) const;
+  std::vector<Conflict> misfits_by_plan_index(const std::vector<int>& members, const OwnPlan& plan,
+                                              std::optional<PlanIndex::Judged>* judged) const;
 
   const Scenario& sc_;
   ExactDetector exact_;
