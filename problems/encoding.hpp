@@ -55,9 +55,10 @@ class Encoding {
   // x holding each variable UAV's trajectory in `preferred` where x can
   // hold it, its trajectory in `fallback` otherwise: encode() of the plan
   // so mixed; nullopt when a fallback trajectory cannot be held either.
-  // This default (exact when x can hold every fallback trajectory) finds out UAV by UAV, each with an encode() of the whole
-  // plan (quadratic in the UAVs); an encoding whose x is one block per UAV,
-  // read off that UAV alone, answers in one pass (encode_by_blocks).
+  // This default (exact when x can hold every fallback trajectory) finds
+  // out UAV by UAV, each with an encode() of the whole plan (quadratic in
+  // the UAVs); an encoding whose x is one block per UAV, read off that UAV
+  // alone, answers in one pass (encode_by_blocks).
   virtual std::optional<std::vector<double>> encode_preferring(const Solution& preferred,
                                                                const Solution& fallback) const;
 
